@@ -1,0 +1,96 @@
+#include "cli_common.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fmt/format.h>
+
+#include "asekit/ase/parser.h"
+#include "asekit/core/file.h"
+#include "asekit/scene/import_ase.h"
+
+namespace asekit::cli {
+
+void add_input_options(CLI::App& cmd, InputOptions& in, bool with_axes) {
+  cmd.add_option("FILE", in.path, "Model file (.ase; detected by content)")->required();
+  if (with_axes) {
+    cmd.add_option("--axes", in.axes,
+                   "Output convention: max (the file's own, right-handed Z up), d3d (the "
+                   "lecture's Direct3D: left-handed Y up), gl (right-handed Y up)")
+        ->check(CLI::IsMember({"max", "d3d", "gl"}));
+  }
+  cmd.add_option("--texture-dir", in.texture_dirs,
+                 "Extra folder to look for textures in (repeatable)");
+  cmd.add_flag("--strict", in.strict, "Exit with 1 if any error diagnostic was reported");
+}
+
+Loaded load_model(const InputOptions& in) {
+  Loaded m;
+  m.diags.set_file(in.path);
+  FileBytes bytes;
+  std::string err;
+  if (!bytes.open(in.path, &err)) {
+    m.diags.error("io.open", {}, fmt::format("cannot read file: {}", err));
+    print_diagnostics(m.diags);
+    return m;
+  }
+  if (!ase::looks_like_ase(bytes.view())) {
+    m.diags.error("io.format", {},
+                  bytes.size() == 0 ? std::string("empty file: not an ASE file")
+                                    : std::string("not a recognised model file (expected ASE)"));
+    print_diagnostics(m.diags);
+    return m;
+  }
+  ImportOptions opt;
+  opt.axes = parse_axes(in.axes).value_or(Axes::kMax);
+  opt.model_path = in.path;
+  opt.search_paths = in.texture_dirs;
+  m.ok = load_ase_file(in.path, opt, m.scene, m.diags);
+  print_diagnostics(m.diags);
+  return m;
+}
+
+int exit_code(const Loaded& m, const InputOptions& in) {
+  if (!m.ok) return kExitLoadFailed;
+  if (in.strict && m.diags.has_errors()) return kExitLoadFailed;
+  return kExitOk;
+}
+
+void print_diagnostics(const Diagnostics& diags) {
+  for (const Diagnostic& d : diags.entries()) std::fprintf(stderr, "%s\n", format(d).c_str());
+  if (diags.suppressed() != 0) {
+    std::fprintf(stderr, "%s: note: %zu more diagnostics not shown\n",
+                 printable(diags.file()).c_str(), diags.suppressed());
+  }
+}
+
+nlohmann::json diagnostics_json(const Diagnostics& diags) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Diagnostic& d : diags.entries()) {
+    nlohmann::json j = {{"severity", to_string(d.severity)}, {"code", d.code},
+                        {"line", d.line}, {"column", d.column}, {"message", d.message}};
+    if (d.byte_offset >= 0) j["byte_offset"] = d.byte_offset;
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
+namespace {
+// JSON has no NaN: non-finite numbers become null.
+nlohmann::json num(float v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+}  // namespace
+
+nlohmann::json matrix_json(const Mat4& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < 4; ++i) rows.push_back({num(m[i][0]), num(m[i][1]), num(m[i][2]), num(m[i][3])});
+  return rows;
+}
+
+nlohmann::json vec_json(const Vec3& v) { return {num(v.x), num(v.y), num(v.z)}; }
+
+void print_json(const nlohmann::json& j) {
+  const std::string s = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::fwrite(s.data(), 1, s.size(), stdout);
+  std::fputc('\n', stdout);
+}
+
+}  // namespace asekit::cli

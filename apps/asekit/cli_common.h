@@ -1,0 +1,59 @@
+// The pieces every asekit subcommand shares: loading by content, printing
+// diagnostics, exit codes (docs/cli.md), and JSON for matrices.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "asekit/core/axes.h"
+#include "asekit/core/diagnostics.h"
+#include "asekit/scene/scene.h"
+
+namespace asekit::cli {
+
+// Exit codes of docs/cli.md.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitLoadFailed = 1;
+inline constexpr int kExitUsage = 2;
+
+using RunFn = std::function<int()>;
+
+// Options every command that reads a model takes.
+struct InputOptions {
+  std::string path;
+  std::string axes = "";            // empty: the format's default
+  std::vector<std::string> texture_dirs;
+  bool strict = false;
+};
+void add_input_options(CLI::App& cmd, InputOptions& in, bool with_axes);
+
+struct Loaded {
+  Scene scene;
+  Diagnostics diags;
+  bool ok = false;                  // the file could be read and recognised
+};
+
+// Reads, detects the format by content, parses and imports. Diagnostics are
+// printed to stderr as they stand after loading (one per line).
+Loaded load_model(const InputOptions& in);
+
+// 0, or 1 when the model could not be loaded or --strict saw an error.
+int exit_code(const Loaded& m, const InputOptions& in);
+
+void print_diagnostics(const Diagnostics& diags);
+nlohmann::json diagnostics_json(const Diagnostics& diags);
+nlohmann::json matrix_json(const Mat4& m);  // 4 rows; row i = m[i]
+nlohmann::json vec_json(const Vec3& v);
+
+// Prints JSON to stdout (numbers as compact as they round-trip).
+void print_json(const nlohmann::json& j);
+
+// The subcommands.
+void register_info(CLI::App& root, RunFn& run);
+void register_mesh(CLI::App& root, RunFn& run);
+void register_sample(CLI::App& root, RunFn& run);
+
+}  // namespace asekit::cli

@@ -1,0 +1,170 @@
+// asekit info FILE [--json]: what a model holds (docs/cli.md).
+#include <fmt/format.h>
+
+#include <set>
+
+#include "cli_common.h"
+
+namespace asekit::cli {
+
+namespace {
+
+struct InfoArgs {
+  InputOptions in;
+  bool json = false;
+};
+
+std::set<std::int32_t> animated_nodes(const Scene& s) {
+  std::set<std::int32_t> out;
+  for (const Clip& c : s.animation.clips) {
+    for (const NodeTracks& t : c.tracks) out.insert(t.node);
+    for (const SettingsTrack& t : c.settings) out.insert(t.node);
+  }
+  for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+    const std::int32_t m = s.nodes[i].mesh;
+    if (m != kNone && !s.meshes[static_cast<std::size_t>(m)].snapshots.empty()) {
+      out.insert(static_cast<std::int32_t>(i));
+    }
+  }
+  return out;
+}
+
+std::string material_name(const Scene& s, std::int32_t m) {
+  return m == kNone ? std::string() : s.materials[static_cast<std::size_t>(m)].name;
+}
+
+nlohmann::json material_json(const Scene& s, std::int32_t index) {
+  const Material& m = s.materials[static_cast<std::size_t>(index)];
+  nlohmann::json maps = nlohmann::json::array();
+  for (const TextureMap& t : m.maps) {
+    maps.push_back({{"kind", t.kind}, {"path", printable(t.path)},
+                    {"resolved", t.resolved.empty() ? nlohmann::json(nullptr) : nlohmann::json(t.resolved)}});
+  }
+  nlohmann::json subs = nlohmann::json::array();
+  for (std::int32_t c : m.submaterials) subs.push_back(material_json(s, c));
+  return {{"name", printable(m.name)},
+          {"class", printable(m.material_class)},
+          {"diffuse", vec_json(m.diffuse)},
+          {"ambient", vec_json(m.ambient)},
+          {"specular", vec_json(m.specular)},
+          {"opacity", m.opacity},
+          {"two_sided", m.two_sided},
+          {"maps", maps},
+          {"submaterials", subs}};
+}
+
+int run_info(const InfoArgs& a) {
+  Loaded m = load_model(a.in);
+  if (!m.ok) return exit_code(m, a.in);
+  const Scene& s = m.scene;
+  const auto animated = animated_nodes(s);
+
+  if (a.json) {
+    nlohmann::json j;
+    j["file"] = a.in.path;
+    j["format"] = s.format == SourceFormat::kAse ? "ase" : "x";
+    j["time"] = {{"first_frame", s.time.first_frame}, {"last_frame", s.time.last_frame},
+                 {"frames_per_second", s.time.frames_per_second},
+                 {"ticks_per_frame", s.time.ticks_per_frame}};
+    nlohmann::json nodes = nlohmann::json::array();
+    for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+      const Node& n = s.nodes[i];
+      nodes.push_back({{"name", printable(n.name)},
+                       {"parent", n.parent == kNone ? nlohmann::json(nullptr)
+                                                    : nlohmann::json(printable(s.nodes[static_cast<std::size_t>(n.parent)].name))},
+                       {"kind", to_string(n.kind)},
+                       {"source_vertices", n.source_vertices},
+                       {"source_faces", n.source_faces},
+                       {"mirrored", n.mirrored},
+                       {"animated", animated.count(static_cast<std::int32_t>(i)) != 0}});
+    }
+    j["nodes"] = nodes;
+    nlohmann::json meshes = nlohmann::json::array();
+    for (const Node& n : s.nodes) {
+      if (n.mesh == kNone) continue;
+      const Mesh& mesh = s.meshes[static_cast<std::size_t>(n.mesh)];
+      nlohmann::json subs = nlohmann::json::array();
+      for (const Submesh& sm : mesh.submeshes) {
+        subs.push_back({{"material", material_name(s, sm.material)}, {"triangles", sm.index_count / 3}});
+      }
+      meshes.push_back({{"node", printable(n.name)},
+                        {"material", printable(material_name(s, n.material))},
+                        {"vertices", mesh.positions.size()},
+                        {"triangles", mesh.indices.size() / 3},
+                        {"uv_channels", mesh.uvs.size()},
+                        {"has_colors", !mesh.colors.empty()},
+                        {"vertex_animation_snapshots", mesh.snapshots.size()},
+                        {"submeshes", subs}});
+    }
+    j["meshes"] = meshes;
+    nlohmann::json mats = nlohmann::json::array();
+    for (std::size_t i = 0; i < s.top_level_materials; ++i) mats.push_back(material_json(s, static_cast<std::int32_t>(i)));
+    j["materials"] = mats;
+    nlohmann::json clips = nlohmann::json::array();
+    for (const Clip& c : s.animation.clips) {
+      clips.push_back({{"name", printable(c.name)}, {"start_s", c.start_s}, {"end_s", c.end_s},
+                       {"animated_nodes", c.tracks.size()}});
+    }
+    j["clips"] = clips;
+    j["diagnostics"] = diagnostics_json(m.diags);
+    print_json(j);
+    return exit_code(m, a.in);
+  }
+
+  fmt::print("{} (ase)\n", printable(a.in.path));
+  fmt::print("time: frames {}..{} at {} fps, {} ticks per frame\n", s.time.first_frame,
+             s.time.last_frame, s.time.frames_per_second, s.time.ticks_per_frame);
+  fmt::print("nodes: {}\n", s.nodes.size());
+  // The tree, parents before children, depth-first without recursion.
+  std::vector<std::vector<std::int32_t>> children(s.nodes.size());
+  for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+    if (s.nodes[i].parent != kNone) children[static_cast<std::size_t>(s.nodes[i].parent)].push_back(static_cast<std::int32_t>(i));
+  }
+  std::vector<std::pair<std::int32_t, int>> stack;
+  for (auto it = s.roots.rbegin(); it != s.roots.rend(); ++it) stack.emplace_back(*it, 1);
+  while (!stack.empty()) {
+    auto [i, depth] = stack.back();
+    stack.pop_back();
+    const Node& n = s.nodes[static_cast<std::size_t>(i)];
+    std::string extra;
+    if (n.mesh != kNone) {
+      const Mesh& mesh = s.meshes[static_cast<std::size_t>(n.mesh)];
+      extra = fmt::format(" {} verts / {} faces in file, {} render verts / {} tris", n.source_vertices,
+                          n.source_faces, mesh.positions.size(), mesh.indices.size() / 3);
+    }
+    if (n.mirrored) extra += " mirrored";
+    if (animated.count(i)) extra += " animated";
+    fmt::print("{:{}}{} [{}]{}\n", "", depth * 2, printable(n.name), to_string(n.kind), extra);
+    const auto& ch = children[static_cast<std::size_t>(i)];
+    for (auto it = ch.rbegin(); it != ch.rend(); ++it) stack.emplace_back(*it, depth + 1);
+  }
+  fmt::print("materials: {}\n", s.top_level_materials);
+  for (std::size_t i = 0; i < s.materials.size(); ++i) {
+    const Material& mat = s.materials[i];
+    fmt::print("  {}{} ({})\n", mat.parent == kNone ? "" : "  sub: ", printable(mat.name),
+               printable(mat.material_class));
+    for (const TextureMap& t : mat.maps) {
+      fmt::print("    {} {} -> {}\n", t.kind, printable(t.path),
+                 t.resolved.empty() ? std::string("(not found)") : t.resolved);
+    }
+  }
+  fmt::print("clips: {}\n", s.animation.clips.size());
+  for (const Clip& c : s.animation.clips) {
+    fmt::print("  \"{}\" {:.3f}s..{:.3f}s, {} animated nodes\n", printable(c.name), c.start_s, c.end_s,
+               c.tracks.size());
+  }
+  fmt::print("diagnostics: {} errors, {} warnings\n", m.diags.error_count(), m.diags.warning_count());
+  return exit_code(m, a.in);
+}
+
+}  // namespace
+
+void register_info(CLI::App& root, RunFn& run) {
+  auto args = std::make_shared<InfoArgs>();
+  CLI::App* cmd = root.add_subcommand("info", "Summarise a model: node tree, meshes, materials, clips, time");
+  add_input_options(*cmd, args->in, false);
+  cmd->add_flag("--json", args->json, "One JSON object (docs/cli.md)");
+  cmd->callback([args, &run] { run = [args] { return run_info(*args); }; });
+}
+
+}  // namespace asekit::cli

@@ -1,0 +1,102 @@
+// asekit sample FILE (--frame F | --time S | --tick T) [--clip NAME] [--axes A] [--json]:
+// the evaluated pose, one entry per node in file order (docs/cli.md).
+#include <fmt/format.h>
+
+#include <memory>
+#include <optional>
+
+#include "asekit/anim/pose.h"
+#include "asekit/anim/time.h"
+#include "cli_common.h"
+
+namespace asekit::cli {
+
+namespace {
+
+struct SampleArgs {
+  InputOptions in;
+  std::optional<double> frame, time_s, tick;
+  std::string clip;
+  bool json = false;
+};
+
+void print_matrix(const Mat4& m) {
+  for (int r = 0; r < 4; ++r) fmt::print("    {: .6f} {: .6f} {: .6f} {: .6f}\n", m[r][0], m[r][1], m[r][2], m[r][3]);
+}
+
+int run_sample(const SampleArgs& a) {
+  Loaded m = load_model(a.in);
+  if (!m.ok) return exit_code(m, a.in);
+  const Scene& s = m.scene;
+
+  const Clip* clip = s.animation.clips.empty() ? nullptr : &s.animation.clips.front();
+  if (!a.clip.empty()) {
+    clip = nullptr;
+    for (const Clip& c : s.animation.clips)
+      if (c.name == a.clip) clip = &c;
+    if (!clip) {
+      fmt::print(stderr, "asekit sample: no clip named \"{}\"\n", printable(a.clip));
+      return kExitUsage;
+    }
+  }
+  double t = 0.0;
+  if (a.time_s) t = *a.time_s;
+  if (a.frame) t = anim::frames_to_seconds(s.time, *a.frame);
+  if (a.tick) t = anim::ticks_to_seconds(s.time, *a.tick);
+
+  const anim::PoseBindings bindings = anim::PoseBindings::build(s, clip);
+  std::vector<Mat4> locals(s.nodes.size()), worlds(s.nodes.size());
+  anim::PoseJob job{&s, clip, &bindings, t, {}, locals, worlds};
+  if (!job.Run()) {
+    fmt::print(stderr, "asekit sample: cannot evaluate the pose at time {}\n", t);
+    return kExitUsage;
+  }
+
+  const double frame = anim::seconds_to_frames(s.time, t);
+  const double tick = anim::seconds_to_ticks(s.time, t);
+  if (a.json) {
+    nlohmann::json j;
+    j["time_s"] = t;
+    j["frame"] = frame;
+    j["tick"] = tick;
+    j["axes"] = std::string(to_string(s.axes));
+    j["clip"] = clip ? nlohmann::json(printable(clip->name)) : nlohmann::json(nullptr);
+    nlohmann::json nodes = nlohmann::json::array();
+    for (std::size_t i = 0; i < s.nodes.size(); ++i)
+      nodes.push_back({{"name", printable(s.nodes[i].name)}, {"local", matrix_json(locals[i])},
+                       {"world", matrix_json(worlds[i])}});
+    j["nodes"] = nodes;
+    print_json(j);
+    return exit_code(m, a.in);
+  }
+  fmt::print("{}: time {} s (frame {}, tick {}), axes {}\n", printable(a.in.path), t, frame, tick, to_string(s.axes));
+  for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+    fmt::print("{}\n  local:\n", printable(s.nodes[i].name));
+    print_matrix(locals[i]);
+    fmt::print("  world:\n");
+    print_matrix(worlds[i]);
+  }
+  return exit_code(m, a.in);
+}
+
+}  // namespace
+
+void register_sample(CLI::App& root, RunFn& run) {
+  auto args = std::make_shared<SampleArgs>();
+  CLI::App* cmd = root.add_subcommand("sample", "Evaluate the pose (local and world matrices) at a time");
+  add_input_options(*cmd, args->in, true);
+  auto* f = cmd->add_option("--frame", args->frame, "Frame (may be fractional): F / frames_per_second seconds");
+  auto* t = cmd->add_option("--time", args->time_s, "Seconds on the clip's timeline");
+  auto* k = cmd->add_option("--tick", args->tick, "Ticks (frames_per_second x ticks_per_frame per second)");
+  f->excludes(t)->excludes(k);
+  t->excludes(k);
+  cmd->add_option("--clip", args->clip, "Clip name (default: the first)");
+  cmd->add_flag("--json", args->json, "One JSON object (docs/cli.md)");
+  cmd->callback([args, &run] {
+    if (!args->frame && !args->time_s && !args->tick)
+      throw CLI::RequiredError("one of --frame, --time, --tick");
+    run = [args] { return run_sample(*args); };
+  });
+}
+
+}  // namespace asekit::cli

@@ -1,0 +1,27 @@
+// asekit: the command-line tool. Thin: parse arguments, call the library,
+// print diagnostics, set the exit code (docs/cli.md).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "cli_common.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"asekit: load, inspect and animate 3ds Max ASCII Scene Export (.ase) models"};
+  app.set_version_flag("--version", std::string("asekit ") + ASEKIT_VERSION);
+  app.require_subcommand(0, 1);
+  asekit::cli::RunFn run;
+  asekit::cli::register_info(app, run);
+  asekit::cli::register_mesh(app, run);
+  asekit::cli::register_sample(app, run);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : asekit::cli::kExitUsage;
+  }
+  if (!run) {
+    std::fputs(app.help().c_str(), stdout);
+    return asekit::cli::kExitUsage;
+  }
+  return run();
+}

@@ -1,0 +1,93 @@
+// Pose evaluation: MotionCaptureROM.ase (31 nodes) for 1,000 instances at
+// different times, and the hierarchy of the generated 50 MB file
+// (python3 ../shared/tools/gen_ase.py --size-mb 50 --seed 1 -o /tmp/synth_50mb.ase,
+// or $ASEKIT_SYNTH_50MB). Reports ns per node per evaluation and heap
+// allocations per evaluated frame (global operator new is counted here).
+#include <benchmark/benchmark.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <memory>
+#include <new>
+#include <vector>
+
+#include "asekit/anim/model.h"
+#include "asekit/scene/import_ase.h"
+
+namespace {
+std::atomic<std::size_t> g_allocations{0};
+}
+
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+using namespace asekit;
+
+std::shared_ptr<const anim::Model> load_model(const std::string& path, Axes axes) {
+  auto scene = std::make_shared<Scene>();
+  Diagnostics d(path);
+  ImportOptions o;
+  o.axes = axes;
+  o.resolve_textures = false;
+  if (!load_ase_file(path, o, *scene, d)) return nullptr;
+  return anim::Model::create(std::shared_ptr<const Scene>(std::move(scene)));
+}
+
+void run_instances(benchmark::State& state, const std::shared_ptr<const anim::Model>& model, int count) {
+  if (!model) {
+    state.SkipWithError("model not found");
+    return;
+  }
+  std::vector<anim::Instance> instances;
+  instances.reserve(static_cast<std::size_t>(count));
+  const double len = model->make_clock().end_s() - model->make_clock().start_s();
+  for (int i = 0; i < count; ++i) {
+    instances.emplace_back(model);
+    instances.back().clock().seek(model->make_clock().start_s() + len * i / count);
+  }
+  const std::size_t before = g_allocations.load();
+  for (auto _ : state) {
+    for (auto& inst : instances) inst.frame_move(1.0 / 60.0);
+    benchmark::DoNotOptimize(instances.front().worlds().data());
+    benchmark::ClobberMemory();
+  }
+  const std::size_t allocs = g_allocations.load() - before;
+  const double evaluations = static_cast<double>(state.iterations()) * count;
+  state.counters["nodes"] = static_cast<double>(model->node_count());
+  state.counters["animated"] = model->clip() ? static_cast<double>(model->clip()->tracks.size()) : 0.0;
+  state.counters["ns_per_node"] = benchmark::Counter(evaluations * static_cast<double>(model->node_count()),
+                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["allocs_per_frame"] = static_cast<double>(allocs) / evaluations;
+}
+
+void BM_PoseMotionCapture1000(benchmark::State& state) {
+  static const auto model = load_model(std::string(ASEKIT_CORPUS_DIR) + "/assimp/models/ASE/MotionCaptureROM.ase",
+                                       static_cast<Axes>(state.range(0)));
+  run_instances(state, model, 1000);
+}
+BENCHMARK(BM_PoseMotionCapture1000)->Arg(static_cast<int>(Axes::kMax))->Unit(benchmark::kMicrosecond);
+
+void BM_PoseMotionCapture1000D3D(benchmark::State& state) {
+  static const auto model = load_model(std::string(ASEKIT_CORPUS_DIR) + "/assimp/models/ASE/MotionCaptureROM.ase",
+                                       Axes::kD3D);
+  run_instances(state, model, 1000);
+}
+BENCHMARK(BM_PoseMotionCapture1000D3D)->Unit(benchmark::kMicrosecond);
+
+void BM_PoseSynth50MB(benchmark::State& state) {
+  const char* env = std::getenv("ASEKIT_SYNTH_50MB");
+  static const auto model = load_model(env ? env : "/tmp/synth_50mb.ase", Axes::kMax);
+  run_instances(state, model, 8);
+}
+BENCHMARK(BM_PoseSynth50MB)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs what asekit needs on Debian 12 (bookworm) with apt-get. Safe to re-run:
+# only missing packages are installed. Run as root (or with sudo available).
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config python3 git
+  libglm-dev libfmt-dev libcli11-dev nlohmann-json3-dev zlib1g-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  clang libclang-rt-14-dev   # libFuzzer target and the sanitizer build
+)
+if [[ "${ASEKIT_WITH_ASSIMP:-0}" == 1 ]]; then
+  packages+=(libassimp-dev assimp-utils)  # only for the side-by-side benchmark
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]} == 0)); then
+  echo "install-deps: everything is already installed"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The test command (README): installs what is missing, builds, and runs every
+# test: the Release build with warnings as errors, the same suite under
+# AddressSanitizer + UndefinedBehaviorSanitizer, the libFuzzer target for 60 s,
+# and an install + find_package(asekit) check.
+# ASEKIT_FUZZ_SECONDS (default 60) and ASEKIT_SKIP_SANITIZE=1 shorten a local run.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+
+jobs=$(nproc)
+step() { printf '\n=== %s ===\n' "$*"; }
+
+step "Release build (-Werror) and tests"
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DASEKIT_WERROR=ON >/dev/null
+cmake --build build -j "$jobs"
+ctest --test-dir build --output-on-failure -j "$jobs"
+
+if [[ "${ASEKIT_SKIP_SANITIZE:-0}" != 1 ]]; then
+  step "ASan + UBSan build and tests"
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DASEKIT_WERROR=ON \
+        -DASEKIT_SANITIZE=address,undefined >/dev/null
+  cmake --build build-asan -j "$jobs"
+  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --test-dir build-asan --output-on-failure -j "$jobs"
+fi
+
+step "Fuzzing fuzz_ase for ${ASEKIT_FUZZ_SECONDS:-60} s"
+CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DASEKIT_BUILD_FUZZ=ON -DASEKIT_BUILD_TESTS=OFF >/dev/null
+cmake --build build-fuzz -j "$jobs" --target fuzz_ase
+fuzz/run.sh build-fuzz/fuzz/fuzz_ase "${ASEKIT_FUZZ_SECONDS:-60}"
+
+step "Install and find_package(asekit)"
+prefix=$(mktemp -d)
+cmake --install build --prefix "$prefix" >/dev/null
+test -x "$prefix/bin/asekit"
+cmake -S tests/install_consumer -B build/install_consumer -G Ninja -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
+cmake --build build/install_consumer
+./build/install_consumer/consumer samples/desk_lamp.ase
+rm -rf "$prefix"
+
+step "All tests passed"

@@ -1,0 +1,3 @@
+asekit_module(asekit_core
+  SOURCES diagnostics.cpp file.cpp text.cpp axes.cpp
+  DEPS glm::glm)

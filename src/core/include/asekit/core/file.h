@@ -1,0 +1,53 @@
+// asekit/core/file.h — reading input files once.
+//
+// A FileBytes is a read-only view of a whole file: memory-mapped where the
+// platform allows (regular files), else read into a buffer in one go. The bytes
+// stay valid for the lifetime of the object. Reading never modifies the file.
+// drop_before(n) tells the OS that the first n bytes will not be read again, so
+// a streaming parser keeps resident memory near the size of what it builds
+// rather than the size of the file.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace asekit {
+
+class FileBytes {
+ public:
+  FileBytes() = default;
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+  FileBytes(FileBytes&& o) noexcept;
+  FileBytes& operator=(FileBytes&& o) noexcept;
+  ~FileBytes();
+
+  // Opens and maps `path`. On failure returns false and sets *error to a
+  // human-readable reason (the OS message).
+  bool open(const std::string& path, std::string* error);
+  // Wraps bytes already in memory (tests, fuzzing). The FileBytes owns a copy.
+  static FileBytes from_memory(std::string_view bytes);
+
+  std::string_view view() const { return {data_, size_}; }
+  const char* data() const { return data_; }
+  std::size_t size() const { return size_; }
+
+  // Advisory: pages wholly before `offset` may be released from memory.
+  void drop_before(std::size_t offset);
+
+ private:
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+  bool mapped_ = false;
+  std::size_t dropped_ = 0;
+  std::vector<char> buffer_;
+};
+
+// Writes `bytes` to `path` atomically: a temporary file in the same folder,
+// fsync'd, then renamed over the target. Never leaves a partial file behind.
+bool write_file_atomic(const std::string& path, std::string_view bytes, std::string* error);
+
+}  // namespace asekit

@@ -1,0 +1,46 @@
+// asekit/core/math.h — the vector and matrix types used across asekit.
+//
+// Matrices follow 3ds Max's ROW-VECTOR convention in meaning, stored in glm:
+//   for a Mat4 m, m[i] (glm column i) holds Max's TM_ROWi, i.e. m[0..2] are the
+//   images of the X, Y, Z axes and m[3] is the translation (w = 1). glm's
+//   column-vector product `m * vec4(p, 1)` then equals Max's `p · M`.
+//   Composition: Max's  World = Local · ParentWorld  is  world = parent * local
+//   in glm. JSON output (docs/cli.md) prints m[0..3] as rows 0..3.
+// All angles are radians. Single precision throughout, like the files.
+#pragma once
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+namespace asekit {
+
+using Vec2 = glm::vec2;
+using Vec3 = glm::vec3;
+using Vec4 = glm::vec4;
+using Mat4 = glm::mat4;
+using Quat = glm::quat;  // glm: (w, x, y, z) constructor order, Hamilton product
+
+// Axis-aligned bounds; empty when min > max.
+struct Bounds {
+  Vec3 min{1e30f};
+  Vec3 max{-1e30f};
+  bool empty() const { return min.x > max.x; }
+  void add(const Vec3& p) {
+    min = glm::min(min, p);
+    max = glm::max(max, p);
+  }
+};
+
+// Row-vector matrix from Max's four TM rows.
+inline Mat4 mat_from_rows(const Vec3& r0, const Vec3& r1, const Vec3& r2, const Vec3& r3) {
+  return Mat4(Vec4(r0, 0.f), Vec4(r1, 0.f), Vec4(r2, 0.f), Vec4(r3, 1.f));
+}
+
+// Transforms a point / direction with a Max-convention matrix (p · M).
+inline Vec3 transform_point(const Mat4& m, const Vec3& p) { return Vec3(m * Vec4(p, 1.f)); }
+inline Vec3 transform_dir(const Mat4& m, const Vec3& d) { return Vec3(m * Vec4(d, 0.f)); }
+
+// Determinant of the upper 3x3: negative for mirrored transforms.
+inline float det3(const Mat4& m) { return glm::determinant(glm::mat3(m)); }
+
+}  // namespace asekit

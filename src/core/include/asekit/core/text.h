@@ -1,0 +1,42 @@
+// asekit/core/text.h — turning input bytes into text a tokenizer can scan.
+//
+// Text formats (ASE, text .X) are scanned as 8-bit bytes. Files that start with
+// a UTF-16 BOM (FF FE little-endian, FE FF big-endian) are transcoded to UTF-8
+// first; line breaks stay where they were, so line numbers are unchanged, and
+// column_map() lets a caller turn a byte column in the transcoded text back into
+// the character column of the original file. Other bytes (Latin-1, CP949, ...)
+// are kept as they are.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace asekit {
+
+enum class TextEncoding : std::uint8_t { kBytes, kUtf8Bom, kUtf16LE, kUtf16BE };
+
+struct DecodedText {
+  TextEncoding encoding = TextEncoding::kBytes;
+  // The text to scan: a view of the input (kBytes, BOM skipped for kUtf8Bom)
+  // or of `storage` (UTF-16 input).
+  std::string_view text;
+  std::string storage;
+  // For UTF-16 input: offsets in `text` where a character that took more than
+  // one UTF-8 byte starts, with the number of extra bytes, in ascending order.
+  // Empty for pure-ASCII text (then byte column == character column).
+  std::vector<std::pair<std::uint32_t, std::uint8_t>> wide_chars;
+  bool odd_trailing_byte = false;  // UTF-16 input with an odd byte count
+  bool invalid_surrogates = false; // unpaired surrogates replaced by U+FFFD
+};
+
+// Detects the encoding by BOM and returns the text to scan. `bytes` must
+// outlive the result when no transcoding was needed.
+DecodedText decode_text(std::string_view bytes);
+
+// Character column (1-based) in the original file for a byte at `offset` of
+// `d.text`, given the offset where its line starts.
+std::uint32_t original_column(const DecodedText& d, std::size_t line_start, std::size_t offset);
+
+}  // namespace asekit

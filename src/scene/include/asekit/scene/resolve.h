@@ -1,0 +1,26 @@
+// asekit/scene/resolve.h — finding the texture file a model names.
+//
+// Real files name textures as absolute Windows paths ("d:\wpsd\wmong.jpg"),
+// "//base/..." or "\\base\..." paths, "None", mangled bytes, or with a case that
+// differs from the file on disk. resolve_texture() tries, in order:
+//   1. the path (separators normalised to '/') relative to the model's folder,
+//      when it is relative and stays inside that folder;
+//   2. successive tail components of the path (e.g. "tiny/Tiny_skin.dds", then
+//      "Tiny_skin.dds") inside the model's folder, then the same tails in each
+//      search folder in turn (a folder earlier in the list wins over a longer
+//      tail in a later one), matching every component case-insensitively
+//      (ASCII); components after the last "..", "." or drive ("d:") only;
+// and returns the first regular file found. It never looks outside the folders
+// it was given (no "..", no absolute paths). Empty result = not found.
+// Thread safety: reentrant; touches only the file system (stat / readdir).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace asekit {
+
+std::string resolve_texture(const std::string& written_path, const std::string& model_dir,
+                            const std::vector<std::string>& search_dirs);
+
+}  // namespace asekit

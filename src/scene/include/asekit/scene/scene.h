@@ -1,0 +1,182 @@
+// asekit/scene/scene.h — the render-ready, format-neutral scene.
+//
+// A Scene is what every consumer (animation, renderer, exporters, the CLI) reads.
+// It is built by an importer (asekit/scene/import_ase.h) and is immutable after
+// that; many model instances may share one Scene (the lecture's clone source).
+//
+// Conventions:
+//   - Everything is expressed in `Scene::axes` (chosen at import, see
+//     asekit/core/axes.h). Matrices use the row-vector meaning of
+//     asekit/core/math.h (m[3] = translation; world = parent_world * local in glm).
+//   - Node::world is the bind / first-frame world matrix (ASE: NODE_TM);
+//     Node::local = world · inverse(parent world) (row-vector terms).
+//   - Mesh data is in the node's LOCAL (object) space: world vertex ·
+//     inverse(NODE_TM). Triangles wind counter-clockwise seen from the front in
+//     right-handed axes (max, gl) and clockwise in d3d, i.e. as each API expects;
+//     mirrored nodes are rewound so the winding holds in world space.
+//   - UVs: kMax keeps the file's (u, v); d3d and gl store (u, 1 − v).
+// Indices are 32-bit; -1 (kNone) means "none".
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "asekit/core/axes.h"
+#include "asekit/core/math.h"
+#include "asekit/scene/animation.h"
+
+namespace asekit {
+
+inline constexpr std::int32_t kNone = -1;
+
+enum class NodeKind : std::uint8_t { kMesh, kHelper, kShape, kCamera, kLight, kTarget, kFrame, kBone };
+const char* to_string(NodeKind k);  // "mesh", "helper", "shape", "camera", "light", "target", "frame", "bone"
+
+enum class SourceFormat : std::uint8_t { kAse, kX };
+
+// Scene time (ASE *SCENE). Ticks per second = frames_per_second * ticks_per_frame.
+struct TimeInfo {
+  int first_frame = 0;
+  int last_frame = 0;
+  double frames_per_second = 30.0;
+  int ticks_per_frame = 160;
+  double ticks_per_second() const { return frames_per_second * ticks_per_frame; }
+  double frame_to_seconds(double frame) const { return frame / frames_per_second; }
+  double tick_to_seconds(double tick) const { return tick / ticks_per_second(); }
+};
+
+// A texture reference of a material.
+struct TextureMap {
+  std::string kind;              // "diffuse", "bump", "opacity", ... (ase::to_string(MapKind))
+  std::string path;              // as written in the file (raw bytes)
+  std::string resolved;          // a readable file found by the resolver, else empty
+  float amount = 1.f;
+  Vec2 offset{0.f}, tiling{1.f};
+  float angle = 0.f;             // radians
+};
+
+// A material; multi/sub-object materials list their children in `submaterials`
+// (indices into Scene::materials). Meshes always reference leaf materials.
+struct Material {
+  std::string name;
+  std::string material_class;
+  Vec3 ambient{0.f}, diffuse{0.5f}, specular{0.f};
+  float shine = 0.f, shine_strength = 0.f;
+  float opacity = 1.f;           // 1 − MATERIAL_TRANSPARENCY
+  float self_illum = 0.f;
+  bool two_sided = false;
+  std::vector<TextureMap> maps;
+  std::vector<std::int32_t> submaterials;  // children in sub-material slot order
+  std::vector<int> submaterial_slots;      // the SUBMATERIAL n written for each child
+  std::int32_t parent = kNone;             // for sub-materials: the multi material
+};
+
+// Triangles of one material inside a mesh: indices[first_index, first_index + index_count).
+struct Submesh {
+  std::int32_t material = kNone;  // Scene::materials index (a leaf) or kNone
+  std::uint32_t first_index = 0;
+  std::uint32_t index_count = 0;
+};
+
+// Render-ready geometry: one vertex per distinct (position, normal, uv per
+// channel, colour) corner.
+struct Mesh {
+  std::vector<Vec3> positions;
+  std::vector<Vec3> normals;
+  std::vector<std::vector<Vec2>> uvs;  // one array per UV channel (channel 1 first)
+  std::vector<Vec4> colors;            // empty when the file has no vertex colours
+  std::vector<std::uint32_t> indices;  // triangles, grouped by submesh
+  std::vector<Submesh> submeshes;
+  std::vector<std::uint32_t> source_vertex;  // render vertex → file vertex index
+  std::uint32_t source_vertices = 0;   // entries read from the file (vertex list)
+  std::uint32_t source_faces = 0;      // face entries read from the file
+  Bounds bounds;                       // of positions (local space)
+  // Vertex animation (ASE MESH_ANIMATION): per snapshot, positions and normals
+  // for every render vertex (same count as `positions`) when topology matches.
+  struct Snapshot {
+    double time_s = 0.0;
+    std::vector<Vec3> positions;
+    std::vector<Vec3> normals;
+  };
+  std::vector<Snapshot> snapshots;
+};
+
+struct Camera {
+  bool has_target = false;       // target camera: aims at its ".Target" node
+  std::int32_t target_node = kNone;
+  float fov_y = 0.7854f;         // radians (ASE CAMERA_FOV is horizontal; see importer docs)
+  float fov_x = 0.7854f;
+  float near_clip = 0.1f, far_clip = 1000.f;
+  float target_distance = 0.f;
+};
+
+enum class LightType : std::uint8_t { kOmni, kSpot, kDirectional };
+struct Light {
+  LightType type = LightType::kOmni;
+  bool has_target = false;
+  std::int32_t target_node = kNone;
+  Vec3 color{1.f};
+  float intensity = 1.f;
+  float hotspot = 0.7505f;       // radians, full cone angle
+  float falloff = 0.7854f;       // radians, full cone angle
+  bool enabled = true;
+  bool shadows = false;
+};
+
+struct Helper {
+  std::string helper_class;
+  Bounds bounds;                 // local space
+};
+
+struct Shape {
+  struct Line {
+    std::vector<Vec3> points;    // local space
+    bool closed = false;
+  };
+  std::vector<Line> lines;
+};
+
+struct Node {
+  std::string name;
+  std::int32_t parent = kNone;
+  NodeKind kind = NodeKind::kHelper;
+  Mat4 world{1.f};               // bind / first-frame world matrix
+  Mat4 local{1.f};               // world · inverse(parent world)
+  std::int32_t mesh = kNone;     // Scene::meshes
+  std::int32_t camera = kNone;   // Scene::cameras
+  std::int32_t light = kNone;    // Scene::lights
+  std::int32_t helper = kNone;   // Scene::helpers
+  std::int32_t shape = kNone;    // Scene::shapes
+  std::int32_t material = kNone; // the node's material (ASE MATERIAL_REF), maybe a multi
+  std::int32_t target_of = kNone;  // kTarget nodes: the camera / light node they belong to
+  bool mirrored = false;         // det(world) < 0
+  std::optional<Vec3> wireframe_color;
+  std::uint32_t source_vertices = 0;  // file entries (0 for nodes without a mesh)
+  std::uint32_t source_faces = 0;
+};
+
+struct Scene {
+  SourceFormat format = SourceFormat::kAse;
+  std::string source_path;
+  Axes axes = Axes::kMax;
+  TimeInfo time;
+  std::vector<Node> nodes;       // file order (docs/cli.md `nodes`)
+  std::vector<std::int32_t> order;  // parent-before-child evaluation order
+  std::vector<std::int32_t> roots;
+  std::vector<Mesh> meshes;
+  std::vector<Material> materials;  // top-level materials first (file order), then sub-materials
+  std::size_t top_level_materials = 0;
+  std::vector<Camera> cameras;
+  std::vector<Light> lights;
+  std::vector<Helper> helpers;
+  std::vector<Shape> shapes;
+  Animation animation;           // clips and tracks, see asekit/scene/animation.h
+
+  std::int32_t find_node(std::string_view name) const;  // kNone when absent
+  Bounds world_bounds() const;   // bind pose, all meshes
+};
+
+}  // namespace asekit

@@ -1,0 +1,44 @@
+// Scene helpers: names of node kinds, lookups and bounds.
+#include "asekit/scene/scene.h"
+
+#include <cmath>
+
+namespace asekit {
+
+const char* to_string(NodeKind k) {
+  switch (k) {
+    case NodeKind::kMesh: return "mesh";
+    case NodeKind::kHelper: return "helper";
+    case NodeKind::kShape: return "shape";
+    case NodeKind::kCamera: return "camera";
+    case NodeKind::kLight: return "light";
+    case NodeKind::kTarget: return "target";
+    case NodeKind::kFrame: return "frame";
+    case NodeKind::kBone: return "bone";
+  }
+  return "unknown";
+}
+
+std::int32_t Scene::find_node(std::string_view name) const {
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    if (nodes[i].name == name) return static_cast<std::int32_t>(i);
+  }
+  return kNone;
+}
+
+Bounds Scene::world_bounds() const {
+  Bounds b;
+  for (const Node& n : nodes) {
+    if (n.mesh < 0 || static_cast<std::size_t>(n.mesh) >= meshes.size()) continue;
+    const Mesh& m = meshes[static_cast<std::size_t>(n.mesh)];
+    for (const Vec3& p : m.positions) {
+      // NaN coordinates are kept in the data but must not poison the bounds.
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+      const Vec3 w = transform_point(n.world, p);
+      if (std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z)) b.add(w);
+    }
+  }
+  return b;
+}
+
+}  // namespace asekit

@@ -1,0 +1,138 @@
+#!/usr/bin/env python3
+"""End-to-end checks of the asekit CLI against ../shared/docs/cli.md.
+
+usage: test_cli.py ASEKIT_BINARY SOURCE_DIR CORPUS_DIR
+Runs each check, prints one line per check, exits non-zero if any failed.
+"""
+import json
+import os
+import re
+import subprocess
+import sys
+
+BIN, SRC, CORPUS = sys.argv[1], sys.argv[2], sys.argv[3]
+SAMPLE = os.path.join(SRC, 'samples', 'desk_lamp.ase')
+PYRAMID = os.path.join(CORPUS, '..', 'fixtures', 'lecture_pyramid.ase')
+failures = []
+
+
+def run(*args):
+    p = subprocess.run([BIN, *args], capture_output=True, text=True, errors='replace', timeout=120)
+    return p.returncode, p.stdout, p.stderr
+
+
+def check(name, cond, detail=''):
+    print(('ok   ' if cond else 'FAIL ') + name + ('' if cond else ': ' + detail))
+    if not cond:
+        failures.append(name)
+
+
+# --version / --help / usage errors
+rc, out, _ = run('--version')
+check('--version prints a version', rc == 0 and re.match(r'asekit \d+\.\d+\.\d+', out) is not None, out)
+rc, out, _ = run('--help')
+check('--help lists the commands', rc == 0 and all(c in out for c in ('info', 'mesh', 'sample')), out)
+for cmd in ('info', 'mesh', 'sample'):
+    rc, out, _ = run(cmd, '--help')
+    check(cmd + ' --help', rc == 0 and 'FILE' in out, out)
+rc, _, _ = run('info')
+check('missing FILE is a usage error (2)', rc == 2)
+rc, _, _ = run('frobnicate')
+check('unknown command is a usage error (2)', rc == 2)
+rc, _, _ = run('mesh', SAMPLE, '--axes', 'opengl')
+check('bad --axes is a usage error (2)', rc == 2)
+
+# info on the bundled sample
+rc, out, err = run('info', SAMPLE, '--json')
+check('info --json on the sample exits 0', rc == 0, err)
+info = json.loads(out)
+check('info: format and time', info['format'] == 'ase' and info['time'] == {
+    'first_frame': 0, 'last_frame': 60, 'frames_per_second': 30, 'ticks_per_frame': 160}, str(info.get('time')))
+names = [n['name'] for n in info['nodes']]
+check('info: nodes in file order', names == ['Base', 'Arm', 'Forearm', 'Shade', 'BaseMirror', 'LampTarget'], str(names))
+by = {n['name']: n for n in info['nodes']}
+check('info: parents by name', by['Arm']['parent'] == 'Base' and by['Base']['parent'] is None and
+      by['Shade']['parent'] == 'Forearm', str(by))
+check('info: kinds', by['Base']['kind'] == 'mesh' and by['LampTarget']['kind'] == 'helper')
+check('info: source counts', by['Base']['source_vertices'] == 8 and by['Base']['source_faces'] == 12 and
+      by['Shade']['source_vertices'] == 5 and by['Shade']['source_faces'] == 4, str(by['Base']))
+check('info: animated flags', by['Arm']['animated'] and by['Shade']['animated'] and not by['Base']['animated'])
+check('info: mirrored node', by['BaseMirror'].get('mirrored') is True)
+mats = info['materials']
+check('info: two materials, first multi/sub with 2 children',
+      len(mats) == 2 and len(mats[0]['submaterials']) == 2 and mats[1]['submaterials'] == [], str(mats))
+tex = mats[1]['maps'][0]
+check('info: texture resolved from a Windows path', tex['kind'] == 'diffuse' and tex['resolved'] is not None and
+      tex['resolved'].endswith('lamp_panel.png'), str(tex))
+meshes = {m['node']: m for m in info['meshes']}
+check('info: box split into 24 render vertices', meshes['Base']['vertices'] == 24 and meshes['Base']['triangles'] == 12,
+      str(meshes.get('Base')))
+check('info: one clip over the scene', len(info['clips']) == 1 and abs(info['clips'][0]['end_s'] - 2.0) < 1e-6,
+      str(info['clips']))
+check('info: no diagnostics on the sample', info['diagnostics'] == [], str(info['diagnostics']))
+
+rc, out, _ = run('info', SAMPLE)
+check('info text has the tree', rc == 0 and 'Forearm' in out and 'materials' in out, out)
+
+# Diagnostics format and exit codes on the lecture's malformed pyramid
+rc, out, err = run('info', PYRAMID)
+check('pyramid loads despite errors (exit 0)', rc == 0, err)
+lines = [l for l in err.splitlines() if ': error: ' in l]
+check('pyramid: errors at lines 19 and 20 with columns',
+      any(re.search(r'lecture_pyramid\.ase:19:\d+: error: ', l) for l in lines) and
+      any(re.search(r'lecture_pyramid\.ase:20:\d+: error: ', l) for l in lines), err)
+check('pyramid: the face count mismatch is reported', any('7' in l and '6' in l for l in lines), err)
+rc, _, _ = run('info', PYRAMID, '--strict')
+check('--strict turns errors into exit 1', rc == 1)
+rc, out, _ = run('info', PYRAMID, '--json')
+pj = json.loads(out)
+check('pyramid: 4 faces kept', pj['meshes'][0]['triangles'] == 4, str(pj['meshes']))
+check('pyramid: diagnostics in JSON carry line/column',
+      any(d['line'] == 19 and d['column'] > 0 and d['severity'] == 'error' for d in pj['diagnostics']))
+
+rc, _, err = run('info', os.path.join(SRC, 'does-not-exist.ase'))
+check('missing file exits 1 with a message', rc == 1 and 'error' in err, err)
+rc, _, err = run('info', os.path.join(CORPUS, 'assimp', 'models', 'invalid', 'empty.ase'))
+check('empty file exits 1 with a message', rc == 1 and 'error' in err, err)
+rc, _, err = run('info', os.path.join(SRC, 'README.md'))
+check('non-ASE content is refused (exit 1)', rc == 1 and 'error' in err, err)
+
+# mesh
+rc, out, err = run('mesh', PYRAMID, '--json')
+m = json.loads(out)['meshes'][0]
+check('mesh --json has buffers', rc == 0 and len(m['indices']) == 12 and len(m['positions']) > 0, err)
+rc, out, _ = run('mesh', PYRAMID, '--json', '--axes', 'd3d')
+d = json.loads(out)['meshes'][0]
+# The pyramid has no NODE_TM, so local = world = the file; d3d is (x, z, y).
+first = d['positions'][d['indices'][0]]
+check('mesh --axes d3d swaps y and z (lecture)', any(abs(first[0] - x) < 1e-4 and abs(first[1] - z) < 1e-4 and
+      abs(first[2] - y) < 1e-4 for x, y, z in [(19.6581, -24.7863, 66.1019), (-28.2051, -68.6610, 0.0050),
+      (67.5214, -68.6610, 0.0050), (67.5214, 19.0883, 0.0050), (-28.2051, 19.0883, 0.0050)]), str(first))
+rc, out, _ = run('mesh', SAMPLE, '--node', 'Shade', '--json')
+mj = json.loads(out)
+check('mesh --node picks one mesh', rc == 0 and [x['node'] for x in mj['meshes']] == ['Shade'])
+rc, _, _ = run('mesh', SAMPLE, '--node', 'NoSuchNode')
+check('mesh --node unknown is a usage error', rc == 2)
+
+# sample (animation)
+rc, out, err = run('sample', SAMPLE, '--frame', '0', '--json')
+check('sample --frame 0 exits 0', rc == 0, err)
+if rc == 0:
+    sj = json.loads(out)
+    check('sample: one entry per node, file order', [n['name'] for n in sj['nodes']] == names)
+    check('sample: time fields', sj['frame'] == 0 and sj['tick'] == 0 and sj['time_s'] == 0 and sj['axes'] == 'max')
+    rc2, out2, _ = run('sample', SAMPLE, '--time', '0.5', '--json')
+    rc3, out3, _ = run('sample', SAMPLE, '--frame', '15', '--json')
+    rc4, out4, _ = run('sample', SAMPLE, '--tick', '2400', '--json')
+    w2 = json.loads(out2)['nodes'][3]['world']
+    w3 = json.loads(out3)['nodes'][3]['world']
+    w4 = json.loads(out4)['nodes'][3]['world']
+    same = all(abs(a - b) < 1e-4 and abs(a - c) < 1e-4 for ra, rb, rc_ in zip(w2, w3, w4) for a, b, c in zip(ra, rb, rc_))
+    check('sample: --time 0.5 == --frame 15 == --tick 2400', same)
+    w0 = sj['nodes'][3]['world']
+    check('sample: the shade moves', any(abs(a - b) > 1e-3 for ra, rb in zip(w0, w3) for a, b in zip(ra, rb)))
+rc, _, _ = run('sample', SAMPLE)
+check('sample without a time is a usage error', rc == 2)
+
+print('%d failed' % len(failures))
+sys.exit(1 if failures else 0)
