@@ -13,6 +13,7 @@ option(ASEKIT_BUILD_TESTS "Build the unit and corpus tests" ON)
 option(ASEKIT_BUILD_BENCH "Build the Google Benchmark target" OFF)
 option(ASEKIT_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(ASEKIT_WERROR "Treat warnings as errors" OFF)
+option(ASEKIT_BUILD_RENDER "Build the OpenGL renderer and `asekit render` (needs EGL, epoxy, stb)" ON)
 set(ASEKIT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 set(ASEKIT_CORPUS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/corpus" CACHE PATH "The shared corpus of real files")
 
@@ -38,12 +39,21 @@ add_subdirectory(src/ase)
 add_subdirectory(src/x)
 add_subdirectory(src/scene)
 add_subdirectory(src/anim)
+add_subdirectory(src/gltf)
+add_subdirectory(src/obj)
+if(ASEKIT_BUILD_RENDER)
+  add_subdirectory(src/render)
+endif()
 add_subdirectory(apps/asekit)
 
 # asekit::asekit — the whole library for users of the installed package.
 add_library(asekit INTERFACE)
 add_library(asekit::asekit ALIAS asekit)
-target_link_libraries(asekit INTERFACE asekit_core asekit_ase asekit_x asekit_scene asekit_anim)
+target_link_libraries(asekit INTERFACE asekit_core asekit_ase asekit_x asekit_scene asekit_anim asekit_gltf
+                      asekit_obj)
+if(TARGET asekit_render)
+  target_link_libraries(asekit INTERFACE asekit_render)
+endif()
 
 if(ASEKIT_BUILD_TESTS)
   enable_testing()
@@ -57,14 +67,20 @@ if(ASEKIT_BUILD_FUZZ)
 endif()
 
 # Install: bin/asekit, headers, and a CMake package (find_package(asekit)).
-install(TARGETS asekit asekit_core asekit_ase asekit_x asekit_scene asekit_anim
+install(TARGETS asekit asekit_core asekit_ase asekit_x asekit_scene asekit_anim asekit_gltf asekit_obj
         EXPORT asekitTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-foreach(module core ase x scene anim)
+foreach(module core ase x scene anim gltf obj)
   install(DIRECTORY src/${module}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
+if(ASEKIT_BUILD_RENDER)
+  install(TARGETS asekit_render EXPORT asekitTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(DIRECTORY src/render/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endif()
 install(EXPORT asekitTargets NAMESPACE asekit:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/asekit)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/asekitConfig.cmake.in

@@ -17,4 +17,6 @@ export ASEKIT_BENCH_DATA=$data
 for who in asekit assimp; do
   ./build-bench/bench/bench_load --peak-rss $who "$data/synth_50mb.ase" || true
 done
-if [[ -x build-bench/bench/bench_anim ]]; then ./build-bench/bench/bench_anim; fi
+for b in bench_anim bench_x; do
+  if [[ -x build-bench/bench/$b ]]; then ./build-bench/bench/$b; fi
+done

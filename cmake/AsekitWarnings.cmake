@@ -3,6 +3,12 @@
 function(asekit_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                          -Wno-sign-conversion)
+  # GCC 12 at -O2/-O3 reports -Wrestrict inside libstdc++ for ordinary
+  # std::string concatenation (GCC bug 105329): a false positive we cannot fix
+  # in our code, so it must not break -Werror builds.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
   if(ASEKIT_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

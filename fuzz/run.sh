@@ -3,10 +3,12 @@
 # files and the project's own fixtures. Crashes are written to build-fuzz/crashes/
 # and fail the run; turn each into a named fixture under tests/fixtures/ase/.
 #   fuzz/run.sh build-fuzz/fuzz/fuzz_ase 60
+#   fuzz/run.sh build-fuzz/fuzz/fuzz_x 60 x     (seeds from .x files instead)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=$1
 seconds=${2:-60}
+ext=${3:-ase}  # seed files: ase (default) or x
 shared=${ASEKIT_SHARED:-../shared}
 seeds=build-fuzz/seeds-$(basename "$bin")
 work=build-fuzz/work-$(basename "$bin")
@@ -15,7 +17,13 @@ mkdir -p "$seeds" "$work" "$crashes"
 # Seeds: small real files whole, big ones cut (libFuzzer likes inputs < 64 KB).
 while IFS= read -r -d '' f; do
   head -c 65536 "$f" > "$seeds/$(echo "$f" | md5sum | cut -c1-16)"
-done < <(find "$shared/corpus" tests/fixtures "$shared/fixtures" -type f \
-           \( -iname '*.ase' -o -name TestFormatDetection \) -print0 2>/dev/null)
+done < <(if [[ "$ext" == x ]]; then
+           # X seeds: .x / .X files and assimp's extension-less X files.
+           find "$shared/corpus" tests/fixtures "$shared/fixtures" -type f \
+             \( -iname '*.x' -o -path '*/X/TestFormatDetection' -o -name OV_GetNextToken \) -print0 2>/dev/null
+         else
+           find "$shared/corpus" tests/fixtures "$shared/fixtures" -type f \
+             \( -iname '*.ase' -o -name TestFormatDetection \) -print0 2>/dev/null
+         fi)
 "$bin" -max_total_time="$seconds" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
        -artifact_prefix="$crashes/" -print_final_stats=1 "$work" "$seeds"

@@ -31,6 +31,10 @@ CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWit
 cmake --build build-fuzz -j "$jobs" --target fuzz_ase
 fuzz/run.sh build-fuzz/fuzz/fuzz_ase "${ASEKIT_FUZZ_SECONDS:-60}"
 
+step "Fuzzing fuzz_x for ${ASEKIT_FUZZ_SECONDS:-60} s"
+cmake --build build-fuzz -j "$jobs" --target fuzz_x
+fuzz/run.sh build-fuzz/fuzz/fuzz_x "${ASEKIT_FUZZ_SECONDS:-60}" x
+
 step "Install and find_package(asekit)"
 prefix=$(mktemp -d)
 cmake --install build --prefix "$prefix" >/dev/null

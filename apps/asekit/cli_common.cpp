@@ -7,11 +7,13 @@
 #include "asekit/ase/parser.h"
 #include "asekit/core/file.h"
 #include "asekit/scene/import_ase.h"
+#include "asekit/scene/import_x.h"
+#include "asekit/x/parser.h"
 
 namespace asekit::cli {
 
 void add_input_options(CLI::App& cmd, InputOptions& in, bool with_axes) {
-  cmd.add_option("FILE", in.path, "Model file (.ase; detected by content)")->required();
+  cmd.add_option("FILE", in.path, "Model file (.ase or .x; detected by content)")->required();
   if (with_axes) {
     cmd.add_option("--axes", in.axes,
                    "Output convention: max (the file's own, right-handed Z up), d3d (the "
@@ -21,6 +23,36 @@ void add_input_options(CLI::App& cmd, InputOptions& in, bool with_axes) {
   cmd.add_option("--texture-dir", in.texture_dirs,
                  "Extra folder to look for textures in (repeatable)");
   cmd.add_flag("--strict", in.strict, "Exit with 1 if any error diagnostic was reported");
+}
+
+void add_time_options(CLI::App& cmd, TimeArgs& t, bool with_tick) {
+  CLI::Option* f = cmd.add_option("--frame", t.frame, "Frame number (fractional allowed)");
+  CLI::Option* s = cmd.add_option("--time", t.time_s, "Time in seconds on the clip's timeline");
+  f->excludes(s);
+  if (with_tick) {
+    CLI::Option* k = cmd.add_option("--tick", t.tick, "Time in ticks (ASE: frames * ticks per frame)");
+    k->excludes(f)->excludes(s);
+  }
+  cmd.add_option("--clip", t.clip, "Clip (animation set) name; default: the first");
+}
+
+bool resolve_time(const Scene& s, const TimeArgs& a, const Clip*& clip, double& time_s) {
+  clip = s.animation.clips.empty() ? nullptr : &s.animation.clips.front();
+  if (!a.clip.empty()) {
+    clip = nullptr;
+    for (const Clip& c : s.animation.clips) {
+      if (c.name == a.clip) clip = &c;
+    }
+    if (!clip) {
+      std::fprintf(stderr, "asekit: error: no clip named \"%s\"\n", printable(a.clip).c_str());
+      return false;
+    }
+  }
+  time_s = clip ? clip->start_s : 0.0;
+  if (a.time_s) time_s = *a.time_s;
+  if (a.frame) time_s = *a.frame / s.time.frames_per_second;
+  if (a.tick) time_s = *a.tick / s.time.ticks_per_second();
+  return true;
 }
 
 Loaded load_model(const InputOptions& in) {
@@ -33,10 +65,11 @@ Loaded load_model(const InputOptions& in) {
     print_diagnostics(m.diags);
     return m;
   }
-  if (!ase::looks_like_ase(bytes.view())) {
+  const bool is_x = x::looks_like_x(bytes.view());
+  if (!is_x && !ase::looks_like_ase(bytes.view())) {
     m.diags.error("io.format", {},
                   bytes.size() == 0 ? std::string("empty file: not an ASE file")
-                                    : std::string("not a recognised model file (expected ASE)"));
+                                    : std::string("not a recognised model file (expected ASE or X)"));
     print_diagnostics(m.diags);
     return m;
   }
@@ -44,7 +77,7 @@ Loaded load_model(const InputOptions& in) {
   opt.axes = parse_axes(in.axes).value_or(Axes::kMax);
   opt.model_path = in.path;
   opt.search_paths = in.texture_dirs;
-  m.ok = load_ase_file(in.path, opt, m.scene, m.diags);
+  m.ok = is_x ? load_x_file(in.path, opt, m.scene, m.diags) : load_ase_file(in.path, opt, m.scene, m.diags);
   print_diagnostics(m.diags);
   return m;
 }

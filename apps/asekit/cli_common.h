@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -36,6 +37,20 @@ struct Loaded {
   bool ok = false;                  // the file could be read and recognised
 };
 
+// When to evaluate: exactly one of --frame / --time (/ --tick), on a clip's
+// timeline (docs/cli.md: --frame F is F / frames_per_second seconds).
+struct TimeArgs {
+  std::optional<double> frame, time_s, tick;
+  std::string clip;  // empty: the first clip
+  bool given() const { return frame || time_s || tick; }
+};
+// Adds --frame, --time (and --tick when with_tick) as mutually exclusive
+// options, plus --clip.
+void add_time_options(CLI::App& cmd, TimeArgs& t, bool with_tick);
+// Picks the clip (nullptr when the scene has none) and the time in seconds.
+// Returns false, with a message on stderr, for an unknown --clip name.
+bool resolve_time(const Scene& s, const TimeArgs& a, const Clip*& clip, double& time_s);
+
 // Reads, detects the format by content, parses and imports. Diagnostics are
 // printed to stderr as they stand after loading (one per line).
 Loaded load_model(const InputOptions& in);
@@ -55,5 +70,8 @@ void print_json(const nlohmann::json& j);
 void register_info(CLI::App& root, RunFn& run);
 void register_mesh(CLI::App& root, RunFn& run);
 void register_sample(CLI::App& root, RunFn& run);
+void register_render(CLI::App& root, RunFn& run);  // with ASEKIT_HAVE_RENDER
+void register_convert(CLI::App& root, RunFn& run);
+void register_view(CLI::App& root, RunFn& run);    // with ASEKIT_HAVE_VIEWER
 
 }  // namespace asekit::cli

@@ -111,7 +111,7 @@ int run_info(const InfoArgs& a) {
     return exit_code(m, a.in);
   }
 
-  fmt::print("{} (ase)\n", printable(a.in.path));
+  fmt::print("{} ({})\n", printable(a.in.path), s.format == SourceFormat::kAse ? "ase" : "x");
   fmt::print("time: frames {}..{} at {} fps, {} ticks per frame\n", s.time.first_frame,
              s.time.last_frame, s.time.frames_per_second, s.time.ticks_per_frame);
   fmt::print("nodes: {}\n", s.nodes.size());
@@ -139,14 +139,19 @@ int run_info(const InfoArgs& a) {
     for (auto it = ch.rbegin(); it != ch.rend(); ++it) stack.emplace_back(*it, depth + 1);
   }
   fmt::print("materials: {}\n", s.top_level_materials);
-  for (std::size_t i = 0; i < s.materials.size(); ++i) {
-    const Material& mat = s.materials[i];
-    fmt::print("  {}{} ({})\n", mat.parent == kNone ? "" : "  sub: ", printable(mat.name),
-               printable(mat.material_class));
+  // Top-level materials in file order, each followed by its sub-materials.
+  std::vector<std::pair<std::int32_t, int>> mstack;
+  for (std::size_t i = s.top_level_materials; i-- > 0;) mstack.emplace_back(static_cast<std::int32_t>(i), 1);
+  while (!mstack.empty()) {
+    auto [mi, depth] = mstack.back();
+    mstack.pop_back();
+    const Material& mat = s.materials[static_cast<std::size_t>(mi)];
+    fmt::print("{:{}}{} ({})\n", "", depth * 2, printable(mat.name), printable(mat.material_class));
     for (const TextureMap& t : mat.maps) {
-      fmt::print("    {} {} -> {}\n", t.kind, printable(t.path),
+      fmt::print("{:{}}{} map {} -> {}\n", "", depth * 2 + 2, t.kind, printable(t.path),
                  t.resolved.empty() ? std::string("(not found)") : t.resolved);
     }
+    for (auto it = mat.submaterials.rbegin(); it != mat.submaterials.rend(); ++it) mstack.emplace_back(*it, depth + 1);
   }
   fmt::print("clips: {}\n", s.animation.clips.size());
   for (const Clip& c : s.animation.clips) {

@@ -2,6 +2,12 @@
 // render-ready buffers per mesh (docs/cli.md).
 #include <fmt/format.h>
 
+#include <cmath>
+#include <cstdio>
+
+#include "asekit/anim/pose.h"
+#include "asekit/anim/skinning.h"
+#include "asekit/anim/vertex_anim.h"
 #include "cli_common.h"
 
 namespace asekit::cli {
@@ -11,8 +17,39 @@ namespace {
 struct MeshArgs {
   InputOptions in;
   std::string node;
+  TimeArgs time;
   bool json = false;
 };
+
+// The mesh as it stands at a time: vertex animation blended, then moved into
+// world space by the node's animated world matrix (normals by its inverse
+// transpose), so what is printed is what a renderer would draw.
+// Skinned meshes (X SkinWeights) are moved by their bones alone: the mesh node's
+// own matrix is not applied on top, as D3DX draws them (scene.h, Skin).
+Mesh posed_mesh(const Scene& s, const Mesh& rest, const Mat4& world, std::span<const Mat4> worlds, double time_s) {
+  Mesh m = rest;
+  if (rest.skin != kNone) {
+    anim::skin_mesh(s, s.skins[static_cast<std::size_t>(rest.skin)], worlds, m.positions, m.normals);
+    m.bounds = Bounds{};
+    for (const Vec3& p : m.positions) {
+      if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) m.bounds.add(p);
+    }
+    return m;
+  }
+  anim::blend_snapshots(rest, time_s, m.positions, m.normals);
+  const glm::mat3 nmat = glm::transpose(glm::inverse(glm::mat3(world)));
+  m.bounds = Bounds{};
+  for (Vec3& p : m.positions) {
+    p = transform_point(world, p);
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) m.bounds.add(p);
+  }
+  for (Vec3& n : m.normals) {
+    const Vec3 w = nmat * n;
+    const float len = glm::length(w);
+    n = len > 0.f ? w / len : w;
+  }
+  return m;
+}
 
 nlohmann::json mesh_json(const Scene& s, const Node& n, const Mesh& mesh) {
   nlohmann::json pos = nlohmann::json::array(), nor = nlohmann::json::array(),
@@ -58,10 +95,28 @@ int run_mesh(const MeshArgs& a) {
                  printable(a.node).c_str());
     return kExitUsage;
   }
+  // With a time, evaluate the pose once for all meshes.
+  std::vector<Mat4> locals, worlds;
+  double time_s = 0.0;
+  if (a.time.given()) {
+    const Clip* clip = nullptr;
+    if (!resolve_time(s, a.time, clip, time_s)) return kExitUsage;
+    const anim::PoseBindings bindings = anim::PoseBindings::build(s, clip);
+    locals.resize(s.nodes.size());
+    worlds.resize(s.nodes.size());
+    anim::PoseJob job{&s, clip, &bindings, time_s, {}, locals, worlds};
+    if (!job.Run()) {
+      std::fprintf(stderr, "%s: error: cannot evaluate the pose at %g s\n", printable(a.in.path).c_str(), time_s);
+      return kExitLoadFailed;
+    }
+  }
   nlohmann::json meshes = nlohmann::json::array();
-  for (const Node& n : s.nodes) {
+  for (std::size_t ni = 0; ni < s.nodes.size(); ++ni) {
+    const Node& n = s.nodes[ni];
     if (n.mesh == kNone || (!a.node.empty() && n.name != a.node)) continue;
-    const Mesh& mesh = s.meshes[static_cast<std::size_t>(n.mesh)];
+    Mesh posed;
+    if (!worlds.empty()) posed = posed_mesh(s, s.meshes[static_cast<std::size_t>(n.mesh)], worlds[ni], worlds, time_s);
+    const Mesh& mesh = worlds.empty() ? s.meshes[static_cast<std::size_t>(n.mesh)] : posed;
     if (a.json) {
       meshes.push_back(mesh_json(s, n, mesh));
     } else {
@@ -70,12 +125,16 @@ int run_mesh(const MeshArgs& a) {
                  mesh.colors.empty() ? "" : ", vertex colours");
       const Bounds& b = mesh.bounds;
       if (!b.empty()) {
-        fmt::print("  local bounds ({:.4f}, {:.4f}, {:.4f}) .. ({:.4f}, {:.4f}, {:.4f})\n", b.min.x,
+        fmt::print("  {} bounds ({:.4f}, {:.4f}, {:.4f}) .. ({:.4f}, {:.4f}, {:.4f})\n", worlds.empty() ? "local" : "world", b.min.x,
                    b.min.y, b.min.z, b.max.x, b.max.y, b.max.z);
       }
     }
   }
-  if (a.json) print_json({{"axes", to_string(s.axes)}, {"meshes", meshes}});
+  if (a.json) {
+    nlohmann::json j = {{"axes", to_string(s.axes)}, {"space", worlds.empty() ? "local" : "world"}, {"meshes", meshes}};
+    if (!worlds.empty()) j["time_s"] = time_s;
+    print_json(j);
+  }
   return exit_code(m, a.in);
 }
 
@@ -83,9 +142,10 @@ int run_mesh(const MeshArgs& a) {
 
 void register_mesh(CLI::App& root, RunFn& run) {
   auto args = std::make_shared<MeshArgs>();
-  CLI::App* cmd = root.add_subcommand("mesh", "Render-ready vertex and index buffers per mesh, in the node's local space");
+  CLI::App* cmd = root.add_subcommand("mesh", "Render-ready vertex and index buffers per mesh: in the node's local space, or posed in world space with --frame / --time");
   add_input_options(*cmd, args->in, true);
   cmd->add_option("--node", args->node, "Only the mesh of this node");
+  add_time_options(*cmd, args->time, false);
   cmd->add_flag("--json", args->json, "JSON buffers (docs/cli.md)");
   cmd->callback([args, &run] { run = [args] { return run_mesh(*args); }; });
 }

@@ -15,8 +15,7 @@ namespace {
 
 struct SampleArgs {
   InputOptions in;
-  std::optional<double> frame, time_s, tick;
-  std::string clip;
+  TimeArgs time;
   bool json = false;
 };
 
@@ -29,20 +28,9 @@ int run_sample(const SampleArgs& a) {
   if (!m.ok) return exit_code(m, a.in);
   const Scene& s = m.scene;
 
-  const Clip* clip = s.animation.clips.empty() ? nullptr : &s.animation.clips.front();
-  if (!a.clip.empty()) {
-    clip = nullptr;
-    for (const Clip& c : s.animation.clips)
-      if (c.name == a.clip) clip = &c;
-    if (!clip) {
-      fmt::print(stderr, "asekit sample: no clip named \"{}\"\n", printable(a.clip));
-      return kExitUsage;
-    }
-  }
+  const Clip* clip = nullptr;
   double t = 0.0;
-  if (a.time_s) t = *a.time_s;
-  if (a.frame) t = anim::frames_to_seconds(s.time, *a.frame);
-  if (a.tick) t = anim::ticks_to_seconds(s.time, *a.tick);
+  if (!resolve_time(s, a.time, clip, t)) return kExitUsage;
 
   const anim::PoseBindings bindings = anim::PoseBindings::build(s, clip);
   std::vector<Mat4> locals(s.nodes.size()), worlds(s.nodes.size());
@@ -85,15 +73,10 @@ void register_sample(CLI::App& root, RunFn& run) {
   auto args = std::make_shared<SampleArgs>();
   CLI::App* cmd = root.add_subcommand("sample", "Evaluate the pose (local and world matrices) at a time");
   add_input_options(*cmd, args->in, true);
-  auto* f = cmd->add_option("--frame", args->frame, "Frame (may be fractional): F / frames_per_second seconds");
-  auto* t = cmd->add_option("--time", args->time_s, "Seconds on the clip's timeline");
-  auto* k = cmd->add_option("--tick", args->tick, "Ticks (frames_per_second x ticks_per_frame per second)");
-  f->excludes(t)->excludes(k);
-  t->excludes(k);
-  cmd->add_option("--clip", args->clip, "Clip name (default: the first)");
+  add_time_options(*cmd, args->time, true);
   cmd->add_flag("--json", args->json, "One JSON object (docs/cli.md)");
   cmd->callback([args, &run] {
-    if (!args->frame && !args->time_s && !args->tick)
+    if (!args->time.given())
       throw CLI::RequiredError("one of --frame, --time, --tick");
     run = [args] { return run_sample(*args); };
   });

@@ -13,6 +13,13 @@ int main(int argc, char** argv) {
   asekit::cli::register_info(app, run);
   asekit::cli::register_mesh(app, run);
   asekit::cli::register_sample(app, run);
+  asekit::cli::register_convert(app, run);
+#ifdef ASEKIT_HAVE_RENDER
+  asekit::cli::register_render(app, run);
+#endif
+#ifdef ASEKIT_HAVE_VIEWER
+  asekit::cli::register_view(app, run);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,11 +1,163 @@
 #include "asekit/anim/pose.h"
 
+#include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "asekit/anim/sampling.h"
 #include "asekit/core/axes.h"
+#include "track_eval.h"
 
 namespace asekit::anim {
+
+namespace {
+
+using Source = PoseBindings::Source;
+
+// world = parent * local when local's last row-vector column is (0,0,0,1): the
+// same sums in the same order as glm's 4x4 product, without the terms that
+// multiply those zeros.
+// `out` must not alias `parent` or `local`.
+[[gnu::always_inline]] inline void mul_affine(const Mat4& parent, const Mat4& local, Mat4& out) {
+  for (int j = 0; j < 3; ++j) out[j] = parent[0] * local[j][0] + parent[1] * local[j][1] + parent[2] * local[j][2];
+  out[3] = parent[0] * local[3][0] + parent[1] * local[3][1] + parent[2] * local[3][2] + parent[3];
+}
+
+[[gnu::always_inline]] inline void compose_world(const Mat4& parent, const Mat4& local, bool affine_local,
+                                                 Mat4& out) {
+  if (affine_local) {
+    mul_affine(parent, local, out);
+  } else {
+    out = parent * local;
+  }
+}
+
+// worlds[i] from its parent's world (null: a root, or a parent outside the
+// node list, which the importer never writes). With the file-order fallback a
+// parent listed after its child contributes the world this buffer held before.
+[[gnu::always_inline]] inline void set_world(const Mat4* parent, const Mat4& local, bool affine_local, Mat4& out) {
+  if (parent) {
+    compose_world(*parent, local, affine_local, out);
+  } else {
+    out = local;
+  }
+}
+
+// locals[i] = compose_srt(p, r, s) and worlds[i] = parent * locals[i] (the
+// same sums as mul_affine), from the entries while they are in registers:
+// storing a matrix and reading it back as vectors stalls on store forwarding.
+// A null parent makes the world the local.
+[[gnu::always_inline]] inline void compose_srt_world(const Vec3& p, const Quat& r, const Vec3& s, const Mat4* parent,
+                                                     Mat4& local, Mat4& world) {
+  const detail::SrRows a = detail::sr_rows(r, s);
+  for (int j = 0; j < 3; ++j) {
+    for (int k = 0; k < 3; ++k) local[j][k] = a.m[j][k];
+    local[j][3] = 0.f;
+  }
+  local[3] = Vec4(p, 1.f);
+  if (!parent) {
+    world = local;
+    return;
+  }
+  const Mat4& q = *parent;
+  for (int j = 0; j < 3; ++j) world[j] = q[0] * a.m[j][0] + q[1] * a.m[j][1] + q[2] * a.m[j][2];
+  world[3] = q[0] * p.x + q[1] * p.y + q[2] * p.z + q[3];
+}
+
+bool is_affine(const Mat4& m) { return m[0][3] == 0.f && m[1][3] == 0.f && m[2][3] == 0.f && m[3][3] == 1.f; }
+
+// convert_matrix(axes, compose(p, r, s, sa)) without touching the matrix: the
+// basis change C is a signed permutation, so it maps the parts instead. A
+// point (and the translation) maps like convert_point; scale factors follow
+// the same permutation (the signs cancel in C⁻¹·diag(s)·C); a rotation keeps
+// its angle and turns its axis like a point, negated when C mirrors (det −1),
+// which is the same for the quaternion's vector part.
+struct AxesMap {
+  int source[3];  // component r of the image is sign[r] times component source[r]
+  float sign[3];
+  float det;
+
+  explicit AxesMap(Axes axes) {
+    glm::mat3 images;
+    for (int k = 0; k < 3; ++k) {
+      Vec3 unit(0.f);
+      unit[k] = 1.f;
+      images[k] = convert_point(axes, unit);
+      for (int r = 0; r < 3; ++r)
+        if (images[k][r] != 0.f) source[r] = k, sign[r] = images[k][r];
+    }
+    det = glm::determinant(images);
+  }
+
+  // Indexing through a pointer: glm's operator[] is a switch on the index.
+  Vec3 point(const Vec3& v) const {
+    const float* c = &v.x;
+    return {sign[0] * c[source[0]], sign[1] * c[source[1]], sign[2] * c[source[2]]};
+  }
+  Vec3 scale(const Vec3& s) const {
+    const float* c = &s.x;
+    return {c[source[0]], c[source[1]], c[source[2]]};
+  }
+  Quat rotation(const Quat& q) const {
+    const Vec3 axis = point(Vec3(q.x, q.y, q.z)) * det;
+    return Quat(q.w, axis.x, axis.y, axis.z);
+  }
+};
+
+const AxesMap* axes_map(Axes axes) {
+  static const AxesMap kD3D(Axes::kD3D), kGL(Axes::kGL);
+  switch (axes) {
+    case Axes::kMax: return nullptr;
+    case Axes::kD3D: return &kD3D;
+    case Axes::kGL: return &kGL;
+  }
+  return nullptr;
+}
+
+// All keys bitwise equal, so sampled / linear / step interpolation returns that key.
+template <class T>
+bool all_equal(const std::vector<T>& values) {
+  return std::all_of(values.begin(), values.end(), [&](const T& v) { return v == values.front(); });
+}
+
+template <class Track, class Value>
+Source plan_component(const Track& tr, const Value& rest, Value& fixed) {
+  if (tr.empty()) {
+    fixed = rest;
+    return Source::kFixed;
+  }
+  const bool simple = tr.interp == Interp::kSampled || tr.interp == Interp::kLinear || tr.interp == Interp::kStep;
+  if (tr.values.size() == 1 || (simple && all_equal(tr.values))) {
+    fixed = tr.values.front();
+    return Source::kFixed;
+  }
+  return tr.interp == Interp::kSampled || tr.interp == Interp::kLinear ? Source::kInterpolated : Source::kGeneral;
+}
+
+// sample() for a kSampled / kLinear track with at least two keys, inline.
+template <class Track>
+auto interpolate(const Track& tr, float t, std::uint32_t* hint) {
+  const float* times = tr.times_s.data();
+  const auto n = static_cast<std::uint32_t>(tr.times_s.size());
+  if (t <= times[0]) return tr.values[0];
+  if (t >= times[n - 1]) return tr.values[n - 1];
+  const std::uint32_t i = detail::find_segment(times, n, t, hint);
+  const float t0 = times[i], t1 = times[i + 1];
+  const float u = tr.interp == Interp::kSampled ? detail::sampled_u(t0, t1, tr.step_s, t) : (t - t0) / (t1 - t0);
+  if constexpr (std::is_same_v<Track, QuatTrack>) {
+    return detail::slerp_shortest(tr.values[i], tr.values[i + 1], u);
+  } else {
+    return glm::mix(tr.values[i], tr.values[i + 1], u);
+  }
+}
+
+// A component that is not Source::kFixed.
+template <class Track>
+auto evaluate(Source source, const Track& tr, float t, std::uint32_t* hint) {
+  return source == Source::kInterpolated ? interpolate(tr, t, hint) : sample(tr, t, hint);
+}
+
+}  // namespace
 
 PoseBindings PoseBindings::build(const Scene& scene, const Clip* clip) {
   PoseBindings b;
@@ -38,6 +190,48 @@ PoseBindings PoseBindings::build(const Scene& scene, const Clip* clip) {
     b.order_.resize(n);
     for (std::size_t i = 0; i < n; ++i) b.order_[i] = static_cast<std::int32_t>(i);
   }
+
+  // The evaluation plan. A node whose world depends on no track gets it
+  // computed here, with the same arithmetic Run() would use.
+  std::vector<Mat4> worlds(n);
+  std::vector<char> fixed(n, 0);
+  b.steps_.reserve(n);
+  for (const std::int32_t i : b.order_) {
+    const Node& node = scene.nodes[i];
+    Step step;
+    step.node = i;
+    const std::int32_t p = node.parent;
+    step.parent = p >= 0 && static_cast<std::size_t>(p) < n ? p : -1;
+    // A node that is its own parent (bad input) must not take the in-place
+    // affine product: its world is both an operand and the result.
+    const bool self_parent = step.parent == i;
+    const std::int32_t track = b.track_of_node_[i];
+    if (track >= 0) {
+      const NodeTracks& nt = clip->tracks[track];
+      TrackPlan plan;
+      plan.track = track;
+      plan.position = plan_component(nt.position, nt.rest_position, plan.fixed_position);
+      plan.rotation = plan_component(nt.rotation, nt.rest_rotation, plan.fixed_rotation);
+      plan.scale = plan_component(nt.scale, nt.rest_scale, plan.fixed_scale);
+      plan.scale_axis = plan_component(nt.scale_axis, nt.rest_scale_axis, plan.fixed_scale_axis);
+      step.plan = static_cast<std::int32_t>(b.plans_.size());
+      step.affine_local = !self_parent;  // S·R·T; axis conversion keeps the last column
+      b.plans_.push_back(plan);
+    } else {
+      step.affine_local = !self_parent && is_affine(node.local);
+      if (step.parent < 0 || fixed[step.parent]) {
+        if (step.parent < 0) {
+          worlds[i] = node.local;
+        } else {
+          compose_world(worlds[step.parent], node.local, step.affine_local, worlds[i]);
+        }
+        fixed[i] = 1;
+        step.fixed_world = static_cast<std::int32_t>(b.fixed_worlds_.size());
+        b.fixed_worlds_.push_back(worlds[i]);
+      }
+    }
+    b.steps_.push_back(step);
+  }
   return b;
 }
 
@@ -53,25 +247,46 @@ bool PoseJob::Validate() const {
 bool PoseJob::Run() const {
   if (!Validate()) return false;
   const auto& nodes = scene->nodes;
-  const bool convert = scene->axes != Axes::kMax;
+  const AxesMap* convert = axes_map(scene->axes);
   const auto t = static_cast<float>(time_s);
   std::uint32_t* hints = cache.empty() ? nullptr : cache.data();
-  const std::size_t n = nodes.size();
-  for (const std::int32_t i : bindings->order()) {
-    const Node& node = nodes[i];
-    const std::int32_t track = bindings->track_of_node(static_cast<std::size_t>(i));
-    Mat4 local;
-    if (track >= 0) {
-      local = sample_local(clip->tracks[track], t, hints ? hints + 4 * static_cast<std::size_t>(track) : nullptr);
-      if (convert) local = convert_matrix(scene->axes, local);
-    } else {
-      local = node.local;
+  const Mat4* fixed_worlds = bindings->fixed_worlds_.data();
+  const PoseBindings::TrackPlan* plans = bindings->plans_.data();
+  for (const PoseBindings::Step& step : bindings->steps_) {
+    const std::int32_t i = step.node;
+    if (step.fixed_world >= 0) {
+      locals[i] = nodes[i].local;
+      worlds[i] = fixed_worlds[step.fixed_world];
+      continue;
     }
-    locals[i] = local;
-    // A parent outside the node list is treated as none (Validate-level input
-    // checks would cost a pass; the importer never writes one).
-    const std::int32_t p = node.parent;
-    worlds[i] = (p >= 0 && static_cast<std::size_t>(p) < n) ? worlds[p] * local : local;
+    const Mat4* parent = step.parent >= 0 ? &worlds[step.parent] : nullptr;
+    if (step.plan < 0) {
+      locals[i] = nodes[i].local;
+      set_world(parent, locals[i], step.affine_local, worlds[i]);
+      continue;
+    }
+    const PoseBindings::TrackPlan& plan = plans[step.plan];
+    const NodeTracks& nt = clip->tracks[plan.track];
+    std::uint32_t* h = hints ? hints + 4 * static_cast<std::size_t>(plan.track) : nullptr;
+    // Fixed components (most scale tracks, many positions) are tested here so
+    // they cost no call.
+    Vec3 p = plan.position == Source::kFixed ? plan.fixed_position
+                                             : evaluate(plan.position, nt.position, t, h ? h + 0 : nullptr);
+    Quat r = plan.rotation == Source::kFixed ? plan.fixed_rotation
+                                             : evaluate(plan.rotation, nt.rotation, t, h ? h + 1 : nullptr);
+    Vec3 s = plan.scale == Source::kFixed ? plan.fixed_scale : evaluate(plan.scale, nt.scale, t, h ? h + 2 : nullptr);
+    Quat sa = plan.scale_axis == Source::kFixed ? plan.fixed_scale_axis
+                                                : evaluate(plan.scale_axis, nt.scale_axis, t, h ? h + 3 : nullptr);
+    if (convert) p = convert->point(p), r = convert->rotation(r), s = convert->scale(s), sa = convert->rotation(sa);
+    if (detail::has_scale_axis(sa)) {
+      locals[i] = compose_local(p, r, s, sa);
+      set_world(parent, locals[i], step.affine_local, worlds[i]);
+    } else if (!step.affine_local) {  // its own parent (bad input): the product needs a temporary
+      locals[i] = detail::compose_srt(p, r, s);
+      set_world(parent, locals[i], false, worlds[i]);
+    } else {
+      compose_srt_world(p, r, s, parent, locals[i], worlds[i]);
+    }
   }
   return true;
 }

@@ -3,40 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "track_eval.h"
+
 namespace asekit::anim {
 namespace {
 
-// Index i of the segment [times[i], times[i+1]) that contains t, for a track
-// with at least two keys and times[0] < t < times.back().
 std::uint32_t find_segment(const std::vector<float>& times, float t, std::uint32_t* hint) {
-  const auto n = static_cast<std::uint32_t>(times.size());
-  if (hint) {
-    std::uint32_t i = std::min(*hint, n - 2);
-    // Playback moves by less than a key most of the time: try the cached
-    // segment and its neighbours before searching.
-    if (times[i] <= t) {
-      if (t < times[i + 1]) return i;
-      if (i + 2 < n && t < times[i + 2]) return *hint = i + 1;
-    } else if (i > 0 && times[i - 1] <= t) {
-      return *hint = i - 1;
-    }
-  }
-  auto it = std::upper_bound(times.begin(), times.end(), t);
-  auto i = static_cast<std::uint32_t>(std::max<std::ptrdiff_t>(0, (it - times.begin()) - 1));
-  i = std::min(i, n - 2);
-  if (hint) *hint = i;
-  return i;
+  return detail::find_segment(times.data(), static_cast<std::uint32_t>(times.size()), t, hint);
 }
 
-// The segment parameter for sampled tracks: hold across gaps wider than a step.
-float sampled_u(float t0, float t1, float step, float t) {
-  if (step > 0.f && t1 - t0 > 1.5f * step) {
-    const float start = t1 - step;
-    if (t <= start) return 0.f;
-    return (t - start) / step;
-  }
-  return (t - t0) / (t1 - t0);
-}
+using detail::sampled_u;
 
 Quat quat_log(const Quat& q) {
   const Vec3 v(q.x, q.y, q.z);
@@ -152,15 +128,7 @@ bool clamp_to_ends(const Track& tr, float t, std::size_t& key) {
 
 }  // namespace
 
-Quat slerp_shortest(const Quat& a, const Quat& b_in, float u) {
-  float d = glm::dot(a, b_in);
-  const Quat b = d < 0.f ? -b_in : b_in;
-  d = std::abs(d);
-  if (d > 0.9995f) return glm::normalize(a * (1.f - u) + b * u);
-  const float theta = std::acos(std::min(d, 1.f));
-  const float s = std::sin(theta);
-  return a * (std::sin((1.f - u) * theta) / s) + b * (std::sin(u * theta) / s);
-}
+Quat slerp_shortest(const Quat& a, const Quat& b, float u) { return detail::slerp_shortest(a, b, u); }
 
 float tcb_ease(float u, float a, float b) {
   a = std::clamp(a, 0.f, 1.f);
@@ -237,7 +205,7 @@ Mat4 sample_local(const NodeTracks& nt, float t, std::uint32_t* hints) {
   const Vec3 s = nt.scale.empty() ? nt.rest_scale : sample(nt.scale, t, hints ? hints + 2 : nullptr);
   const Quat sa =
       nt.scale_axis.empty() ? nt.rest_scale_axis : sample(nt.scale_axis, t, hints ? hints + 3 : nullptr);
-  return compose_local(p, r, s, sa);
+  return detail::has_scale_axis(sa) ? compose_local(p, r, s, sa) : detail::compose_srt(p, r, s);
 }
 
 SettingsKey sample(const SettingsTrack& track, float t) {

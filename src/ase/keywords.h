@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <string_view>
 
 namespace asekit::ase::detail {
@@ -220,6 +221,23 @@ constexpr std::uint32_t keyword_hash(std::string_view s) {
   return h ^ (h >> 15);
 }
 
+// String equality, eight bytes at a time for the usual 8..24-byte keywords (a
+// memcmp call costs more than the compare itself at these lengths).
+inline bool same_text(std::string_view a, std::string_view b) {
+  const std::size_t n = a.size();
+  if (n != b.size()) return false;
+  if (n < 8) return a == b;
+  const auto load = [](const char* p) {
+    std::uint64_t x;
+    std::memcpy(&x, p, 8);
+    return x;
+  };
+  for (std::size_t i = 0; i + 8 < n; i += 8) {
+    if (load(a.data() + i) != load(b.data() + i)) return false;
+  }
+  return load(a.data() + n - 8) == load(b.data() + n - 8);
+}
+
 class KeywordTable {
  public:
   static constexpr std::size_t kSlots = 1024;  // power of two, > 4 × the keyword count
@@ -237,7 +255,7 @@ class KeywordTable {
     for (;;) {
       const std::uint16_t i = slots_[h];
       if (i == 0) return Kw::kUnknown;
-      if (kKeywordNames[i] == s) return static_cast<Kw>(i);
+      if (same_text(kKeywordNames[i], s)) return static_cast<Kw>(i);
       h = (h + 1) & (kSlots - 1);
     }
   }

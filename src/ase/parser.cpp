@@ -11,6 +11,7 @@
 #include "asekit/core/text.h"
 #include "keywords.h"
 #include "lexer.h"
+#include "number.h"
 
 namespace asekit::ase {
 
@@ -34,8 +35,10 @@ const char* to_string(MapKind k) {
 
 namespace {
 
+using detail::keyword_name;
 using detail::Kw;
 using detail::Lexer;
+using detail::LineCursor;
 using detail::Token;
 using detail::TokenKind;
 
@@ -77,6 +80,7 @@ bool parse_msvc_nonfinite(const char* p, const char* e, bool negative, float& v)
 }
 
 bool parse_float(std::string_view s, float& v) {
+  if (parse_fixed_point_fast(s, v)) return true;
   const char* b = s.data();
   const char* e = b + s.size();
   if (b != e && *b == '+') ++b;
@@ -88,11 +92,10 @@ bool parse_float(std::string_view s, float& v) {
     auto [p2, ec2] = std::from_chars(b, e, d);
     if (p2 != e) return false;
     if (ec2 == std::errc::result_out_of_range) {
-      // Underflow or overflow beyond double: keep the sign and the magnitude class.
-      d = (std::string_view(b, static_cast<std::size_t>(e - b)).find_first_of("eE") != std::string_view::npos &&
-           std::string_view(b, static_cast<std::size_t>(e - b)).find("e-") != std::string_view::npos)
-              ? 0.0
-              : std::numeric_limits<double>::infinity();
+      // Beyond double too: a negative exponent underflows to 0, anything else overflows.
+      const std::string_view t(b, static_cast<std::size_t>(e - b));
+      const bool tiny = t.find("e-") != std::string_view::npos || t.find("E-") != std::string_view::npos;
+      d = tiny ? 0.0 : std::numeric_limits<double>::infinity();
       if (*b == '-') d = -d;
     } else if (ec2 != std::errc()) {
       return false;
@@ -118,6 +121,12 @@ bool looks_like_label(std::string_view s) {
 bool parse_i64(std::string_view s, std::int64_t& v) {
   const char* b = s.data();
   const char* e = b + s.size();
+  // The common case, without from_chars' generality.
+  std::int64_t x = 0;
+  if (const char* q = b; scan_int(q, e, x) && q == e) {
+    v = x;
+    return true;
+  }
   if (b != e && *b == '+') ++b;
   auto [p, ec] = std::from_chars(b, e, v);
   if (ec == std::errc() && p == e) return true;
@@ -189,6 +198,10 @@ class Parser {
     }
     return true;
   }
+  // Like room(), for the fast paths: false (and nothing reported) when the
+  // list is full, so that the token path reports it.
+  bool fits(std::size_t size) const { return options_.max_list_entries == 0 || size < options_.max_list_entries; }
+  SourceLoc loc(const LineCursor& c) const { return lex_.loc_at(c.line(), c.line_start(), c.keyword_offset()); }
   bool missing(const Token& kw, const char* what) {
     error("ase.syntax", kw, kw_text(kw) + ": expected " + what);
     return false;
@@ -345,12 +358,35 @@ class Parser {
   // warning, and the keyword is read again at top level.
   template <class F>
   Token body(const Token& open, F&& on) {
+    return body(open, [](LineCursor&) { return false; }, on);
+  }
+
+  // body() for a list of fixed-shape entries: before each entry, `fast(cursor)`
+  // may read a whole entry line straight from the bytes (LineCursor) and store
+  // it, or return false having stored nothing; then the entry goes through `on`
+  // as usual. After a few misses in a row the list is in some other dialect, and
+  // the fast path is not tried again in it.
+  template <class Fast, class F>
+  Token body(const Token& open, Fast&& fast, F&& on) {
+    constexpr int kMaxMisses = 4;
+    int misses = 0;
     for (;;) {
       if (unwinding_) return Token{};
+      if (misses < kMaxMisses) {
+        lex_.unpeek();
+        LineCursor c(lex_);
+        if (fast(c)) {
+          lex_.commit(c);
+          misses = 0;
+          progress();
+          continue;
+        }
+        ++misses;
+      }
       const Token t = lex_.next();
       switch (t.kind) {
         case TokenKind::kKeyword: {
-          const Kw k = detail::find_keyword(t.text);
+          const Kw k = t.keyword;
           if (is_top_level(k)) {
             warning("ase.missing-brace", t,
                     kw_text(t) + " inside " + kw_text(open) + ": missing '}' assumed before it");
@@ -404,6 +440,7 @@ class Parser {
   void parse_vertex_list(const Token& kw, Mesh& mesh);
   void parse_face_list(const Token& kw, Mesh& mesh);
   bool parse_face(const Token& kw, Face& f);
+  static bool fast_face(LineCursor& c, Face& f);
   void parse_smoothing(const Token& kw, Face* f);
   void parse_tvert_list(const Token& kw, MapChannel& ch, bool has_declared);
   void parse_index_faces(const Token& kw, std::vector<IndexFace>& out, Kw entry, std::int64_t declared,
@@ -487,7 +524,7 @@ Document Parser::run() {
       default:
         break;
     }
-    const Kw k = detail::find_keyword(t.text);
+    const Kw k = t.keyword;
     switch (k) {
       case Kw::ASCIIEXPORT:
         if (read_int(t, doc_.version)) doc_.has_version = true;
@@ -938,7 +975,18 @@ void Parser::parse_vertex_list(const Token& kw, Mesh& mesh) {
   mesh.vertices.reserve(mesh.vertices.size() + n);
   mesh.vertex_index.reserve(mesh.vertex_index.size() + n);
   std::size_t seen = 0;
-  const Token close = body(kw, [&](const Token& t, Kw k) {
+  const auto fast = [&](LineCursor& c) {
+    std::uint32_t idx = 0;
+    Vec3 p;
+    if (!c.keyword(keyword_name(Kw::MESH_VERTEX)) || !c.index(idx) || !c.vec3(p) || !c.line_end() ||
+        !fits(mesh.vertices.size()))
+      return false;
+    ++seen;
+    mesh.vertices.push_back(p);
+    mesh.vertex_index.push_back(idx);
+    return true;
+  };
+  const Token close = body(kw, fast, [&](const Token& t, Kw k) {
     if (k != Kw::MESH_VERTEX) return false;
     ++seen;
     std::uint32_t idx = 0;
@@ -957,7 +1005,24 @@ void Parser::parse_face_list(const Token& kw, Mesh& mesh) {
   mesh.faces.reserve(mesh.faces.size() + cap(mesh.declared_faces, kMinFaceBytes));
   std::size_t seen = 0;
   bool last_ok = false;
-  const Token close = body(kw, [&](const Token& t, Kw k) {
+  // The exporter writes a face and its smoothing groups and material id on one line.
+  const auto fast = [&](LineCursor& c) {
+    Face f;
+    if (!c.keyword(keyword_name(Kw::MESH_FACE)) || !fast_face(c, f)) return false;
+    if (c.inline_keyword(keyword_name(Kw::MESH_SMOOTHING)) && !c.smoothing_groups(f.smoothing)) return false;
+    std::int64_t id = 0;
+    if (c.inline_keyword(keyword_name(Kw::MESH_MTLID))) {
+      if (!c.integer(id)) return false;
+      f.mtlid = static_cast<std::int32_t>(id);
+    }
+    if (!c.line_end() || !fits(mesh.faces.size())) return false;
+    f.loc = loc(c);
+    ++seen;
+    last_ok = true;
+    mesh.faces.push_back(f);
+    return true;
+  };
+  const Token close = body(kw, fast, [&](const Token& t, Kw k) {
     switch (k) {
       case Kw::MESH_FACE: {
         ++seen;
@@ -979,6 +1044,27 @@ void Parser::parse_face_list(const Token& kw, Mesh& mesh) {
     return true;
   });
   count_check(close, seen, mesh.has_num_faces, mesh.declared_faces, "MESH_FACE_LIST", "MESH_NUMFACES");
+}
+
+// The arguments of *MESH_FACE i: A: a B: b C: c [AB: x BC: y CA: z] in the
+// exporter's shape (each label followed by a blank and its value, in any order);
+// false for anything parse_face must judge.
+bool Parser::fast_face(LineCursor& c, Face& f) {
+  unsigned have = 0;
+  if (!c.index(f.index)) return false;
+  while (!c.args_end()) {
+    const int slot = c.face_label();
+    std::uint32_t x = 0;
+    if (slot < 0 || !c.plain_index(x)) return false;
+    if (slot < 3) {
+      f.v[slot] = x;
+      have |= 1u << slot;
+    } else {
+      f.has_edges = true;
+      if (x != 0) f.edge_visible = static_cast<std::uint8_t>(f.edge_visible | (1u << (slot - 3)));
+    }
+  }
+  return have == 7u;
 }
 
 // *MESH_FACE i: A: a B: b C: c [AB: x BC: y CA: z]   (labels may be glued to values: "A:0";
@@ -1076,7 +1162,17 @@ void Parser::parse_smoothing(const Token& kw, Face* f) {
 void Parser::parse_tvert_list(const Token& kw, MapChannel& ch, bool has_declared) {
   ch.tverts.reserve(ch.tverts.size() + cap(ch.declared_tverts, kMinVertexBytes - 2));
   std::size_t seen = 0;
-  const Token close = body(kw, [&](const Token& t, Kw k) {
+  const auto fast = [&](LineCursor& c) {
+    std::uint32_t idx = 0;
+    Vec3 p{0.f};
+    if (!c.keyword(keyword_name(Kw::MESH_TVERT)) || !c.index(idx) || !c.number(p.x) || !c.number(p.y) ||
+        !(c.line_end() || (c.number(p.z) && c.line_end())) || !fits(ch.tverts.size()))
+      return false;
+    ++seen;
+    ch.tverts.push_back(p);
+    return true;
+  };
+  const Token close = body(kw, fast, [&](const Token& t, Kw k) {
     if (k != Kw::MESH_TVERT) return false;
     ++seen;
     std::uint32_t idx = 0;
@@ -1096,7 +1192,17 @@ void Parser::parse_index_faces(const Token& kw, std::vector<IndexFace>& out, Kw 
                                bool has_declared, const char* list, const char* count_kw) {
   out.reserve(out.size() + cap(declared, kMinIndexFaceBytes));
   std::size_t seen = 0;
-  const Token close = body(kw, [&](const Token& t, Kw k) {
+  const auto fast = [&](LineCursor& c) {
+    IndexFace f;
+    if (!c.keyword(keyword_name(entry)) || !c.index(f.index) || !c.index(f.v[0]) || !c.index(f.v[1]) ||
+        !c.index(f.v[2]) || !c.line_end() || !fits(out.size()))
+      return false;
+    f.loc = loc(c);
+    ++seen;
+    out.push_back(f);
+    return true;
+  };
+  const Token close = body(kw, fast, [&](const Token& t, Kw k) {
     if (k != entry) return false;
     ++seen;
     IndexFace f;
@@ -1114,7 +1220,17 @@ void Parser::parse_index_faces(const Token& kw, std::vector<IndexFace>& out, Kw 
 void Parser::parse_cvert_list(const Token& kw, Mesh& mesh, bool has_declared) {
   mesh.cverts.reserve(mesh.cverts.size() + cap(mesh.declared_cverts, kMinVertexBytes));
   std::size_t seen = 0;
-  const Token close = body(kw, [&](const Token& t, Kw k) {
+  const auto fast = [&](LineCursor& r) {
+    std::uint32_t idx = 0;
+    Vec3 c;
+    if (!r.keyword(keyword_name(Kw::MESH_VERTCOL)) || !r.index(idx) || !r.vec3(c) || !r.line_end() ||
+        !fits(mesh.cverts.size()))
+      return false;
+    ++seen;
+    mesh.cverts.push_back(c);
+    return true;
+  };
+  const Token close = body(kw, fast, [&](const Token& t, Kw k) {
     if (k != Kw::MESH_VERTCOL) return false;
     ++seen;
     std::uint32_t idx = 0;
@@ -1129,7 +1245,30 @@ void Parser::parse_cvert_list(const Token& kw, Mesh& mesh, bool has_declared) {
 void Parser::parse_normals(const Token& kw, Mesh& mesh) {
   mesh.normals.reserve(mesh.normals.size() + cap(mesh.declared_faces, kMinNormalBytes * 4));
   bool last_ok = false;
-  body(kw, [&](const Token& t, Kw k) {
+  const auto fast = [&](LineCursor& c) {
+    std::uint32_t i = 0;
+    Vec3 n;
+    if (c.keyword(keyword_name(Kw::MESH_FACENORMAL))) {
+      if (!c.index(i) || !c.vec3(n) || !c.line_end() || !fits(mesh.normals.size())) return false;
+      FaceNormals fn;
+      fn.face = i;
+      fn.normal = n;
+      fn.loc = loc(c);
+      mesh.normals.push_back(fn);
+      last_ok = true;
+      return true;
+    }
+    // A corner of the face just read; anything unusual is the token path's to report.
+    if (!c.keyword(keyword_name(Kw::MESH_VERTEXNORMAL)) || !c.index(i) || !c.vec3(n) || !c.line_end() ||
+        !last_ok || mesh.normals.back().corner_count >= 3)
+      return false;
+    FaceNormals& fn = mesh.normals.back();
+    fn.corner_vertex[fn.corner_count] = i;
+    fn.corner[fn.corner_count] = n;
+    ++fn.corner_count;
+    return true;
+  };
+  body(kw, fast, [&](const Token& t, Kw k) {
     switch (k) {
       case Kw::MESH_FACENORMAL: {
         FaceNormals n;
@@ -1255,13 +1394,28 @@ int key_stride(Kw k) {
 
 // *CONTROL_xxx { *CONTROL_..._SAMPLE|KEY t v1 ... vStride ... }
 void Parser::parse_track(const Token& kw, Track& tr) {
-  body(kw, [&](const Token& t, Kw k) {
+  Kw key = Kw::kUnknown;  // the key keyword this block uses, once seen
+  const auto fast = [&](LineCursor& c) {
+    std::int64_t tick = 0;
+    float v[16];
+    if (key == Kw::kUnknown || !c.keyword(keyword_name(key)) || !c.integer(tick)) return false;
+    for (int i = 0; i < tr.stride; ++i) {
+      if (!c.number(v[i])) return false;
+    }
+    if (!c.line_end() || !fits(tr.ticks.size())) return false;
+    tr.ticks.push_back(static_cast<std::int32_t>(tick));  // nine digits at most: in range
+    for (int i = 0; i < tr.stride; ++i) tr.values.push_back(v[i]);
+    tr.key_locs.push_back(loc(c));
+    return true;
+  };
+  body(kw, fast, [&](const Token& t, Kw k) {
     const int stride = key_stride(k);
     if (stride == 0) return false;
     if (stride != tr.stride) {
       error("ase.syntax", t, kw_text(t) + " does not belong in *" + tr.block + "; key dropped");
       return true;
     }
+    key = k;
     std::int64_t tick = 0;
     if (!read_i64(t, tick)) return true;
     if (tick < std::numeric_limits<std::int32_t>::min() || tick > std::numeric_limits<std::int32_t>::max()) {

@@ -51,8 +51,12 @@ Mat4 convert_matrix(Axes a, const Mat4& m) {
   // numbers that is  C_glm · M_glm · C_glm⁻¹  (rows ↔ columns swap the order).
   // For D3D, C is its own inverse and this is exactly the lecture's "swap rows
   // 2 and 3, then columns 2 and 3".
-  const Mat4 c = axes_basis(a);
-  return c * m * glm::inverse(c);
+  // C is a signed permutation, so its inverse is its transpose: no glm::inverse
+  // per call (this runs once per animated node per pose).
+  static const Mat4 kC[2] = {axes_basis(Axes::kD3D), axes_basis(Axes::kGL)};
+  static const Mat4 kCt[2] = {glm::transpose(kC[0]), glm::transpose(kC[1])};
+  const int i = a == Axes::kD3D ? 0 : 1;
+  return kC[i] * m * kCt[i];
 }
 
 }  // namespace asekit

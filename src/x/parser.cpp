@@ -99,7 +99,9 @@ bool allowed_in(Kind child, Kind parent) {
     case Kind::kMeshMaterialList: case Kind::kDeclData: case Kind::kFvfData: case Kind::kSkinMeshHeader:
     case Kind::kSkinWeights:
       return parent == Kind::kMesh;
-    case Kind::kMaterial: return parent == Kind::kTop || parent == Kind::kMeshMaterialList;
+    // A Material inside a Frame (Blitz3D exporters) is a named, global material.
+    case Kind::kMaterial:
+      return parent == Kind::kTop || parent == Kind::kMeshMaterialList || parent == Kind::kFrame;
     case Kind::kTextureFilename: case Kind::kEffectInstance: return parent == Kind::kMaterial;
     case Kind::kEffectParamString: case Kind::kEffectParamDWord: case Kind::kEffectParamFloats:
       return parent == Kind::kEffectInstance;
@@ -153,13 +155,14 @@ class Reader {
   bool number(double& v) {
     for (;;) {
       const Token& t = peek();
+      // Consuming the peeked token is just dropping it (no copy).
       if (t.kind == Tok::kSep || t.kind == Tok::kGuid) {
-        next();
+        has_peek_ = false;
         continue;
       }
       if (t.kind != Tok::kNumber) return false;
       v = t.num;
-      next();
+      has_peek_ = false;
       return true;
     }
   }
@@ -341,6 +344,8 @@ void Reader::read_template(const Token& t) {
     else if (u.kind == Tok::kOther && u.text == "[" && prev != Tok::kName) in_restriction = true;
     else if (u.kind == Tok::kOther && u.text == "]") in_restriction = false;
     else if (in_restriction && u.kind == Tok::kOther && u.text == ".") decl.open = true;
+    else if (in_restriction && u.kind == Tok::kName && u.text.find_first_not_of('.') == std::string_view::npos)
+      decl.open = true;  // text "[...]" lexes as one name of dots
     else if (in_restriction && u.kind == Tok::kName) decl.restrictions.emplace_back(u.text);
     prev = u.kind;
   }
@@ -977,8 +982,10 @@ bool inflate_mszip(std::string_view body, std::string& out, Diagnostics& diags) 
     ++index;
   }
   inflateEnd(&zs);
+  // Fewer bytes than declared means lost chunks (a truncated file): an error.
   if (ok && static_cast<std::uint64_t>(total) != out.size() + 16)
-    diags.report_at_byte(Severity::kWarning, "x.inflate-size", 16,
+    diags.report_at_byte(static_cast<std::uint64_t>(total) > out.size() + 16 ? Severity::kError : Severity::kWarning,
+                         "x.inflate-size", 16,
                          fmt::format("compressed file declares {} bytes, {} inflated (+16 header)", total, out.size()));
   return ok;
 }

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <span>
+#include <string>
 
 #include "asekit/anim/model.h"
 #include "asekit/anim/pose.h"
@@ -188,6 +190,94 @@ TEST(PoseJob, BadOrderFallsBackToFileOrder) {
   s.order = {2, 1, 0};  // children first: unusable
   const PoseBindings b = PoseBindings::build(s, &s.animation.clips[0]);
   EXPECT_EQ(b.order(), (std::vector<std::int32_t>{0, 1, 2}));
+}
+
+// PoseJob's plan (fixed components folded, inline sampled / linear path,
+// axes mapped on the parts, affine products, precomputed static worlds) against
+// the plain definition: sample_local per track, convert_matrix, parent * local.
+Scene mixed_scene(Axes axes) {
+  Scene s;
+  s.axes = axes;
+  s.time.frames_per_second = 30;
+  const Mat4 projective = Mat4(Vec4(1, 0, 0, 0.1f), Vec4(0, 1, 0, 0), Vec4(0, 0, 1, 0), Vec4(1, 2, 3, 1));
+  const Mat4 rests[5] = {mat_from_rows({1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {4, 0, 0}),   // static root
+                         mat_from_rows({0, 1, 0}, {-1, 0, 0}, {0, 0, 1}, {0, 2, 0}),  // animated
+                         mat_from_rows({1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, 3}),   // static under animated
+                         projective,                                                 // non-affine, under animated
+                         mat_from_rows({2, 0, 0}, {0, 2, 0}, {0, 0, 2}, {1, 1, 1})};  // animated, scale axis
+  const std::int32_t parents[5] = {-1, 0, 1, 1, 0};
+  for (int i = 0; i < 5; ++i) {
+    Node n;
+    n.name = std::string(1, static_cast<char>('A' + i));
+    n.parent = parents[i];
+    n.local = convert_matrix(axes, rests[i]);
+    s.nodes.push_back(n);
+    s.order.push_back(i);
+  }
+  s.roots = {0};
+  Clip clip;
+  clip.end_s = 2;
+  NodeTracks b;
+  b.node = 1;
+  b.rest_position = {0, 2, 0};
+  b.position.interp = Interp::kSampled;
+  b.position.step_s = 0.25f;
+  b.position.times_s = {0, 0.25f, 1.5f, 1.75f};  // a held gap
+  b.position.values = {{0, 2, 0}, {1, 2, 0}, {1, 3, 0}, {2, 3, 1}};
+  b.rotation.interp = Interp::kSampled;
+  b.rotation.step_s = 0.25f;
+  for (int k = 0; k <= 8; ++k) {
+    b.rotation.times_s.push_back(0.25f * static_cast<float>(k));
+    b.rotation.values.push_back(quat_from_axis_angle({0.2f, -0.4f, 1.f}, 0.3f * static_cast<float>(k * k) / 8.f));
+  }
+  b.scale.interp = Interp::kLinear;  // all keys equal: folded
+  b.scale.times_s = {0, 1, 2};
+  b.scale.values = {{1, 2, 3}, {1, 2, 3}, {1, 2, 3}};
+  NodeTracks e;
+  e.node = 4;
+  e.rest_position = {1, 1, 1};
+  e.rotation.interp = Interp::kTcb;  // the general path
+  e.rotation.times_s = {0, 1, 2};
+  e.rotation.values = {Quat(1, 0, 0, 0), quat_from_axis_angle({1, 0, 0}, 1.f), quat_from_axis_angle({0, 1, 1}, 2.f)};
+  e.rotation.tcb = {TcbParams{}, TcbParams{0.2f, 0.1f, -0.3f, 0.f, 0.f}, TcbParams{}};
+  e.scale.interp = Interp::kStep;
+  e.scale.times_s = {0, 1};
+  e.scale.values = {{2, 2, 2}, {1, 3, 2}};
+  e.scale_axis.interp = Interp::kLinear;
+  e.scale_axis.times_s = {0.5f};  // one key: folded
+  e.scale_axis.values = {quat_from_axis_angle({0, 0, 1}, 0.5f)};
+  clip.tracks = {b, e};
+  s.animation.clips.push_back(clip);
+  return s;
+}
+
+TEST(PoseJob, PlanMatchesPlainEvaluation) {
+  for (const Axes axes : {Axes::kMax, Axes::kD3D, Axes::kGL}) {
+    const Scene s = mixed_scene(axes);
+    const Clip& clip = s.animation.clips[0];
+    const PoseBindings b = PoseBindings::build(s, &clip);
+    std::vector<Mat4> locals(5), worlds(5);
+    std::vector<std::uint32_t> cache(b.cache_size(), 0);
+    for (int k = -2; k <= 45; ++k) {
+      const double t = 0.05 * k;
+      for (const bool cached : {true, false}) {
+        PoseJob job{&s, &clip, &b, t, cached ? std::span<std::uint32_t>(cache) : std::span<std::uint32_t>(), locals,
+                    worlds};
+        ASSERT_TRUE(job.Run());
+        for (std::size_t i = 0; i < 5; ++i) {
+          const std::int32_t track = b.track_of_node(i);
+          const Mat4 local = track >= 0
+                                 ? convert_matrix(axes, sample_local(clip.tracks[track], static_cast<float>(t)))
+                                 : s.nodes[i].local;
+          const std::int32_t p = s.nodes[i].parent;
+          const Mat4 world = p >= 0 ? worlds[p] * local : local;
+          SCOPED_TRACE(testing::Message() << to_string(axes) << " t " << t << " node " << i);
+          expect_mat_near(locals[i], local, kExact);
+          expect_mat_near(worlds[i], world, kExact);
+        }
+      }
+    }
+  }
 }
 
 TEST(ModelInstance, InstancesShareOneModel) {

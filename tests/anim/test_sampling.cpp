@@ -143,6 +143,29 @@ TEST(Sampling, SlerpTakesShortestArc) {
   EXPECT_NEAR(std::abs(glm::dot(sample(q, 0.5f), quat_from_axis_angle({0, 0, 1}, 0.3f))), 1.f, kExact);
 }
 
+// The trig-free series (small arcs) and the trig form (wide arcs) against
+// slerp in double precision, over the whole shortest-arc range.
+TEST(Sampling, SlerpMatchesDoublePrecision) {
+  constexpr float kSlerpTol = 5e-7f;  // float rounding of unit quaternion components
+  const glm::dvec3 axis = glm::normalize(glm::dvec3(0.3, -0.5, 0.8));
+  const Quat a = glm::normalize(Quat(0.9f, 0.1f, -0.3f, 0.2f));
+  for (int k = 0; k <= 180; ++k) {
+    const double half = 1.5707 * k / 180.0;  // half of the rotation angle, up to ≈ π / 2
+    const glm::dquat d(std::cos(half), axis * std::sin(half));
+    const glm::dquat ad(a.w, a.x, a.y, a.z);
+    const glm::dquat bd = ad * d;
+    const Quat b(static_cast<float>(bd.w), static_cast<float>(bd.x), static_cast<float>(bd.y),
+                 static_cast<float>(bd.z));
+    for (int j = 0; j <= 20; ++j) {
+      const double u = j / 20.0;
+      const glm::dquat ud(std::cos(u * half), axis * std::sin(u * half));
+      const glm::dquat want = ad * ud;
+      const Quat got = slerp_shortest(a, k % 2 ? -b : b, static_cast<float>(u));
+      for (int c = 0; c < 4; ++c) EXPECT_NEAR(got[c], want[c], kSlerpTol) << "half angle " << half << " u " << u;
+    }
+  }
+}
+
 // Catmull–Rom in its polynomial form (not the Hermite basis the implementation
 // uses): TCB with T = C = B = 0 on evenly spaced keys is exactly this.
 float catmull_rom(float p0, float p1, float p2, float p3, float u) {

@@ -180,6 +180,22 @@ TEST(AseParser, MaterialsSubmaterialsAndMaps) {
   EXPECT_FALSE(plain.maps[0].has_bitmap);
 }
 
+TEST(AseParser, NumberForms) {
+  Diagnostics d("n.ase");
+  const Document doc = parse(
+      "*SCENE { *SCENE_BACKGROUND_STATIC +1.5 1e400 -1e-400\n*SCENE_AMBIENT_STATIC 1e-50 -0.0 3.4e38\n"
+      "*SCENE_FRAMESPEED 25.0000\n}\n",
+      d);
+  EXPECT_FLOAT_EQ(doc.scene.background.x, 1.5f);
+  EXPECT_TRUE(std::isinf(doc.scene.background.y));
+  EXPECT_EQ(doc.scene.background.z, 0.f);
+  EXPECT_EQ(doc.scene.ambient.x, 0.f);
+  EXPECT_FLOAT_EQ(doc.scene.ambient.z, 3.4e38f);
+  EXPECT_EQ(doc.scene.frame_speed, 25);  // integers written as floats are accepted
+  EXPECT_EQ(asekit::test::count_diag(d, "ase.non-finite"), 1u) << dump(d);
+  EXPECT_FALSE(d.has_errors()) << dump(d);
+}
+
 TEST(AseParser, MapKindNames) {
   EXPECT_STREQ(to_string(MapKind::kDiffuse), "diffuse");
   EXPECT_STREQ(to_string(MapKind::kShineStrength), "shinestrength");

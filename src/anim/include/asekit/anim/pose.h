@@ -9,7 +9,9 @@
 // Output: for every node i (Scene::nodes index), locals[i] and worlds[i] in
 // Scene::axes, with the row-vector meaning of asekit/core/math.h (world = parent
 // * local in glm). Tracks are evaluated in the source convention and converted
-// once per animated node with convert_matrix (only when axes != kMax); a node
+// once per animated node (only when axes != kMax): the sampled position,
+// rotation and scale are mapped through the axes' signed permutation before
+// composing, which equals convert_matrix of the composed local; a node
 // without a track uses Node::local as is, and a component without a track keeps
 // its rest value (NodeTracks::rest_*). Worlds are composed over Scene::order
 // (parents before children), without recursion.
@@ -28,8 +30,10 @@
 
 namespace asekit::anim {
 
-// Per-node evaluation data precomputed from a Scene and a Clip. Holds indices,
-// not pointers, so it stays valid while the Scene is not modified.
+// Per-node evaluation data precomputed from a Scene and a Clip: indices (not
+// pointers), the values of components that never change, and the worlds of
+// nodes with no animated ancestor. It stays valid while neither the Scene nor
+// the Clip is modified (moving them is fine).
 class PoseBindings {
  public:
   // `clip` may be null: the rest pose (Node::local). Tracks whose node index is
@@ -42,10 +46,43 @@ class PoseBindings {
   std::int32_t track_of_node(std::size_t node) const { return track_of_node_[node]; }
   const std::vector<std::int32_t>& order() const { return order_; }
 
+  // The evaluation plan PoseJob::Run() follows: an implementation detail, not
+  // a contract (public only so the job's helpers can name the types).
+  //
+  // How one component (position, rotation, scale, scale axis) of a track is
+  // evaluated: a value fixed for the whole clip (no keys: the rest value; one
+  // key, or all keys equal under sampled / linear / step interpolation), the
+  // inline sampled / linear path, or asekit/anim/sampling.h's sample().
+  enum class Source : std::uint8_t { kFixed, kInterpolated, kGeneral };
+  struct TrackPlan {
+    std::int32_t track = -1;  // Clip::tracks index
+    Source position = Source::kFixed, rotation = Source::kFixed, scale = Source::kFixed,
+           scale_axis = Source::kFixed;
+    Vec3 fixed_position{0.f};
+    Quat fixed_rotation{1.f, 0.f, 0.f, 0.f};
+    Vec3 fixed_scale{1.f};
+    Quat fixed_scale_axis{1.f, 0.f, 0.f, 0.f};
+  };
+  // One node in evaluation order.
+  struct Step {
+    std::int32_t node = -1;
+    std::int32_t parent = -1;       // -1: none (or out of range)
+    std::int32_t plan = -1;         // plans_ index, -1: Node::local
+    std::int32_t fixed_world = -1;  // fixed_worlds_ index when neither the node nor an ancestor is animated
+    // The local's last column (row-vector sense) is (0,0,0,1) and the node is
+    // not its own parent: the world may be written in place by a 3x4 product.
+    bool affine_local = false;
+  };
+
  private:
+  friend struct PoseJob;
+
   std::vector<std::int32_t> track_of_node_;  // Clip::tracks index or -1
   std::vector<std::int32_t> order_;          // Scene::order, or 0..n−1 when that is unusable
   std::size_t cache_size_ = 0;
+  std::vector<Step> steps_;                  // order_, with what each node needs
+  std::vector<TrackPlan> plans_;
+  std::vector<Mat4> fixed_worlds_;
 };
 
 struct PoseJob {

@@ -51,8 +51,10 @@ using asekit::rotation_from_matrix;
 using asekit::rotation_matrix;
 using asekit::TransformParts;
 
-// Spherical interpolation along the shorter arc; u in [0, 1]. Falls back to
-// normalised lerp when the quaternions are (nearly) equal.
+// Spherical interpolation along the shorter arc; u in [0, 1]. Arcs up to
+// ≈ 57° (consecutive samples) use a trig-free series, wider ones sin / acos;
+// both agree with double-precision slerp to float rounding (≈ 1e−7 per
+// component for unit inputs). u ≤ 0 returns `a` exactly.
 Quat slerp_shortest(const Quat& a, const Quat& b, float u);
 
 // Kochanek–Bartels ease (from key i's ease_out `a`, key i+1's ease_in `b`).

@@ -12,12 +12,14 @@
 //     Node::local = world · inverse(parent world) (row-vector terms).
 //   - Mesh data is in the node's LOCAL (object) space: world vertex ·
 //     inverse(NODE_TM). Triangles wind counter-clockwise seen from the front in
-//     right-handed axes (max, gl) and clockwise in d3d, i.e. as each API expects;
-//     mirrored nodes are rewound so the winding holds in world space.
+//     right-handed axes (max, gl) and clockwise in d3d, i.e. as each API expects.
+//     Mirrored nodes keep the file's corner order: the exporter already reversed
+//     it, so triangles face outward in WORLD space (verified on the corpus).
 //   - UVs: kMax keeps the file's (u, v); d3d and gl store (u, 1 − v).
 // Indices are 32-bit; -1 (kNone) means "none".
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -67,6 +69,7 @@ struct Material {
   float shine = 0.f, shine_strength = 0.f;
   float opacity = 1.f;           // 1 − MATERIAL_TRANSPARENCY
   float self_illum = 0.f;
+  Vec3 emissive{0.f};            // self-illumination colour (X: emissiveColor; ASE: 0)
   bool two_sided = false;
   std::vector<TextureMap> maps;
   std::vector<std::int32_t> submaterials;  // children in sub-material slot order
@@ -102,6 +105,27 @@ struct Mesh {
     std::vector<Vec3> normals;
   };
   std::vector<Snapshot> snapshots;
+  std::int32_t skin = kNone;           // Scene::skins index when the mesh is skinned (X SkinWeights)
+};
+
+// Skinning data of one mesh (X SkinWeights). Positions / normals of the skinned
+// Mesh are the REST mesh in bind space ("mesh space"), kept unchanged; a skinned
+// vertex is  Σ_k w_k · (v · offsets[j_k] · BoneWorld(joints[j_k]))  (row-vector),
+// i.e. glm  Σ w_k · world[joints[j]] * offsets[j] * v  (asekit/anim/skinning.h).
+// The mesh node's own world matrix is NOT applied on top (as D3DX draws it).
+// Influences: per render vertex at most 4, the 4 largest of the file's weights
+// (after merging repeats of one bone and dropping weights ≤ 0 or non-finite),
+// renormalised to sum 1; unused slots have weight 0 and joint 0. A vertex with no
+// influence at all is bound with weight 1 to an extra joint whose node is kNone
+// and whose offset is identity (it stays at its rest position).
+struct Skin {
+  std::int32_t mesh = kNone;                 // Scene::meshes index
+  std::vector<std::int32_t> joints;          // Scene::nodes index per joint (kNone: the rest joint above)
+  std::vector<Mat4> offsets;                 // per joint: inverse bind matrix (Scene::axes, row-vector meaning)
+  std::vector<std::array<std::uint16_t, 4>> joint_indices;  // per render vertex: indices into `joints`
+  std::vector<Vec4> joint_weights;           // per render vertex: weights, sum 1
+  std::uint32_t max_influences = 0;          // most non-zero weights any vertex kept (≤ 4)
+  std::uint32_t source_max_influences = 0;   // most influences any file vertex had before the reduction
 };
 
 struct Camera {
@@ -174,6 +198,7 @@ struct Scene {
   std::vector<Helper> helpers;
   std::vector<Shape> shapes;
   Animation animation;           // clips and tracks, see asekit/scene/animation.h
+  std::vector<Skin> skins;       // X skinned meshes (Mesh::skin points here)
 
   std::int32_t find_node(std::string_view name) const;  // kNone when absent
   Bounds world_bounds() const;   // bind pose, all meshes

@@ -258,7 +258,7 @@ struct Document {
   std::vector<Frame> frames;               // file order (parents first)
   std::vector<std::int32_t> root_frames;   // top-level frames
   std::vector<Mesh> meshes;                // file order; Mesh::frame says where
-  std::vector<Material> materials;         // top-level Material objects
+  std::vector<Material> materials;         // Material objects outside mesh lists (top level or in a Frame)
   std::vector<Reference> top_references;   // top-level `{ Name }` (rare)
   bool has_ticks_per_second = false;
   std::uint32_t ticks_per_second = 4800;   // AnimTicksPerSecond { DWORD }; 4800 = D3DX's default

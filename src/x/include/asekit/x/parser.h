@@ -20,7 +20,8 @@
 //     kept); a value of the wrong kind: error "x.syntax";
 //   - extra values after a known object's members: warning "x.extra-data";
 //   - unbalanced braces / truncated file: error "x.unbalanced";
-//   - corrupt compressed data: error "x.inflate"; what inflated is parsed.
+//   - corrupt compressed data: error "x.inflate"; what inflated is parsed;
+//     fewer inflated bytes than the header declares: error "x.inflate-size".
 // Separators are lenient: `,` and `;` are interchangeable and may repeat or be
 // missing between values, as real exporters write them. Template names compare
 // case-insensitively. Cross-object checks (indices, references) are import's job.

@@ -1,0 +1,216 @@
+// asekit render FILE -o OUT.png: headless pictures of a model (docs/cli.md).
+// Single frames, sequences (--frames A:B[:STEP] with {frame} in OUT) and a
+// contact sheet (--contact-sheet N). No display or X server needed.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+#include "asekit/render/offline.h"
+#include "cli_common.h"
+
+namespace asekit::cli {
+
+namespace {
+
+struct RenderArgs {
+  InputOptions in;
+  std::string output;
+  std::optional<double> frame;
+  std::optional<double> time_s;
+  std::string frames;
+  int contact_sheet = 0;
+  int columns = 0;
+  std::string size = "640x480";
+  std::string camera = "auto";
+  std::string clip;
+  bool wireframe = false, skeleton = false, no_grid = false, world_axes = false, bounds = false,
+       normals = false, no_gizmos = false, no_shading = false;
+  std::string background;
+  int samples = 4;
+};
+
+struct FrameRange {
+  double first = 0, last = 0, step = 1;
+};
+
+std::optional<FrameRange> parse_range(const std::string& s) {
+  FrameRange r;
+  double v[3] = {0, 0, 1};
+  int n = 0;
+  std::size_t pos = 0;
+  while (n < 3) {
+    const std::size_t colon = s.find(':', pos);
+    const std::string part = s.substr(pos, colon == std::string::npos ? std::string::npos : colon - pos);
+    try {
+      std::size_t used = 0;
+      v[n] = std::stod(part, &used);
+      if (used != part.size() || !std::isfinite(v[n])) return std::nullopt;
+    } catch (...) {
+      return std::nullopt;
+    }
+    ++n;
+    if (colon == std::string::npos) break;
+    pos = colon + 1;
+  }
+  if (n < 2 || v[2] <= 0 || v[1] < v[0]) return std::nullopt;
+  r.first = v[0];
+  r.last = v[1];
+  r.step = v[2];
+  return r;
+}
+
+// {frame} → the frame number, zero-padded to 4 digits so sequences sort.
+std::string frame_name(const std::string& pattern, double frame) {
+  std::string num = frame == std::floor(frame) ? fmt::format("{:04d}", static_cast<long long>(frame))
+                                               : fmt::format("{:g}", frame);
+  std::string out = pattern;
+  for (std::size_t p = out.find("{frame}"); p != std::string::npos; p = out.find("{frame}", p + num.size())) {
+    out.replace(p, 7, num);
+  }
+  return out;
+}
+
+bool write(const std::string& path, const render::Image& img) {
+  std::string err;
+  if (!render::write_png_file(path, img, &err)) {
+    std::fprintf(stderr, "%s: error: cannot write image: %s\n", printable(path).c_str(), err.c_str());
+    return false;
+  }
+  std::printf("%s\n", path.c_str());
+  return true;
+}
+
+int run_render(RenderArgs a) {
+  render::RenderOptions ro;
+  int w = 0, h = 0;
+  char x = 0;
+  if (std::sscanf(a.size.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w < 1 || h < 1 ||
+      w > 16384 || h > 16384) {
+    std::fprintf(stderr, "error: --size must be WxH, e.g. 640x480\n");
+    return kExitUsage;
+  }
+  ro.width = w;
+  ro.height = h;
+  if (!a.background.empty()) {
+    ro.background = render::parse_hex_color(a.background);
+    if (!ro.background) {
+      std::fprintf(stderr, "error: --background must be RRGGBB (hex), e.g. 202830\n");
+      return kExitUsage;
+    }
+  }
+  std::optional<FrameRange> range;
+  if (!a.frames.empty()) {
+    range = parse_range(a.frames);
+    if (!range) {
+      std::fprintf(stderr, "error: --frames must be A:B or A:B:STEP with A <= B and STEP > 0\n");
+      return kExitUsage;
+    }
+    if (a.output.find("{frame}") == std::string::npos) {
+      std::fprintf(stderr, "error: with --frames the output name must contain {frame}\n");
+      return kExitUsage;
+    }
+  }
+  if (a.contact_sheet < 0 || a.contact_sheet > 1024) {
+    std::fprintf(stderr, "error: --contact-sheet takes 1..1024 frames\n");
+    return kExitUsage;
+  }
+  ro.camera = a.camera;
+  ro.overlays.grid = !a.no_grid;
+  ro.overlays.wireframe = a.wireframe;
+  ro.overlays.skeleton = a.skeleton;
+  ro.overlays.axes = a.world_axes;
+  ro.overlays.bounds = a.bounds;
+  ro.overlays.normals = a.normals;
+  ro.overlays.gizmos = !a.no_gizmos;
+  ro.shaded = !a.no_shading;
+  ro.samples = a.samples;
+  // The import has already warned about texture paths it could not resolve.
+  ro.warn_unresolved_textures = false;
+
+  // Rendering needs right-handed Y up.
+  a.in.axes = "gl";
+  Loaded m = load_model(a.in);
+  if (!m.ok) return exit_code(m, a.in);
+  auto scene = std::make_shared<const Scene>(std::move(m.scene));
+  if (!a.clip.empty()) {
+    bool found = false;
+    for (std::size_t i = 0; i < scene->animation.clips.size(); ++i) {
+      if (scene->animation.clips[i].name == a.clip) {
+        ro.clip_index = i;
+        found = true;
+      }
+    }
+    if (!found) {
+      std::fprintf(stderr, "error: no clip named '%s'\n", printable(a.clip).c_str());
+      return kExitUsage;
+    }
+  }
+  Diagnostics rdiags(a.in.path);
+  std::string err;
+  auto r = render::HeadlessRenderer::create(scene, ro, rdiags, &err);
+  print_diagnostics(rdiags);
+  if (!r) {
+    std::fprintf(stderr, "%s: error: %s\n", printable(a.in.path).c_str(), err.c_str());
+    return err.rfind("no camera named", 0) == 0 ? kExitUsage : kExitLoadFailed;
+  }
+  const double fps = scene->time.frames_per_second > 0 ? scene->time.frames_per_second : 30.0;
+
+  if (a.contact_sheet > 0) {
+    std::vector<render::Image> frames;
+    for (double t : render::spread_times(r->start_s(), r->end_s(), a.contact_sheet)) frames.push_back(r->render(t));
+    const int cols = a.columns > 0 ? a.columns
+                                   : static_cast<int>(std::ceil(std::sqrt(static_cast<double>(a.contact_sheet))));
+    const render::Image sheet = render::make_contact_sheet(frames, cols, 4, 0x101214ff);
+    if (!write(a.output, sheet)) return kExitLoadFailed;
+    return exit_code(m, a.in);
+  }
+  if (range) {
+    // Counted, not accumulated, so a fractional step cannot drift past B.
+    const auto count = static_cast<long long>(std::floor((range->last - range->first) / range->step + 1e-9)) + 1;
+    for (long long i = 0; i < count; ++i) {
+      const double f = range->first + static_cast<double>(i) * range->step;
+      if (!write(frame_name(a.output, f), r->render(f / fps))) return kExitLoadFailed;
+    }
+    return exit_code(m, a.in);
+  }
+  double t = r->start_s();
+  if (a.frame) t = *a.frame / fps;
+  if (a.time_s) t = *a.time_s;
+  if (!write(a.output, r->render(t))) return kExitLoadFailed;
+  return exit_code(m, a.in);
+}
+
+}  // namespace
+
+void register_render(CLI::App& root, RunFn& run) {
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* cmd = root.add_subcommand("render", "Render a model to PNG without a display (headless OpenGL)");
+  add_input_options(*cmd, args->in, false);
+  cmd->add_option("-o,--output", args->output, "Output PNG (with --frames: must contain {frame})")->required();
+  auto* f = cmd->add_option("--frame", args->frame, "Frame to render (fractional allowed; default: the clip's first)");
+  auto* t = cmd->add_option("--time", args->time_s, "Time in seconds on the clip's timeline");
+  auto* fr = cmd->add_option("--frames", args->frames, "Sequence A:B[:STEP] of frames, {frame} in OUT (zero-padded to 4)");
+  auto* cs = cmd->add_option("--contact-sheet", args->contact_sheet, "One PNG with N frames of the animation in a grid");
+  f->excludes(t);
+  fr->excludes(f)->excludes(t)->excludes(cs);
+  cs->excludes(f)->excludes(t);
+  cmd->add_option("--columns", args->columns, "Contact sheet columns (default: about the square root of N)");
+  cmd->add_option("--size", args->size, "Image size WxH in pixels (default 640x480)");
+  cmd->add_option("--camera", args->camera, "auto (frames the animated model) or a camera node's name");
+  cmd->add_option("--clip", args->clip, "Clip to play (default: the first)");
+  cmd->add_flag("--wireframe", args->wireframe, "Draw mesh edges over the shaded model");
+  cmd->add_flag("--no-shading", args->no_shading, "Edges only (with --wireframe or alone)");
+  cmd->add_flag("--skeleton", args->skeleton, "Draw the node hierarchy as lines and joint markers");
+  cmd->add_flag("--no-grid", args->no_grid, "No ground grid");
+  cmd->add_flag("--world-axes", args->world_axes, "Draw the world X/Y/Z axes at the origin");
+  cmd->add_flag("--bounds", args->bounds, "Draw each mesh's bounding box");
+  cmd->add_flag("--normals", args->normals, "Draw vertex normals");
+  cmd->add_flag("--no-gizmos", args->no_gizmos, "Hide helper, shape, camera and light gizmos");
+  cmd->add_option("--background", args->background, "Background colour RRGGBB (hex, sRGB)");
+  cmd->add_option("--samples", args->samples, "Multisampling samples (default 4, 0 = off)");
+  cmd->callback([args, &run] { run = [args] { return run_render(*args); }; });
+}
+
+}  // namespace asekit::cli

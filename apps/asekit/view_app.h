@@ -1,0 +1,167 @@
+// The interactive viewer behind `asekit view` (docs/viewer.md): a GLFW window
+// (asekit/render/glfw_context.h), the renderer of asekit/render, the animation
+// Instance of asekit/anim/model.h, and Dear ImGui panels over it.
+//
+// Split by concern: view_app.cpp (loading, the frame loop, cameras,
+// screenshots), view_input.cpp (keys, mouse, the --script key injection),
+// view_panels.cpp (the ImGui windows). All of it runs on the main thread.
+// Bad input is shown in the Diagnostics panel; nothing here throws past
+// run_viewer().
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "asekit/anim/model.h"
+#include "asekit/core/diagnostics.h"
+#include "asekit/render/camera.h"
+#include "asekit/render/glfw_context.h"
+#include "asekit/render/renderer.h"
+
+namespace asekit::view {
+
+struct ViewerOptions {
+  std::string path;                     // empty: start without a model
+  std::vector<std::string> texture_dirs;
+  std::optional<double> frame;          // start paused at this frame
+  std::string clip;                     // empty: the first
+  std::string screenshot;               // with exit_after_frames: save the window here, then exit
+  int exit_after_frames = 0;            // 0: run until the window is closed
+  std::string script;                   // keys injected one per frame ("W,G,space", docs/viewer.md)
+  std::string state_json;               // on exit, write the viewer's state here (tests)
+  int width = 1280, height = 720;
+};
+
+// Exit codes (docs/viewer.md): 0; 1 when no window can be opened, the
+// screenshot cannot be written, or FILE does not exist in automated mode.
+int run_viewer(const ViewerOptions& options);
+
+// One key as the script and the GLFW callback deliver it.
+struct KeyEvent {
+  int key = 0;   // GLFW_KEY_*
+  int mods = 0;  // GLFW_MOD_*
+};
+// Parses "W,G,space,shift+left,wait" (case-insensitive names); false with a
+// message naming the bad token.
+bool parse_key_script(const std::string& script, std::vector<KeyEvent>& out, std::string* error);
+
+enum class CameraMode { kOrbit, kFly, kFile };
+
+class Viewer {
+ public:
+  explicit Viewer(ViewerOptions options) : opt_(std::move(options)) {}
+  ~Viewer();
+  int run();
+
+  // Input (view_input.cpp); public for the GLFW callbacks.
+  void on_key(const KeyEvent& e);
+  void on_mouse_button(int button, int action, int mods);
+  void on_cursor(double x, double y);
+  void on_scroll(double dy);
+  void on_drop(const std::string& path);
+
+ private:
+  struct Loaded;    // a model and everything built from it
+  struct Thumb {    // material map thumbnail (viewer-owned GL texture)
+    std::string path;
+    std::uint32_t texture = 0;
+    int width = 0, height = 0;
+    std::string error;
+  };
+
+  // view_app.cpp
+  bool init_window(std::string* error);
+  void shutdown();
+  void open(const std::string& path);   // replaces the model; errors go to the panel
+  void reload();
+  void poll_file_change();
+  void select_clip(std::size_t index);
+  void frame_model();
+  void cycle_camera();
+  render::ViewCamera current_camera(float aspect) const;
+  void advance(double dt_s);
+  void draw_frame();
+  bool save_screenshot(const std::string& path);
+  std::string next_screenshot_name() const;
+  void write_state_json(const std::string& path) const;
+  const Thumb* thumbnail(const std::string& path);
+  void free_thumbnails();
+  void status(std::string message);
+
+  // view_input.cpp
+  void fly_move(double dt_s);
+
+  // view_panels.cpp
+  void draw_ui();
+  void ui_menu();
+  void ui_scene_panel();
+  void ui_node_tree(std::int32_t node);
+  void ui_node_details();
+  void ui_materials();
+  void ui_timeline();
+  void ui_file_browser();
+  void ui_stats();
+  void ui_help();
+  void ui_diagnostics();
+
+  ViewerOptions opt_;
+  std::unique_ptr<render::WindowContext> ctx_;
+  std::unique_ptr<render::Renderer> renderer_;
+  bool imgui_ready_ = false;
+
+  std::unique_ptr<Loaded> model_;      // null when nothing is loaded
+  std::string path_;                   // what open() was last given
+  Diagnostics diags_;                  // of the last open() (load + GPU upload)
+  bool load_failed_ = false;
+  std::optional<std::filesystem::file_time_type> mtime_;
+  double next_poll_s_ = 0.0;
+  std::vector<Thumb> thumbs_;
+
+  render::Overlays overlays_;
+  bool shaded_ = true;
+  CameraMode camera_mode_ = CameraMode::kOrbit;
+  std::int32_t file_camera_ = kNone;   // node index in kFile mode
+  render::OrbitCamera orbit_;
+  anim::PlayMode play_mode_ = anim::PlayMode::kLoop;
+  double speed_ = 1.0;
+
+  // Mouse drag state.
+  bool dragging_orbit_ = false, dragging_pan_ = false, dragging_dolly_ = false;
+  double mouse_x_ = 0, mouse_y_ = 0;
+
+  bool show_help_ = false, show_browser_ = false, show_panels_ = true;
+  std::filesystem::path browser_dir_;
+  std::string status_;
+  double status_until_s_ = 0.0;
+
+  // Stats.
+  double fps_ = 0.0, frame_ms_ = 0.0;
+  render::FrameStats stats_;
+  std::uint64_t frames_drawn_ = 0;
+  double now_s_ = 0.0;
+
+  std::vector<KeyEvent> script_;
+  std::size_t script_pos_ = 0;
+  std::string pending_open_;           // from drag-and-drop / the browser, opened between frames
+  bool want_screenshot_ = false;
+  int exit_code_ = 0;
+};
+
+struct Viewer::Loaded {
+  std::shared_ptr<const Scene> scene;
+  std::shared_ptr<const anim::Model> model;
+  std::unique_ptr<anim::Instance> instance;
+  std::unique_ptr<render::SceneGpu> gpu;
+  std::unique_ptr<render::InstanceGpu> dynamic;
+  std::size_t clip_index = 0;
+  Bounds bounds;                        // animated bounds of the clip
+  std::vector<std::int32_t> cameras;    // camera nodes, file order
+  std::uint64_t triangles = 0;
+};
+
+}  // namespace asekit::view

@@ -1,0 +1,784 @@
+// Scene → glTF 2.0. The Scene is already in glTF's axes (kGL), so this file
+// only re-packs data; the few places where glTF's rules differ from asekit's
+// (camera view axis, mirrored winding, skinned mesh nodes) are commented where
+// they are handled. Mapping and tolerances: docs/gltf.md.
+#include "asekit/gltf/export.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <span>
+#include <tuple>
+
+#include "asekit/anim/pose.h"
+#include "asekit/core/diagnostics.h"
+
+namespace asekit::gltf {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+constexpr int kFloat = 5126, kUByte = 5121, kUShort = 5123, kUInt = 5125;
+constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
+// Below this a local's upper 3x3 is taken as exactly T·R·S (shear-free).
+constexpr float kTrsResidual = 1e-4f;
+
+// Floats as JSON numbers that print as the shortest decimal of the float, not
+// of the double it widens to.
+double num(float v) {
+  if (!std::isfinite(v)) return 0.0;
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::strtod(std::string(buf, r.ptr).c_str(), nullptr);
+}
+
+Json vec(std::initializer_list<float> v) {
+  Json a = Json::array();
+  for (float f : v) a.push_back(num(f));
+  return a;
+}
+
+bool finite3(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// A local (glm column-vector) matrix as glTF TRS: T·R·S with unit R; a
+// negative determinant becomes a negative scale on all three axes so that R
+// stays a proper rotation (glTF allows negative scale).
+struct Trs {
+  Vec3 t{0.f};
+  Quat r{1.f, 0.f, 0.f, 0.f};
+  Vec3 s{1.f};
+  float residual = 0.f;
+};
+
+Trs decompose_trs(const Mat4& m) {
+  Trs out;
+  out.t = Vec3(m[3]);
+  const glm::mat3 a(m);
+  const float sign = glm::determinant(a) < 0.f ? -1.f : 1.f;
+  bool degenerate = false;
+  for (int i = 0; i < 3; ++i) {
+    const float len = glm::length(a[i]);
+    out.s[i] = sign * len;
+    if (!(len > 1e-12f) || !std::isfinite(len)) degenerate = true;
+  }
+  if (!degenerate) {
+    const Vec3 x = glm::normalize(a[0] / out.s.x);
+    const Vec3 y1 = a[1] / out.s.y;
+    const Vec3 y = glm::normalize(y1 - glm::dot(y1, x) * x);
+    const glm::mat3 rot(x, y, glm::cross(x, y));
+    out.r = glm::normalize(glm::quat_cast(rot));
+    if (!std::isfinite(out.r.w) || !std::isfinite(out.r.x) || !std::isfinite(out.r.y) || !std::isfinite(out.r.z))
+      out.r = Quat(1.f, 0.f, 0.f, 0.f);
+  } else {
+    for (int i = 0; i < 3; ++i)
+      if (!std::isfinite(out.s[i])) out.s[i] = 0.f;
+  }
+  const glm::mat3 back = glm::mat3_cast(out.r) * glm::mat3(out.s.x, 0.f, 0.f, 0.f, out.s.y, 0.f, 0.f, 0.f, out.s.z);
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) {
+      const float d = std::abs(back[c][r] - a[c][r]);
+      out.residual = std::max(out.residual, std::isfinite(d) ? d : 1e30f);
+    }
+  if (!finite3(out.t)) out.t = Vec3(0.f);
+  return out;
+}
+
+class Builder {
+ public:
+  Builder(const Scene& s, const ExportOptions& o) : scene_(s), opt_(o) {}
+  ExportResult run();
+
+ private:
+  // Binary buffer.
+  int add_view(const void* data, std::size_t size, int target) {
+    while (bin_.size() % 4 != 0) bin_.push_back('\0');
+    Json v = {{"buffer", 0}, {"byteOffset", bin_.size()}, {"byteLength", size}};
+    if (target != 0) v["target"] = target;
+    bin_.append(static_cast<const char*>(data), size);
+    views_.push_back(std::move(v));
+    return static_cast<int>(views_.size() - 1);
+  }
+  int add_accessor(int view, int component, std::size_t count, const char* type, Json min = {}, Json max = {},
+                   bool normalized = false) {
+    Json a = {{"bufferView", view}, {"componentType", component}, {"count", count}, {"type", type}};
+    if (normalized) a["normalized"] = true;
+    if (!min.is_null()) a["min"] = std::move(min);
+    if (!max.is_null()) a["max"] = std::move(max);
+    accessors_.push_back(std::move(a));
+    return static_cast<int>(accessors_.size() - 1);
+  }
+  int vec3_accessor(std::span<const Vec3> v, int target, bool with_bounds) {
+    const int view = add_view(v.data(), v.size_bytes(), target);
+    if (!with_bounds) return add_accessor(view, kFloat, v.size(), "VEC3");
+    Vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    for (const Vec3& p : v) {
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+    return add_accessor(view, kFloat, v.size(), "VEC3", vec({lo.x, lo.y, lo.z}), vec({hi.x, hi.y, hi.z}));
+  }
+
+  void warn(std::string w) {
+    if (warned_.insert(w).second) result_.warnings.push_back(std::move(w));
+  }
+
+  int material(std::int32_t index);
+  int texture(const TextureMap& map);
+  int mesh(std::int32_t mesh_index, bool flip, bool skinned);
+  void cameras_and_lights();
+  void skins();
+  void animations();
+  Json node_json(std::int32_t i);
+
+  const Scene& scene_;
+  const ExportOptions& opt_;
+  ExportResult result_;
+  std::set<std::string> warned_;
+  std::string bin_;
+  Json views_ = Json::array(), accessors_ = Json::array(), meshes_ = Json::array(), materials_ = Json::array(),
+       textures_ = Json::array(), images_ = Json::array(), nodes_ = Json::array(), cameras_ = Json::array(),
+       lights_ = Json::array(), skins_ = Json::array(), animations_ = Json::array();
+  std::vector<int> roots_;
+  std::map<std::int32_t, int> material_of_;
+  std::map<std::string, int> texture_of_;
+  std::map<std::tuple<std::int32_t, bool, bool>, int> mesh_of_;
+  std::set<std::string> extensions_;
+  std::vector<int> morph_node_;     // per Scene mesh: glTF node that shows its morph targets, −1
+  std::vector<int> morph_targets_;  // per Scene mesh: morph target count
+  std::vector<std::vector<int>> children_;  // per Scene node
+  std::vector<bool> animated_;              // per Scene node: has a track in some clip
+};
+
+// ---- materials -----------------------------------------------------------
+
+// Max / D3D material → metallic-roughness (docs/gltf.md "Materials").
+int Builder::material(std::int32_t index) {
+  if (index < 0 || static_cast<std::size_t>(index) >= scene_.materials.size()) return -1;
+  if (auto it = material_of_.find(index); it != material_of_.end()) return it->second;
+  const Material& m = scene_.materials[static_cast<std::size_t>(index)];
+  const auto clamp01 = [](float v) { return std::isfinite(v) ? std::clamp(v, 0.f, 1.f) : 0.f; };
+  const float alpha = clamp01(m.opacity);
+  Json pbr = {{"baseColorFactor", vec({clamp01(m.diffuse.r), clamp01(m.diffuse.g), clamp01(m.diffuse.b), alpha})},
+              {"metallicFactor", 0.0}};
+  // Glossiness (shine) only matters when the highlight is visible at all.
+  const float level = clamp01(m.shine_strength);
+  const bool has_specular = level > 0.f && (m.specular.r + m.specular.g + m.specular.b) > 0.f;
+  const float roughness = has_specular ? std::clamp(1.f - clamp01(m.shine), 0.f, 1.f) : 1.f;
+  pbr["roughnessFactor"] = num(roughness);
+  Json out = {{"name", m.name}};
+  Json ext = Json::object();
+  for (const TextureMap& map : m.maps) {
+    if (map.resolved.empty()) continue;
+    if (map.kind == "diffuse" && !pbr.contains("baseColorTexture")) {
+      const int t = texture(map);
+      if (t >= 0) pbr["baseColorTexture"] = {{"index", t}};
+    } else {
+      warn("material \"" + printable(m.name) + "\": " + map.kind + " map not exported (no glTF core equivalent)");
+    }
+  }
+  out["pbrMetallicRoughness"] = std::move(pbr);
+  Vec3 emissive = m.emissive;
+  if (emissive == Vec3(0.f) && m.self_illum > 0.f) emissive = m.diffuse * clamp01(m.self_illum);
+  if (emissive != Vec3(0.f))
+    out["emissiveFactor"] = vec({clamp01(emissive.r), clamp01(emissive.g), clamp01(emissive.b)});
+  if (alpha < 1.f) out["alphaMode"] = "BLEND";
+  if (m.two_sided) out["doubleSided"] = true;
+  // KHR_materials_specular keeps the coloured specular of Max / D3D, which the
+  // core model (a fixed dielectric F0 of 0.04) cannot express.
+  if (has_specular) {
+    ext["KHR_materials_specular"] = {
+        {"specularFactor", num(level)},
+        {"specularColorFactor", vec({clamp01(m.specular.r), clamp01(m.specular.g), clamp01(m.specular.b)})}};
+    extensions_.insert("KHR_materials_specular");
+  }
+  if (!ext.empty()) out["extensions"] = std::move(ext);
+  materials_.push_back(std::move(out));
+  const int k = static_cast<int>(materials_.size() - 1);
+  material_of_[index] = k;
+  return k;
+}
+
+int Builder::texture(const TextureMap& map) {
+  if (auto it = texture_of_.find(map.resolved); it != texture_of_.end()) return it->second;
+  int result = -1;
+  std::string bytes, png, mime;
+  if (!opt_.read_file) {
+    warn("texture \"" + printable(map.resolved) + "\" not exported (no file reader)");
+  } else if (!opt_.read_file(map.resolved, bytes)) {
+    warn("texture \"" + printable(map.resolved) + "\" cannot be read: not exported");
+  } else if (!to_gltf_image(bytes, png, mime)) {
+    warn("texture \"" + printable(map.resolved) + "\": format not supported by glTF and not decodable (DDS?): not exported");
+  } else {
+    Json image = Json::object();
+    const std::size_t k = images_.size();
+    if (opt_.binary) {
+      image["bufferView"] = add_view(png.data(), png.size(), 0);
+      image["mimeType"] = mime;
+    } else {
+      const std::string name = opt_.stem + "_" + std::to_string(k) + (mime == "image/png" ? ".png" : ".jpg");
+      image["uri"] = name;  // stems are sanitised by the caller (docs/gltf.md)
+      result_.files.push_back({name, std::move(png)});
+    }
+    const std::size_t slash = map.resolved.find_last_of("/\\");
+    image["name"] = slash == std::string::npos ? map.resolved : map.resolved.substr(slash + 1);
+    images_.push_back(std::move(image));
+    textures_.push_back({{"sampler", 0}, {"source", k}});
+    result = static_cast<int>(textures_.size() - 1);
+  }
+  texture_of_[map.resolved] = result;
+  return result;
+}
+
+// ---- meshes ----------------------------------------------------------------
+
+int Builder::mesh(std::int32_t mesh_index, bool flip, bool skinned) {
+  const auto key = std::make_tuple(mesh_index, flip, skinned);
+  if (auto it = mesh_of_.find(key); it != mesh_of_.end()) return it->second;
+  const Mesh& m = scene_.meshes[static_cast<std::size_t>(mesh_index)];
+  int result = -1;
+  const std::size_t n = m.positions.size();
+  if (n == 0 || m.indices.size() < 3) {
+    mesh_of_[key] = result;
+    return result;
+  }
+  // Attributes shared by all primitives of the mesh.
+  std::vector<Vec3> pos(m.positions);
+  bool bad = false;
+  for (Vec3& p : pos)
+    if (!finite3(p)) p = Vec3(0.f), bad = true;
+  if (bad) warn("mesh of node with non-finite positions: those vertices written at the origin");
+  Json attrs = {{"POSITION", vec3_accessor(pos, kArrayBuffer, true)}};
+  if (m.normals.size() == n) {
+    std::vector<Vec3> nor(m.normals);
+    for (Vec3& v : nor) {
+      const float len = glm::length(v);
+      // glTF requires unit normals; a degenerate one gets an arbitrary unit axis.
+      v = (len > 1e-20f && std::isfinite(len)) ? v / len : Vec3(0.f, 1.f, 0.f);
+    }
+    attrs["NORMAL"] = vec3_accessor(nor, kArrayBuffer, false);
+  }
+  for (std::size_t c = 0; c < m.uvs.size(); ++c) {
+    if (m.uvs[c].size() != n) continue;
+    std::vector<Vec2> uv(m.uvs[c]);
+    for (Vec2& t : uv)
+      if (!std::isfinite(t.x) || !std::isfinite(t.y)) t = Vec2(0.f);
+    const int view = add_view(uv.data(), uv.size() * sizeof(Vec2), kArrayBuffer);
+    attrs["TEXCOORD_" + std::to_string(c)] = add_accessor(view, kFloat, n, "VEC2");
+  }
+  if (m.colors.size() == n) {
+    std::vector<Vec4> col(m.colors);
+    for (Vec4& c : col)
+      for (int i = 0; i < 4; ++i) c[i] = std::isfinite(c[i]) ? std::clamp(c[i], 0.f, 1.f) : 1.f;
+    const int view = add_view(col.data(), col.size() * sizeof(Vec4), kArrayBuffer);
+    attrs["COLOR_0"] = add_accessor(view, kFloat, n, "VEC4");
+  }
+  if (skinned && m.skin >= 0 && static_cast<std::size_t>(m.skin) < scene_.skins.size()) {
+    const Skin& sk = scene_.skins[static_cast<std::size_t>(m.skin)];
+    if (sk.joint_indices.size() == n && sk.joint_weights.size() == n) {
+      std::vector<std::array<std::uint16_t, 4>> joints(sk.joint_indices);
+      std::vector<Vec4> weights(n);
+      for (std::size_t v = 0; v < n; ++v) {
+        // Renormalised in double: the validator checks the sum at float precision.
+        double w[4], sum = 0.0;
+        for (int k = 0; k < 4; ++k) {
+          w[k] = std::isfinite(sk.joint_weights[v][k]) ? std::max(0.0, double(sk.joint_weights[v][k])) : 0.0;
+          if (joints[v][k] >= sk.joints.size()) w[k] = 0.0;
+          sum += w[k];
+        }
+        if (!(sum > 0.0)) w[0] = sum = 1.0, joints[v] = {0, 0, 0, 0};
+        for (int k = 0; k < 4; ++k) {
+          weights[v][k] = static_cast<float>(w[k] / sum);
+          if (weights[v][k] == 0.f) joints[v][k] = 0;
+        }
+      }
+      attrs["JOINTS_0"] = add_accessor(add_view(joints.data(), joints.size() * 8, kArrayBuffer), kUShort, n, "VEC4");
+      attrs["WEIGHTS_0"] =
+          add_accessor(add_view(weights.data(), weights.size() * sizeof(Vec4), kArrayBuffer), kFloat, n, "VEC4");
+    }
+  }
+  // MESH_ANIMATION snapshots as morph targets: target k = snapshot k − rest, so
+  // one-hot weights reproduce a snapshot and linear weights asekit's blend.
+  Json targets = Json::array();
+  if (!skinned && !m.snapshots.empty() && m.snapshots.size() <= 1024) {
+    bool fits = true;
+    for (const Mesh::Snapshot& s : m.snapshots) fits = fits && s.positions.size() == n;
+    for (std::size_t k = 0; fits && k < m.snapshots.size(); ++k) {
+      const Mesh::Snapshot& s = m.snapshots[k];
+      std::vector<Vec3> d(n);
+      for (std::size_t v = 0; v < n; ++v) {
+        d[v] = s.positions[v] - pos[v];
+        if (!finite3(d[v])) d[v] = Vec3(0.f);
+      }
+      Json t = {{"POSITION", vec3_accessor(d, kArrayBuffer, true)}};
+      if (attrs.contains("NORMAL") && s.normals.size() == n) {
+        for (std::size_t v = 0; v < n; ++v) {
+          const float len = glm::length(s.normals[v]);
+          Vec3 a = len > 1e-20f ? s.normals[v] / len : Vec3(0.f, 1.f, 0.f);
+          const float len0 = glm::length(m.normals[v]);
+          const Vec3 b = len0 > 1e-20f ? m.normals[v] / len0 : Vec3(0.f, 1.f, 0.f);
+          d[v] = finite3(a - b) ? a - b : Vec3(0.f);
+        }
+        t["NORMAL"] = vec3_accessor(d, kArrayBuffer, false);
+      }
+      targets.push_back(std::move(t));
+    }
+    if (!fits) targets = Json::array();
+  } else if (!m.snapshots.empty()) {
+    warn("vertex animation of a skinned or very long mesh animation not exported");
+  }
+
+  Json prims = Json::array();
+  for (const Submesh& sm : m.submeshes) {
+    if (sm.index_count < 3 || std::size_t(sm.first_index) + sm.index_count > m.indices.size()) continue;
+    const std::uint32_t count = sm.index_count - sm.index_count % 3;
+    std::span<const std::uint32_t> src(m.indices.data() + sm.first_index, count);
+    std::uint32_t hi = 0;
+    for (std::uint32_t i : src) hi = std::max(hi, i);
+    if (hi >= n) {
+      warn("submesh with out-of-range indices skipped");
+      continue;
+    }
+    // Smallest type whose primitive-restart value (all ones) is never used.
+    int view = 0, type = kUInt;
+    if (hi < 0xFFu) {
+      std::vector<std::uint8_t> idx(count);
+      for (std::uint32_t i = 0; i < count; i += 3) {
+        idx[i] = static_cast<std::uint8_t>(src[i]);
+        idx[i + 1] = static_cast<std::uint8_t>(src[flip ? i + 2 : i + 1]);
+        idx[i + 2] = static_cast<std::uint8_t>(src[flip ? i + 1 : i + 2]);
+      }
+      view = add_view(idx.data(), idx.size(), kElementArrayBuffer), type = kUByte;
+    } else if (hi < 0xFFFFu) {
+      std::vector<std::uint16_t> idx(count);
+      for (std::uint32_t i = 0; i < count; i += 3) {
+        idx[i] = static_cast<std::uint16_t>(src[i]);
+        idx[i + 1] = static_cast<std::uint16_t>(src[flip ? i + 2 : i + 1]);
+        idx[i + 2] = static_cast<std::uint16_t>(src[flip ? i + 1 : i + 2]);
+      }
+      view = add_view(idx.data(), idx.size() * 2, kElementArrayBuffer), type = kUShort;
+    } else if (flip) {
+      std::vector<std::uint32_t> idx(count);
+      for (std::uint32_t i = 0; i < count; i += 3) idx[i] = src[i], idx[i + 1] = src[i + 2], idx[i + 2] = src[i + 1];
+      view = add_view(idx.data(), idx.size() * 4, kElementArrayBuffer);
+    } else {
+      view = add_view(src.data(), src.size_bytes(), kElementArrayBuffer);
+    }
+    Json p = {{"attributes", attrs}, {"indices", add_accessor(view, type, count, "SCALAR")}, {"mode", 4}};
+    const int mat = material(sm.material);
+    if (mat >= 0) p["material"] = mat;
+    if (!targets.empty()) p["targets"] = targets;
+    prims.push_back(std::move(p));
+  }
+  if (!prims.empty()) {
+    Json j = {{"primitives", std::move(prims)}};
+    if (!targets.empty()) {
+      j["weights"] = std::vector<double>(targets.size(), 0.0);
+      morph_targets_[static_cast<std::size_t>(mesh_index)] = static_cast<int>(targets.size());
+    }
+    meshes_.push_back(std::move(j));
+    result = static_cast<int>(meshes_.size() - 1);
+  }
+  mesh_of_[key] = result;
+  return result;
+}
+
+// ---- nodes -----------------------------------------------------------------
+
+void put_trs(Json& j, const Trs& t) {
+  if (t.t != Vec3(0.f)) j["translation"] = vec({t.t.x, t.t.y, t.t.z});
+  if (t.r != Quat(1.f, 0.f, 0.f, 0.f)) j["rotation"] = vec({t.r.x, t.r.y, t.r.z, t.r.w});
+  if (t.s != Vec3(1.f)) j["scale"] = vec({t.s.x, t.s.y, t.s.z});
+}
+
+Json Builder::node_json(std::int32_t i) {
+  const Node& n = scene_.nodes[static_cast<std::size_t>(i)];
+  Json j = {{"name", n.name}};
+  const Trs trs = decompose_trs(n.local);
+  const bool animated = animated_[static_cast<std::size_t>(i)];
+  if (trs.residual > kTrsResidual * std::max(1.f, std::abs(glm::determinant(glm::mat3(n.local)))) && !animated) {
+    // Shear: glTF's `matrix` holds any affine matrix, column-major as asekit's.
+    Json m = Json::array();
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) m.push_back(num(c == 3 || r < 3 ? n.local[c][r] : 0.f));
+    m[15] = 1.0;
+    j["matrix"] = std::move(m);
+  } else {
+    put_trs(j, trs);
+  }
+  if (n.mesh >= 0 && static_cast<std::size_t>(n.mesh) < scene_.meshes.size()) {
+    const Mesh& m = scene_.meshes[static_cast<std::size_t>(n.mesh)];
+    const bool skinned = m.skin >= 0 && static_cast<std::size_t>(m.skin) < scene_.skins.size();
+    if (!skinned) {
+      // asekit keeps mirrored nodes' triangles facing outward in WORLD space;
+      // glTF reverses the front face of negative-determinant nodes itself, so
+      // the local order must be counter-clockwise: rewind once here.
+      const int k = mesh(n.mesh, det3(n.world) < 0.f, false);
+      if (k >= 0) {
+        j["mesh"] = k;
+        if (morph_targets_[static_cast<std::size_t>(n.mesh)] > 0 && morph_node_[static_cast<std::size_t>(n.mesh)] < 0)
+          morph_node_[static_cast<std::size_t>(n.mesh)] = i;
+      }
+    }
+  }
+  if (!children_[static_cast<std::size_t>(i)].empty()) j["children"] = children_[static_cast<std::size_t>(i)];
+  return j;
+}
+
+// glTF cameras and lights look down their node's −Z with +Y up; a Max node
+// converted to GL axes looks down local −Y with −Z up. A child node turned by
+// −90° about X carries the camera / light.
+const Quat kViewFix = glm::angleAxis(-glm::half_pi<float>(), Vec3(1.f, 0.f, 0.f));
+
+void Builder::cameras_and_lights() {
+  for (std::size_t i = 0; i < scene_.nodes.size(); ++i) {
+    const Node& n = scene_.nodes[i];
+    Json child = {{"name", n.name + ".view"}, {"rotation", vec({kViewFix.x, kViewFix.y, kViewFix.z, kViewFix.w})}};
+    if (n.camera >= 0 && static_cast<std::size_t>(n.camera) < scene_.cameras.size()) {
+      const Camera& c = scene_.cameras[static_cast<std::size_t>(n.camera)];
+      float yfov = c.fov_y;
+      if (!(yfov > 1e-4f && yfov < 3.14f)) yfov = 0.7854f;
+      float znear = c.near_clip > 1e-6f ? c.near_clip : 0.01f;
+      float zfar = c.far_clip > znear ? c.far_clip : znear * 1000.f;
+      Json persp = {{"yfov", num(yfov)}, {"znear", num(znear)}, {"zfar", num(zfar)}};
+      if (c.fov_x > 1e-4f && c.fov_x < 3.14f)
+        persp["aspectRatio"] = num(std::tan(c.fov_x * 0.5f) / std::tan(yfov * 0.5f));
+      cameras_.push_back({{"name", n.name}, {"type", "perspective"}, {"perspective", persp}});
+      child["camera"] = cameras_.size() - 1;
+      child["extras"] = {{"asekit", {{"source_node", i}, {"role", "camera"}}}};
+    } else if (n.light >= 0 && static_cast<std::size_t>(n.light) < scene_.lights.size()) {
+      const Light& l = scene_.lights[static_cast<std::size_t>(n.light)];
+      Json lj = {{"name", n.name},
+                 {"color", vec({std::max(0.f, l.color.r), std::max(0.f, l.color.g), std::max(0.f, l.color.b)})},
+                 {"intensity", num(std::isfinite(l.intensity) ? std::max(0.f, l.intensity) : 1.f)}};
+      if (l.type == LightType::kOmni) {
+        lj["type"] = "point";
+      } else if (l.type == LightType::kDirectional) {
+        lj["type"] = "directional";
+      } else {
+        lj["type"] = "spot";
+        // Max's hotspot / falloff are full cone angles; glTF wants half angles
+        // with 0 ≤ inner < outer ≤ π/2.
+        const float outer = std::clamp(l.falloff * 0.5f, 1e-3f, glm::half_pi<float>());
+        const float inner = std::clamp(l.hotspot * 0.5f, 0.f, outer * 0.999f);
+        lj["spot"] = {{"innerConeAngle", num(inner)}, {"outerConeAngle", num(outer)}};
+      }
+      if (!l.enabled) lj["extras"] = {{"enabled", false}};
+      lights_.push_back(std::move(lj));
+      child["extensions"] = {{"KHR_lights_punctual", {{"light", lights_.size() - 1}}}};
+      child["extras"] = {{"asekit", {{"source_node", i}, {"role", "light"}}}};
+      extensions_.insert("KHR_lights_punctual");
+    } else {
+      continue;
+    }
+    nodes_.push_back(std::move(child));
+    nodes_[i]["children"].push_back(nodes_.size() - 1);
+  }
+}
+
+// Skinned meshes go to extra ROOT nodes without a transform: glTF ignores the
+// transform of a skinned mesh node (as asekit does) and the validator warns
+// when such a node is not a root or has one.
+void Builder::skins() {
+  for (std::size_t si = 0; si < scene_.skins.size(); ++si) {
+    const Skin& sk = scene_.skins[si];
+    if (sk.mesh < 0 || static_cast<std::size_t>(sk.mesh) >= scene_.meshes.size() || sk.joints.empty() ||
+        sk.offsets.size() != sk.joints.size())
+      continue;
+    std::int32_t owner = kNone;
+    for (std::size_t i = 0; i < scene_.nodes.size() && owner == kNone; ++i)
+      if (scene_.nodes[i].mesh == sk.mesh) owner = static_cast<std::int32_t>(i);
+    const auto top = [&](std::int32_t i) {
+      for (int guard = 0; guard < 100000 && scene_.nodes[static_cast<std::size_t>(i)].parent != kNone; ++guard)
+        i = scene_.nodes[static_cast<std::size_t>(i)].parent;
+      return i;
+    };
+    std::int32_t root = kNone;
+    bool common = true;
+    for (std::int32_t j : sk.joints) {
+      if (j == kNone) continue;
+      const std::int32_t t = top(j);
+      if (root == kNone) root = t;
+      common = common && t == root;
+    }
+    std::vector<int> joints;
+    std::vector<Mat4> ibm(sk.offsets);
+    for (std::size_t k = 0; k < sk.joints.size(); ++k) {
+      if (sk.joints[k] != kNone) {
+        joints.push_back(sk.joints[k]);
+        continue;
+      }
+      // The rest joint: a node whose world is the identity at rest, under the
+      // joints' root so that the skin keeps one common root.
+      Json rest = {{"name", "asekit.rest_joint"}, {"extras", {{"asekit", {{"role", "rest_joint"}}}}}};
+      if (root != kNone) {
+        put_trs(rest, decompose_trs(glm::inverse(scene_.nodes[static_cast<std::size_t>(root)].world)));
+        nodes_.push_back(std::move(rest));
+        nodes_[static_cast<std::size_t>(root)]["children"].push_back(nodes_.size() - 1);
+      } else {
+        nodes_.push_back(std::move(rest));
+        roots_.push_back(static_cast<int>(nodes_.size() - 1));
+      }
+      joints.push_back(static_cast<int>(nodes_.size() - 1));
+    }
+    Json skin = {{"joints", joints},
+                 {"inverseBindMatrices",
+                  add_accessor(add_view(ibm.data(), ibm.size() * sizeof(Mat4), 0), kFloat, ibm.size(), "MAT4")}};
+    if (common && root != kNone) skin["skeleton"] = root;
+    if (owner != kNone) skin["name"] = scene_.nodes[static_cast<std::size_t>(owner)].name;
+    skins_.push_back(std::move(skin));
+    const int k = mesh(sk.mesh, false, true);
+    if (k < 0) continue;
+    Json node = {{"name", (owner != kNone ? scene_.nodes[static_cast<std::size_t>(owner)].name : std::string("mesh")) +
+                              ".skinned"},
+                 {"mesh", k},
+                 {"skin", skins_.size() - 1},
+                 {"extras", {{"asekit", {{"source_node", owner}, {"role", "skinned_mesh"}}}}}};
+    nodes_.push_back(std::move(node));
+    roots_.push_back(static_cast<int>(nodes_.size() - 1));
+  }
+}
+
+// ---- animation ---------------------------------------------------------------
+
+void collect_times(const std::vector<float>& t, std::vector<double>& out) { out.insert(out.end(), t.begin(), t.end()); }
+
+void Builder::animations() {
+  const double rate = opt_.sample_rate > 0.0 ? opt_.sample_rate
+                      : scene_.time.frames_per_second > 0.0 ? scene_.time.frames_per_second
+                                                            : 30.0;
+  std::vector<Mat4> locals(scene_.nodes.size()), worlds(scene_.nodes.size());
+  for (std::size_t ci = 0; ci < scene_.animation.clips.size(); ++ci) {
+    const Clip& clip = scene_.animation.clips[ci];
+    const double t0 = std::isfinite(clip.start_s) ? clip.start_s : 0.0;
+    const double t1 = std::isfinite(clip.end_s) && clip.end_s > t0 ? clip.end_s : t0;
+    // Sample times: every key inside the clip (linear keys are then exact)
+    // plus a uniform grid for the curves between (TCB, Bezier, steps).
+    std::vector<double> times = {t0, t1};
+    for (const NodeTracks& tr : clip.tracks) {
+      collect_times(tr.position.times_s, times);
+      collect_times(tr.rotation.times_s, times);
+      collect_times(tr.scale.times_s, times);
+      collect_times(tr.scale_axis.times_s, times);
+      // Held keys jump: a sample just before each key keeps the step sharp.
+      if (tr.position.interp == Interp::kStep || tr.rotation.interp == Interp::kStep ||
+          tr.scale.interp == Interp::kStep) {
+        for (float k : tr.position.times_s) times.push_back(double(k) - 1e-4);
+        for (float k : tr.rotation.times_s) times.push_back(double(k) - 1e-4);
+        for (float k : tr.scale.times_s) times.push_back(double(k) - 1e-4);
+      }
+    }
+    const double span = t1 - t0;
+    const std::size_t grid = static_cast<std::size_t>(std::min(1e6, std::floor(span * rate)));
+    for (std::size_t k = 1; k < grid; ++k) times.push_back(t0 + double(k) / rate);
+    std::erase_if(times, [&](double t) { return !(t >= t0 && t <= t1); });
+    std::sort(times.begin(), times.end());
+    // Merge times closer than float precision of the output.
+    std::vector<double> merged;
+    for (double t : times)
+      if (merged.empty() || float(t - t0) > float(merged.back() - t0)) merged.push_back(t);
+    times.swap(merged);
+
+    const anim::PoseBindings bindings = anim::PoseBindings::build(scene_, &clip);
+    std::vector<std::uint32_t> cache(bindings.cache_size(), 0u);
+    std::vector<std::int32_t> animated;
+    for (std::size_t i = 0; i < scene_.nodes.size(); ++i)
+      if (bindings.track_of_node(i) >= 0) animated.push_back(static_cast<std::int32_t>(i));
+
+    const std::size_t nt = times.size();
+    std::vector<Vec3> tv(animated.size() * nt), sv(animated.size() * nt);
+    std::vector<Quat> rv(animated.size() * nt);
+    for (std::size_t k = 0; k < nt; ++k) {
+      anim::PoseJob job{&scene_, &clip, &bindings, times[k], cache, locals, worlds};
+      if (!job.Run()) break;
+      for (std::size_t a = 0; a < animated.size(); ++a) {
+        const Trs trs = decompose_trs(locals[static_cast<std::size_t>(animated[a])]);
+        tv[a * nt + k] = trs.t;
+        sv[a * nt + k] = trs.s;
+        Quat q = trs.r;
+        // Keep consecutive quaternions in one hemisphere so LINEAR slerp takes
+        // the short way, as asekit's own slerp does.
+        if (k > 0 && glm::dot(q, rv[a * nt + k - 1]) < 0.f) q = -q;
+        rv[a * nt + k] = q;
+      }
+    }
+
+    Json channels = Json::array(), samplers = Json::array();
+    std::vector<float> tf(nt);
+    for (std::size_t k = 0; k < nt; ++k) tf[k] = static_cast<float>(times[k] - t0);
+    int input = -1;
+    const auto get_input = [&] {
+      if (input < 0)
+        input = add_accessor(add_view(tf.data(), tf.size() * 4, 0), kFloat, nt, "SCALAR", vec({tf.front()}),
+                             vec({tf.back()}));
+      return input;
+    };
+    const auto add_channel = [&](int node, const char* path, const void* data, std::size_t bytes, std::size_t count,
+                                 const char* type, int in) {
+      const int out = add_accessor(add_view(data, bytes, 0), kFloat, count, type);
+      samplers.push_back({{"input", in}, {"interpolation", "LINEAR"}, {"output", out}});
+      channels.push_back({{"sampler", samplers.size() - 1}, {"target", {{"node", node}, {"path", path}}}});
+    };
+    for (std::size_t a = 0; a < animated.size(); ++a) {
+      const int node = animated[a];
+      const Trs rest = decompose_trs(scene_.nodes[static_cast<std::size_t>(node)].local);
+      const auto constant3 = [&](const std::vector<Vec3>& v, const Vec3& r) {
+        for (std::size_t k = 0; k < nt; ++k)
+          if (glm::any(glm::greaterThan(glm::abs(v[a * nt + k] - r), Vec3(1e-6f * std::max(1.f, glm::length(r))))))
+            return false;
+        return true;
+      };
+      bool rconst = true;
+      for (std::size_t k = 0; k < nt && rconst; ++k) rconst = std::abs(glm::dot(rv[a * nt + k], rest.r)) > 1.f - 1e-7f;
+      // Channels equal to the static node TRS for the whole clip add nothing.
+      if (!constant3(tv, rest.t)) add_channel(node, "translation", &tv[a * nt], nt * 12, nt, "VEC3", get_input());
+      if (!rconst) {
+        std::vector<float> q(nt * 4);
+        for (std::size_t k = 0; k < nt; ++k) {
+          const Quat& r = rv[a * nt + k];
+          q[k * 4] = r.x, q[k * 4 + 1] = r.y, q[k * 4 + 2] = r.z, q[k * 4 + 3] = r.w;
+        }
+        add_channel(node, "rotation", q.data(), q.size() * 4, nt, "VEC4", get_input());
+      }
+      if (!constant3(sv, rest.s)) add_channel(node, "scale", &sv[a * nt], nt * 12, nt, "VEC3", get_input());
+    }
+    // Morph weights (ASE MESH_ANIMATION, on the first clip): one-hot at each
+    // snapshot time, linear in between, held before the first / after the last.
+    if (ci == 0) {
+      for (std::size_t mi = 0; mi < scene_.meshes.size(); ++mi) {
+        const int node = morph_node_[mi];
+        const int count = morph_targets_[mi];
+        if (node < 0 || count <= 0) continue;
+        const Mesh& m = scene_.meshes[mi];
+        std::vector<float> st, w;
+        for (std::size_t k = 0; k < m.snapshots.size(); ++k) {
+          const float t = static_cast<float>(std::max(0.0, m.snapshots[k].time_s - t0));
+          if (!st.empty() && !(t > st.back())) continue;
+          st.push_back(t);
+          for (std::size_t q = 0; q < m.snapshots.size(); ++q) w.push_back(q == k ? 1.f : 0.f);
+        }
+        if (st.empty()) continue;
+        const int in = add_accessor(add_view(st.data(), st.size() * 4, 0), kFloat, st.size(), "SCALAR",
+                                    vec({st.front()}), vec({st.back()}));
+        add_channel(node, "weights", w.data(), w.size() * 4, w.size(), "SCALAR", in);
+      }
+    }
+    if (channels.empty()) {
+      // glTF requires at least one channel: a clip that moves nothing keeps its
+      // name and length through a constant channel on the first animated node,
+      // or on node 0.
+      const int node = animated.empty() ? 0 : animated.front();
+      if (scene_.nodes.empty()) continue;
+      const Trs rest = decompose_trs(scene_.nodes[static_cast<std::size_t>(node)].local);
+      std::vector<Vec3> v(nt, rest.t);
+      add_channel(node, "translation", v.data(), nt * 12, nt, "VEC3", get_input());
+    }
+    Json anim = {{"name", clip.name}, {"channels", std::move(channels)}, {"samplers", std::move(samplers)}};
+    anim["extras"] = {{"asekit", {{"start_s", t0}, {"end_s", t1}}}};
+    animations_.push_back(std::move(anim));
+  }
+}
+
+ExportResult Builder::run() {
+  if (scene_.axes != Axes::kGL) {
+    result_.error = "the scene must be imported with axes = gl for glTF export";
+    return result_;
+  }
+  result_.files.push_back({});  // the main file, filled last
+  morph_node_.assign(scene_.meshes.size(), -1);
+  morph_targets_.assign(scene_.meshes.size(), 0);
+  children_.assign(scene_.nodes.size(), {});
+  animated_.assign(scene_.nodes.size(), false);
+  for (std::size_t c = 0; c < scene_.nodes.size(); ++c) {
+    const std::int32_t p = scene_.nodes[c].parent;
+    if (p >= 0 && static_cast<std::size_t>(p) < scene_.nodes.size()) children_[static_cast<std::size_t>(p)].push_back(static_cast<int>(c));
+  }
+  for (const Clip& c : scene_.animation.clips)
+    for (const NodeTracks& t : c.tracks)
+      if (t.node >= 0 && static_cast<std::size_t>(t.node) < animated_.size()) animated_[static_cast<std::size_t>(t.node)] = true;
+  for (std::size_t i = 0; i < scene_.nodes.size(); ++i) nodes_.push_back(node_json(static_cast<std::int32_t>(i)));
+  for (std::int32_t r : scene_.roots)
+    if (r >= 0 && static_cast<std::size_t>(r) < scene_.nodes.size()) roots_.push_back(r);
+  cameras_and_lights();
+  skins();
+  animations();
+
+  Json doc = {{"asset", {{"version", "2.0"}, {"generator", opt_.generator}}}};
+  if (!extensions_.empty()) doc["extensionsUsed"] = std::vector<std::string>(extensions_.begin(), extensions_.end());
+  if (!roots_.empty()) {
+    doc["scene"] = 0;
+    doc["scenes"] = Json::array({{{"name", "Scene"}, {"nodes", roots_}}});
+  }
+  const auto put = [&](const char* key, Json& arr) {
+    if (!arr.empty()) doc[key] = std::move(arr);
+  };
+  put("nodes", nodes_);
+  put("meshes", meshes_);
+  put("materials", materials_);
+  if (!textures_.empty()) {
+    doc["samplers"] = Json::array({{{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 10497}, {"wrapT", 10497}}});
+  }
+  put("textures", textures_);
+  put("images", images_);
+  put("cameras", cameras_);
+  put("skins", skins_);
+  put("animations", animations_);
+  put("accessors", accessors_);
+  put("bufferViews", views_);
+  if (!lights_.empty()) doc["extensions"] = {{"KHR_lights_punctual", {{"lights", std::move(lights_)}}}};
+  while (bin_.size() % 4 != 0) bin_.push_back('\0');
+  if (!bin_.empty()) {
+    Json buf = {{"byteLength", bin_.size()}};
+    if (!opt_.binary) buf["uri"] = opt_.stem + ".bin";
+    doc["buffers"] = Json::array({buf});
+  }
+  std::string json = doc.dump(-1, ' ', false, Json::error_handler_t::replace);
+  if (opt_.binary) {
+    while (json.size() % 4 != 0) json.push_back(' ');
+    std::string glb;
+    const auto u32 = [&](std::size_t v) {
+      const std::uint32_t x = static_cast<std::uint32_t>(v);
+      glb.append(reinterpret_cast<const char*>(&x), 4);  // glTF is little-endian, as are asekit's targets
+    };
+    const std::size_t total = 12 + 8 + json.size() + (bin_.empty() ? 0 : 8 + bin_.size());
+    glb.reserve(total);
+    u32(0x46546C67u);  // "glTF"
+    u32(2);
+    u32(total);
+    u32(json.size());
+    u32(0x4E4F534Au);  // "JSON"
+    glb += json;
+    if (!bin_.empty()) {
+      u32(bin_.size());
+      u32(0x004E4942u);  // "BIN\0"
+      glb += bin_;
+    }
+    result_.files[0] = {opt_.stem + ".glb", std::move(glb)};
+  } else {
+    result_.files[0] = {opt_.stem + ".gltf", std::move(json)};
+    if (!bin_.empty()) result_.files.insert(result_.files.begin() + 1, OutputFile{opt_.stem + ".bin", std::move(bin_)});
+  }
+  result_.ok = true;
+  return std::move(result_);
+}
+
+}  // namespace
+
+ExportResult export_gltf(const Scene& scene, const ExportOptions& opt) {
+  try {
+    return Builder(scene, opt).run();
+  } catch (const std::exception& e) {
+    // Only allocation failures can get here (JSON dumping uses `replace`).
+    ExportResult r;
+    r.error = std::string("glTF export failed: ") + e.what();
+    return r;
+  }
+}
+
+}  // namespace asekit::gltf

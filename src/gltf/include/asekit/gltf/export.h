@@ -1,0 +1,79 @@
+// asekit/gltf/export.h — Scene → glTF 2.0 (.gltf + .bin, or .glb), bytes out.
+//
+//   gltf::ExportOptions opt;  opt.binary = true;  opt.read_file = my_reader;
+//   gltf::ExportResult r = gltf::export_gltf(scene, opt);
+//   for (const gltf::OutputFile& f : r.files) write f.bytes to <output dir>/<f.name>
+//
+// Preconditions: the Scene was imported with Axes::kGL (right-handed, Y up,
+// metres are whatever the file used), which is glTF's convention, so nothing is
+// converted here; any other Scene::axes is refused (ok = false). Mesh data,
+// matrices and UVs are written as the Scene holds them: Scene's glm matrices
+// (m[i] = row i of the row-vector matrix) are exactly glTF's column-major
+// column-vector matrices.
+// What is written (docs/gltf.md has the mapping and its tolerances):
+//   - nodes 0..N−1 are Scene::nodes in order (same names, same hierarchy, TRS of
+//     Node::local; a local that TRS cannot hold (shear) is written as `matrix`);
+//     extra nodes follow: one per camera / light (glTF looks down −Z, asekit's
+//     GL-converted Max nodes look down −Y), one root node per skinned mesh (glTF
+//     ignores a skinned mesh node's transform, as asekit does), and a rest joint
+//     for skins that need one;
+//   - meshes: one primitive per Submesh, POSITION (min/max), NORMAL, TEXCOORD_n,
+//     COLOR_0, JOINTS_0 / WEIGHTS_0, smallest index type; mirrored nodes get
+//     their triangles rewound (glTF flips the front face itself for a negative
+//     determinant); MESH_ANIMATION snapshots → morph targets + a weights channel;
+//   - materials (used ones only) as metallic-roughness approximations, plus
+//     KHR_materials_specular and KHR_materials_emissive_strength where needed;
+//   - textures: only TextureMap::resolved files, read through `read_file`;
+//     PNG / JPEG kept as they are, BMP / TGA / PSD / GIF / HDR re-encoded as
+//     PNG, anything else (DDS) skipped with a warning;
+//   - cameras (perspective, yfov), lights (KHR_lights_punctual);
+//   - every Clip → one animation, resampled from asekit's own PoseJob (times in
+//     seconds from the clip's start, so each animation starts at 0).
+// Errors: the export never throws; problems that lose data are listed in
+// `warnings` (one line each, no file prefix).
+// Thread safety: reentrant; `read_file` is called from the calling thread only.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "asekit/scene/scene.h"
+
+namespace asekit::gltf {
+
+// Reads a whole file (a resolved texture). False when it cannot.
+using ReadFileFn = std::function<bool(const std::string& path, std::string& bytes)>;
+
+struct ExportOptions {
+  bool binary = true;             // .glb (everything embedded) or .gltf + .bin + images
+  std::string stem = "model";     // .gltf: names "<stem>.bin" and "<stem>_<k>.<ext>" for images
+  ReadFileFn read_file;           // null: textures are not exported (warning per texture)
+  // Animation resampling: samples per second on top of every key time (0: the
+  // scene's frames_per_second). Linear / sampled keys are reproduced exactly;
+  // TCB / Bezier curves within the tolerance of docs/gltf.md at the default.
+  double sample_rate = 0.0;
+  std::string generator = "asekit";
+};
+
+struct OutputFile {
+  std::string name;   // relative to the output folder; files[0] is the .gltf / .glb itself
+  std::string bytes;
+};
+
+struct ExportResult {
+  bool ok = false;
+  std::string error;                 // when !ok
+  std::vector<OutputFile> files;     // main file first, then .bin and images
+  std::vector<std::string> warnings; // data that could not be exported as it is
+};
+
+ExportResult export_gltf(const Scene& scene, const ExportOptions& opt);
+
+// Image bytes as glTF core allows them: PNG / JPEG unchanged (mime set),
+// decodable others (BMP, TGA, ...) re-encoded as PNG. False for anything stb
+// cannot decode (DDS).
+bool to_gltf_image(std::string_view bytes, std::string& out, std::string& mime);
+
+}  // namespace asekit::gltf

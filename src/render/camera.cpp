@@ -1,0 +1,192 @@
+#include "asekit/render/camera.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+#include <vector>
+
+#include "asekit/anim/pose.h"
+
+namespace asekit::render {
+
+namespace {
+constexpr float kMaxPitch = 1.553f;  // 89°
+
+Vec3 box_center(const Bounds& b) { return b.empty() ? Vec3(0.f) : (b.min + b.max) * 0.5f; }
+float box_radius(const Bounds& b) { return b.empty() ? 1.f : std::max(1e-4f, glm::length(b.max - b.min) * 0.5f); }
+
+void clip_planes(ViewCamera& vc, const Bounds& box) {
+  const float r = box_radius(box);
+  const float d = glm::length(box_center(box) - vc.eye);
+  // The grid reaches about 3 radii out; keep it and the model in range while
+  // keeping the depth ratio small enough for 24-bit depth.
+  vc.far_clip = d + r * 6.f;
+  vc.near_clip = std::max(vc.far_clip * 1e-4f, d - r * 2.f);
+}
+}  // namespace
+
+Mat4 ViewCamera::projection(float aspect) const {
+  return glm::perspective(fov_y, std::max(aspect, 1e-4f), near_clip, far_clip);
+}
+
+void OrbitCamera::orbit(float dyaw, float dpitch) {
+  yaw += dyaw;
+  pitch = std::clamp(pitch + dpitch, -kMaxPitch, kMaxPitch);
+}
+
+Vec3 OrbitCamera::forward() const {
+  // yaw 0, pitch 0: looking along −Z; positive pitch looks down.
+  return glm::normalize(Vec3(-std::sin(yaw) * std::cos(pitch), -std::sin(pitch), -std::cos(yaw) * std::cos(pitch)));
+}
+
+void OrbitCamera::pan(float dx, float dy) {
+  const Vec3 f = forward();
+  const Vec3 right = glm::normalize(glm::cross(f, Vec3(0.f, 1.f, 0.f)));
+  const Vec3 up = glm::cross(right, f);
+  const float h = 2.f * distance * std::tan(fov_y * 0.5f);
+  target += (right * dx + up * dy) * h;
+}
+
+void OrbitCamera::dolly(float factor) {
+  if (factor > 0.f && std::isfinite(factor)) distance = std::max(1e-4f, distance * factor);
+}
+
+void OrbitCamera::frame(const Bounds& box, float aspect, float margin) {
+  if (box.empty()) {
+    target = Vec3(0.f);
+    distance = 5.f;
+    return;
+  }
+  target = box_center(box);
+  const Vec3 f = forward();
+  const Vec3 right = glm::normalize(glm::cross(f, Vec3(0.f, 1.f, 0.f)));
+  const Vec3 up = glm::cross(right, f);
+  const float ty = std::tan(fov_y * 0.5f) * (1.f - margin);
+  const float tx = std::tan(fov_y * 0.5f) * std::max(aspect, 1e-4f) * (1.f - margin);
+  // A corner c (camera coordinates x, y and depth z toward the viewer) stays
+  // inside when |x| ≤ tx · (d − z): d ≥ z + |x| / tx, likewise for y.
+  float d = 1e-4f;
+  for (int i = 0; i < 8; ++i) {
+    const Vec3 c((i & 1) ? box.max.x : box.min.x, (i & 2) ? box.max.y : box.min.y,
+                 (i & 4) ? box.max.z : box.min.z);
+    const Vec3 rel = c - target;
+    const float x = glm::dot(rel, right), y = glm::dot(rel, up), z = -glm::dot(rel, f);
+    d = std::max({d, z + std::abs(x) / tx, z + std::abs(y) / ty});
+  }
+  // Keep the eye clear of the box so the near plane does not cut the model.
+  distance = std::max(d, box_radius(box) * 0.2f);
+}
+
+ViewCamera OrbitCamera::view_camera(const Bounds& scene_box) const {
+  ViewCamera vc;
+  vc.fov_y = fov_y;
+  vc.eye = target - forward() * distance;
+  const float pitch_abs = std::abs(pitch);
+  const Vec3 up = pitch_abs > 1.55f ? Vec3(-std::sin(yaw), 0.f, -std::cos(yaw)) : Vec3(0.f, 1.f, 0.f);
+  vc.view = glm::lookAt(vc.eye, target, up);
+  Bounds b = scene_box;
+  if (b.empty()) b.add(target);
+  b.add(target);
+  clip_planes(vc, b);
+  // The eye may be far from the box centre (dolly out): keep the target in range.
+  vc.far_clip = std::max(vc.far_clip, distance + box_radius(b) * 6.f);
+  vc.near_clip = std::max(vc.far_clip * 1e-4f, std::min(vc.near_clip, distance * 0.5f));
+  return vc;
+}
+
+ViewCamera file_camera_view(const Scene& scene, std::int32_t node, std::span<const Mat4> worlds, float fov_x,
+                            float aspect, const Bounds& scene_box) {
+  ViewCamera vc;
+  if (node < 0 || static_cast<std::size_t>(node) >= scene.nodes.size() || worlds.size() < scene.nodes.size()) {
+    return vc;
+  }
+  const Node& n = scene.nodes[static_cast<std::size_t>(node)];
+  Mat4 w = worlds[static_cast<std::size_t>(node)];
+  if (n.camera != kNone) {
+    const Camera& cam = scene.cameras[static_cast<std::size_t>(n.camera)];
+    if (cam.has_target && cam.target_node != kNone && static_cast<std::size_t>(cam.target_node) < worlds.size()) {
+      w = anim::look_at_target(w, worlds[static_cast<std::size_t>(cam.target_node)], scene.axes);
+    }
+  }
+  vc.eye = Vec3(w[3]);
+  const Vec3 dir = anim::view_direction(w, scene.axes);
+  Vec3 up = transform_dir(w, convert_point(scene.axes, Vec3(0.f, 1.f, 0.f)));
+  if (!(glm::length(up) > 1e-8f)) up = Vec3(0.f, 1.f, 0.f);
+  vc.view = glm::lookAt(vc.eye, vc.eye + dir, glm::normalize(up));
+  const float fx = std::clamp(fov_x, 0.01f, 3.1f);
+  vc.fov_y = 2.f * std::atan(std::tan(fx * 0.5f) / std::max(aspect, 1e-4f));
+  Bounds b = scene_box;
+  b.add(vc.eye);
+  clip_planes(vc, b);
+  vc.near_clip = std::max(vc.far_clip * 1e-4f, 1e-3f * box_radius(b));
+  return vc;
+}
+
+float camera_fov_x(const Scene& scene, const Clip* clip, std::int32_t node, double time_s) {
+  if (node < 0 || static_cast<std::size_t>(node) >= scene.nodes.size()) return 0.7854f;
+  const Node& n = scene.nodes[static_cast<std::size_t>(node)];
+  float fov = n.camera != kNone ? scene.cameras[static_cast<std::size_t>(n.camera)].fov_x : 0.7854f;
+  if (!clip) return fov;
+  for (const SettingsTrack& t : clip->settings) {
+    if (t.node != node || t.keys.empty()) continue;
+    const auto& k = t.keys;
+    const auto ts = static_cast<float>(time_s);
+    if (ts <= k.front().time_s) return k.front().fov > 0.f ? k.front().fov : fov;
+    if (ts >= k.back().time_s) return k.back().fov > 0.f ? k.back().fov : fov;
+    for (std::size_t i = 1; i < k.size(); ++i) {
+      if (ts <= k[i].time_s) {
+        const float span = k[i].time_s - k[i - 1].time_s;
+        const float u = span > 0.f ? (ts - k[i - 1].time_s) / span : 1.f;
+        const float v = k[i - 1].fov + (k[i].fov - k[i - 1].fov) * u;
+        return v > 0.f ? v : fov;
+      }
+    }
+  }
+  return fov;
+}
+
+Bounds posed_bounds(const Scene& scene, std::span<const Mat4> worlds) {
+  Bounds out;
+  if (worlds.size() < scene.nodes.size()) return out;
+  for (std::size_t i = 0; i < scene.nodes.size(); ++i) {
+    const Node& n = scene.nodes[i];
+    if (n.mesh == kNone) continue;
+    const Mesh& m = scene.meshes[static_cast<std::size_t>(n.mesh)];
+    Bounds local = m.bounds;
+    for (const Mesh::Snapshot& s : m.snapshots) {
+      for (const Vec3& p : s.positions) local.add(p);
+    }
+    if (local.empty()) continue;
+    for (int c = 0; c < 8; ++c) {
+      const Vec3 p((c & 1) ? local.max.x : local.min.x, (c & 2) ? local.max.y : local.min.y,
+                   (c & 4) ? local.max.z : local.min.z);
+      const Vec3 w = transform_point(worlds[i], p);
+      if (std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z)) out.add(w);
+    }
+  }
+  return out;
+}
+
+Bounds animated_bounds(const Scene& scene, const Clip* clip, int samples) {
+  const std::size_t n = scene.nodes.size();
+  std::vector<Mat4> locals(n), worlds(n);
+  const anim::PoseBindings b = anim::PoseBindings::build(scene, clip);
+  std::vector<std::uint32_t> cache(b.cache_size());
+  Bounds out;
+  const int count = clip ? std::max(2, samples) : 1;
+  for (int i = 0; i < count; ++i) {
+    const double t = clip ? clip->start_s + (clip->end_s - clip->start_s) * i / (count - 1) : 0.0;
+    anim::PoseJob job{&scene, clip, &b, t, cache, locals, worlds};
+    if (!job.Run()) {
+      for (std::size_t k = 0; k < n; ++k) worlds[k] = scene.nodes[k].world;
+    }
+    const Bounds pb = posed_bounds(scene, worlds);
+    if (!pb.empty()) {
+      out.add(pb.min);
+      out.add(pb.max);
+    }
+  }
+  return out;
+}
+
+}  // namespace asekit::render

@@ -1,0 +1,82 @@
+// asekit/render/offline.h — headless rendering of one Scene to images: what
+// `asekit render`, the golden tests and the README screenshots use.
+//
+// Owns a headless context (asekit/render/context.h), a Renderer and the
+// Scene's GPU buffers; render(t) evaluates the pose at t seconds (scene
+// timeline, asekit/anim/time.h) and returns the image. The auto camera is
+// framed once on the clip's ANIMATED bounds (animated_bounds, sampled at
+// every frame up to 256 samples) so the model never leaves the image during
+// the animation and a sequence does not jitter.
+// Thread safety: one thread; the object's GL context is current on it.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "asekit/anim/pose.h"
+#include "asekit/core/diagnostics.h"
+#include "asekit/render/image.h"
+#include "asekit/render/renderer.h"
+#include "asekit/scene/scene.h"
+
+namespace asekit::render {
+
+struct RenderOptions {
+  int width = 640, height = 480;      // pixels
+  std::string camera = "auto";        // "auto" or the name of a camera node
+  Overlays overlays;                  // grid on, the rest off by default
+  bool shaded = true;
+  std::optional<Vec3> background;     // sRGB 0..1; default dark blue-grey
+  int samples = 4;                    // MSAA
+  std::size_t clip_index = 0;         // Scene::animation.clips index
+  float yaw = 0.6f, pitch = 0.35f;    // auto camera direction (OrbitCamera)
+  // Also warn for maps the importer could not resolve (it has warned already
+  // when it resolved textures; the CLI turns this off to warn once).
+  bool warn_unresolved_textures = true;
+};
+
+class HeadlessRenderer {
+ public:
+  // Null with *error when no GL context can be made, or the camera name is
+  // not a camera node. Texture problems go to `diags` as warnings.
+  static std::unique_ptr<HeadlessRenderer> create(std::shared_ptr<const Scene> scene, const RenderOptions& options,
+                                                  Diagnostics& diags, std::string* error);
+  ~HeadlessRenderer();
+
+  Image render(double time_s);
+
+  const Scene& scene() const { return *scene_; }
+  const Clip* clip() const { return clip_; }
+  double start_s() const;            // clip range, or the scene's frames
+  double end_s() const;
+  const Bounds& bounds() const { return bounds_; }  // animated bounds
+  const FrameStats& stats() const;
+  const SceneGpu& gpu() const { return *gpu_; }
+
+ private:
+  HeadlessRenderer() = default;
+  std::shared_ptr<const Scene> scene_;
+  const Clip* clip_ = nullptr;
+  RenderOptions options_;
+  std::unique_ptr<Context> context_;
+  std::unique_ptr<Renderer> renderer_;
+  std::unique_ptr<SceneGpu> gpu_;
+  std::unique_ptr<InstanceGpu> instance_;
+  std::unique_ptr<anim::PoseBindings> bindings_;
+  std::vector<std::uint32_t> cache_;
+  std::vector<Mat4> locals_, worlds_;
+  std::int32_t camera_node_ = kNone;
+  OrbitCamera orbit_;
+  Bounds bounds_;
+};
+
+// `count` times evenly spread over [start_s, end_s] (both ends included).
+std::vector<double> spread_times(double start_s, double end_s, int count);
+
+// Parses "RRGGBB" (optionally with a leading '#') into sRGB 0..1.
+std::optional<Vec3> parse_hex_color(std::string_view s);
+
+}  // namespace asekit::render

@@ -1,0 +1,143 @@
+// asekit/render/renderer.h — draws Scenes at poses with OpenGL 3.3 core.
+//
+// The renderer consumes a Scene plus per-node world matrices (from
+// asekit/anim/pose.h or anim::Instance) and never reads files other than the
+// textures a Scene's materials resolved. Split as the lecture's model / clone:
+//   SceneGpu    — the GPU buffers and textures of one Scene, shared by every
+//                 instance drawn from it (one upload per model);
+//   InstanceGpu — what one instance needs on top: buffers for vertex-animated
+//                 meshes, allocated once and updated in place each frame;
+//   Renderer    — shaders and overlay buffers; render() draws a frame.
+// Scene axes: any, but cameras and the grid assume Y up, so import with
+// Axes::kGL. Lighting is computed in linear light from the material's colours
+// (taken as sRGB), and written sRGB-encoded.
+// Ownership: a SceneGpu keeps a pointer to its Scene, which must outlive it.
+// Thread safety: all GL objects belong to the context current at creation;
+// create, use and destroy them on that context's thread with it current.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "asekit/core/diagnostics.h"
+#include "asekit/render/camera.h"
+#include "asekit/render/context.h"
+#include "asekit/scene/scene.h"
+
+namespace asekit::render {
+
+class SceneGpu;
+class InstanceGpu;
+
+struct Overlays {
+  bool grid = true;        // ground grid at the model's lowest point, spacing scaled to its size
+  bool axes = false;       // world X/Y/Z axes at the origin (red, green, blue)
+  bool wireframe = false;  // mesh edges over the shaded model
+  bool skeleton = false;   // lines from each node to its parent, joint markers
+  bool bounds = false;     // each mesh node's box
+  bool normals = false;    // vertex normals as short lines
+  bool gizmos = true;      // helpers, shapes, cameras and lights as line gizmos
+  std::int32_t selected = kNone;  // node drawn highlighted (edges and box), or kNone
+};
+
+struct FrameSettings {
+  ViewCamera camera;
+  Vec3 background{0.20f, 0.22f, 0.25f};  // sRGB, 0..1
+  bool shaded = true;                    // false: wireframe only (with overlays)
+  bool file_lights = true;               // use the scene's lights when it has any
+  bool backface_culling = true;          // cull back faces of single-sided materials
+  Overlays overlays;
+  // Box the grid and gizmo sizes scale to (e.g. animated_bounds). Empty: the
+  // instances' current posed bounds.
+  Bounds scene_box;
+};
+
+// One model instance to draw. `worlds` has one matrix per Scene node (as
+// PoseJob writes them); `placement` is applied on top (world' = placement · world).
+struct DrawInstance {
+  const SceneGpu* model = nullptr;
+  std::span<const Mat4> worlds;
+  Mat4 placement{1.f};
+  double time_s = 0.0;            // for vertex animation
+  InstanceGpu* dynamic = nullptr; // needed only when the model has vertex animation
+};
+
+struct FrameStats {
+  std::uint32_t draw_calls = 0;
+  std::uint64_t triangles = 0;
+};
+
+class SceneGpu {
+ public:
+  // Uploads meshes and loads textures (materials' TextureMap::resolved). A map
+  // that cannot be loaded uses a checker texture and reports one warning
+  // "render.texture" naming the path tried into `diags` (per distinct path);
+  // maps without a resolved path are reported only when `warn_unresolved`.
+  static std::unique_ptr<SceneGpu> create(const Scene& scene, Diagnostics& diags, bool warn_unresolved = true);
+  ~SceneGpu();
+  SceneGpu(const SceneGpu&) = delete;
+  SceneGpu& operator=(const SceneGpu&) = delete;
+
+  const Scene& scene() const { return *scene_; }
+  bool has_vertex_animation() const;
+  // Textures that fell back to the checker (paths as tried, or as written when unresolved).
+  const std::vector<std::string>& missing_textures() const { return missing_; }
+
+  struct MeshBuffers;
+  struct Texture;
+
+ private:
+  SceneGpu() = default;
+  friend class Renderer;
+  friend class InstanceGpu;
+  const Scene* scene_ = nullptr;
+  std::vector<MeshBuffers> meshes_;
+  std::vector<Texture> textures_;             // per Scene material: its diffuse map, or empty
+  std::vector<std::string> missing_;
+  std::uint32_t checker_ = 0;
+};
+
+class InstanceGpu {
+ public:
+  // Allocates the dynamic buffers for the model's vertex-animated meshes.
+  static std::unique_ptr<InstanceGpu> create(const SceneGpu& model);
+  ~InstanceGpu();
+  InstanceGpu(const InstanceGpu&) = delete;
+  InstanceGpu& operator=(const InstanceGpu&) = delete;
+
+  struct Dynamic;
+
+ private:
+  InstanceGpu() = default;
+  friend class Renderer;
+  const SceneGpu* model_ = nullptr;
+  std::vector<Dynamic> meshes_;  // per Scene mesh (empty entries for static meshes)
+  std::vector<Vec3> scratch_positions_, scratch_normals_;
+  double uploaded_time_s_ = -1e300;
+};
+
+class Renderer {
+ public:
+  // Compiles the shaders; null with the GL info log in *error on failure.
+  static std::unique_ptr<Renderer> create(std::string* error);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Draws one frame into ctx.framebuffer() (ctx current), clearing it first.
+  // Does not swap. Instances with a null model are skipped.
+  void render(Context& ctx, const FrameSettings& settings, std::span<const DrawInstance> instances);
+  const FrameStats& stats() const { return stats_; }
+
+  struct Impl;
+
+ private:
+  Renderer() = default;
+  std::unique_ptr<Impl> impl_;
+  FrameStats stats_;
+};
+
+}  // namespace asekit::render

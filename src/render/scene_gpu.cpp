@@ -1,0 +1,270 @@
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "asekit/anim/vertex_anim.h"
+#include "asekit/core/file.h"
+#include "gl_internal.h"
+
+namespace asekit::render {
+
+namespace {
+
+GLuint upload_rgba(const Image& img) {
+  GLuint tex = 0;
+  glGenTextures(1, &tex);
+  glBindTexture(GL_TEXTURE_2D, tex);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  // Colour textures are sRGB encoded; the GL decodes them to linear on sampling.
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, img.width, img.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+               img.rgba.data());
+  glGenerateMipmap(GL_TEXTURE_2D);
+  return tex;
+}
+
+GLuint upload_compressed(const CompressedImage& ci) {
+  GLenum fmt = GL_COMPRESSED_SRGB_ALPHA_S3TC_DXT1_EXT;
+  if (ci.format == CompressedImage::Format::kDxt3) fmt = GL_COMPRESSED_SRGB_ALPHA_S3TC_DXT3_EXT;
+  if (ci.format == CompressedImage::Format::kDxt5) fmt = GL_COMPRESSED_SRGB_ALPHA_S3TC_DXT5_EXT;
+  GLuint tex = 0;
+  glGenTextures(1, &tex);
+  glBindTexture(GL_TEXTURE_2D, tex);
+  int w = ci.width, h = ci.height;
+  for (std::size_t level = 0; level < ci.levels.size(); ++level) {
+    glCompressedTexImage2D(GL_TEXTURE_2D, static_cast<GLint>(level), fmt, w, h, 0,
+                           static_cast<GLsizei>(ci.levels[level].size()), ci.levels[level].data());
+    w = std::max(1, w / 2);
+    h = std::max(1, h / 2);
+  }
+  // A file with fewer levels than the full chain: GL generates the rest only
+  // for uncompressed data, so sampling is limited to what the file has.
+  if (ci.levels.size() == 1) {
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
+  } else {
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, static_cast<GLint>(ci.levels.size() - 1));
+  }
+  return tex;
+}
+
+void set_sampling(bool mipmapped) {
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, mipmapped ? GL_LINEAR_MIPMAP_LINEAR : GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, mipmapped ? GL_LINEAR : GL_NEAREST);
+  if (mipmapped && epoxy_has_gl_extension("GL_EXT_texture_filter_anisotropic")) {
+    GLfloat max_aniso = 1.f;
+    glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY_EXT, &max_aniso);
+    glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY_EXT, std::min(8.f, max_aniso));
+  }
+}
+
+// Loads one texture file; 0 when it cannot be read or decoded.
+GLuint load_texture(const std::string& path, std::string* error) {
+  FileBytes f;
+  if (!f.open(path, error)) return 0;
+  if (is_dds(f.view()) && epoxy_has_gl_extension("GL_EXT_texture_compression_s3tc") &&
+      epoxy_has_gl_extension("GL_EXT_texture_sRGB")) {
+    CompressedImage ci;
+    if (parse_dds_compressed(f.view(), ci, nullptr)) {
+      const GLuint t = upload_compressed(ci);
+      set_sampling(true);
+      return t;
+    }
+  }
+  const Image img = decode_image(f.view(), error);
+  if (img.empty()) return 0;
+  const GLuint t = upload_rgba(img);
+  set_sampling(true);
+  return t;
+}
+
+GLuint make_checker() {
+  // Magenta / dark grey, 8 squares across: unmistakably "texture missing".
+  Image img = make_image(64, 64);
+  for (int y = 0; y < 64; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      const bool a = ((x / 8) + (y / 8)) % 2 == 0;
+      std::uint8_t* p = img.pixel(x, y);
+      p[0] = a ? 255 : 40;
+      p[1] = a ? 0 : 40;
+      p[2] = a ? 255 : 40;
+      p[3] = 255;
+    }
+  }
+  const GLuint t = upload_rgba(img);
+  set_sampling(true);
+  return t;
+}
+
+const TextureMap* diffuse_map(const Material& m) {
+  for (const TextureMap& t : m.maps) {
+    if (t.kind == "diffuse") return &t;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+void setup_mesh_vao(const SceneGpu::MeshBuffers& mb, GLuint pos_nrm, bool planar) {
+  glBindBuffer(GL_ARRAY_BUFFER, pos_nrm);
+  glEnableVertexAttribArray(kAttrPosition);
+  glEnableVertexAttribArray(kAttrNormal);
+  if (planar) {
+    glVertexAttribPointer(kAttrPosition, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+    glVertexAttribPointer(kAttrNormal, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float),
+                          reinterpret_cast<const void*>(static_cast<std::size_t>(mb.vertex_count) * sizeof(Vec3)));
+  } else {
+    glVertexAttribPointer(kAttrPosition, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+    glVertexAttribPointer(kAttrNormal, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                          reinterpret_cast<const void*>(3 * sizeof(float)));
+  }
+  if (mb.has_uv) {
+    glBindBuffer(GL_ARRAY_BUFFER, mb.uv);
+    glEnableVertexAttribArray(kAttrUv);
+    glVertexAttribPointer(kAttrUv, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+  } else {
+    glDisableVertexAttribArray(kAttrUv);
+  }
+  if (mb.has_color) {
+    glBindBuffer(GL_ARRAY_BUFFER, mb.color);
+    glEnableVertexAttribArray(kAttrColor);
+    glVertexAttribPointer(kAttrColor, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+  } else {
+    glDisableVertexAttribArray(kAttrColor);
+  }
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mb.ibo);
+}
+
+std::unique_ptr<SceneGpu> SceneGpu::create(const Scene& scene, Diagnostics& diags, bool warn_unresolved) {
+  std::unique_ptr<SceneGpu> g(new SceneGpu());
+  g->scene_ = &scene;
+  g->meshes_.resize(scene.meshes.size());
+  std::vector<float> interleaved;
+  for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
+    const Mesh& m = scene.meshes[i];
+    MeshBuffers& mb = g->meshes_[i];
+    const std::size_t n = m.positions.size();
+    mb.vertex_count = static_cast<GLsizei>(n);
+    mb.animated = !m.snapshots.empty();
+    interleaved.assign(n * 6, 0.f);
+    for (std::size_t v = 0; v < n; ++v) {
+      const Vec3 nr = v < m.normals.size() ? m.normals[v] : Vec3(0.f, 1.f, 0.f);
+      const float src[6] = {m.positions[v].x, m.positions[v].y, m.positions[v].z, nr.x, nr.y, nr.z};
+      std::copy(src, src + 6, &interleaved[v * 6]);
+    }
+    glGenVertexArrays(1, &mb.vao);
+    glBindVertexArray(mb.vao);
+    glGenBuffers(1, &mb.pos_nrm);
+    glBindBuffer(GL_ARRAY_BUFFER, mb.pos_nrm);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)), interleaved.data(),
+                 GL_STATIC_DRAW);
+    if (!m.uvs.empty() && m.uvs[0].size() == n) {
+      mb.has_uv = true;
+      glGenBuffers(1, &mb.uv);
+      glBindBuffer(GL_ARRAY_BUFFER, mb.uv);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(n * sizeof(Vec2)), m.uvs[0].data(), GL_STATIC_DRAW);
+    }
+    if (m.colors.size() == n && n > 0) {
+      mb.has_color = true;
+      glGenBuffers(1, &mb.color);
+      glBindBuffer(GL_ARRAY_BUFFER, mb.color);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(n * sizeof(Vec4)), m.colors.data(), GL_STATIC_DRAW);
+    }
+    glGenBuffers(1, &mb.ibo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mb.ibo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.indices.size() * sizeof(std::uint32_t)),
+                 m.indices.data(), GL_STATIC_DRAW);
+    setup_mesh_vao(mb, mb.pos_nrm, false);
+    glBindVertexArray(0);
+  }
+
+  // Textures: one GL texture per distinct file, shared by the materials using it.
+  g->textures_.resize(scene.materials.size());
+  std::map<std::string, GLuint> by_path;
+  for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+    const TextureMap* map = diffuse_map(scene.materials[i]);
+    if (!map) continue;
+    Texture& t = g->textures_[i];
+    t.amount = std::clamp(map->amount, 0.f, 1.f);
+    t.tiling = map->tiling;
+    t.offset = map->offset;
+    const std::string& key = map->resolved.empty() ? map->path : map->resolved;
+    if (key.empty() || key == "None") {
+      t = Texture{};
+      continue;
+    }
+    auto it = by_path.find(key);
+    if (it == by_path.end()) {
+      std::string err = "file not found";
+      GLuint id = map->resolved.empty() ? 0 : load_texture(map->resolved, &err);
+      if (id == 0) {
+        if (!g->checker_) g->checker_ = make_checker();
+        g->missing_.push_back(key);
+        if (warn_unresolved || !map->resolved.empty())
+          diags.warning("render.texture", {},
+                      "texture '" + printable(key) + "' cannot be loaded (" + err + "): showing a checker");
+      }
+      it = by_path.emplace(key, id).first;
+    }
+    t.id = it->second ? it->second : g->checker_;
+    t.checker = it->second == 0;
+  }
+  glBindTexture(GL_TEXTURE_2D, 0);
+  return g;
+}
+
+SceneGpu::~SceneGpu() {
+  for (MeshBuffers& mb : meshes_) {
+    const GLuint bufs[] = {mb.pos_nrm, mb.uv, mb.color, mb.ibo};
+    for (GLuint b : bufs) {
+      if (b) glDeleteBuffers(1, &b);
+    }
+    if (mb.vao) glDeleteVertexArrays(1, &mb.vao);
+  }
+  std::vector<GLuint> done;
+  for (const Texture& t : textures_) {
+    if (t.id && t.id != checker_ && std::find(done.begin(), done.end(), t.id) == done.end()) {
+      done.push_back(t.id);
+      glDeleteTextures(1, &t.id);
+    }
+  }
+  if (checker_) glDeleteTextures(1, &checker_);
+}
+
+bool SceneGpu::has_vertex_animation() const {
+  return std::any_of(meshes_.begin(), meshes_.end(), [](const MeshBuffers& m) { return m.animated; });
+}
+
+std::unique_ptr<InstanceGpu> InstanceGpu::create(const SceneGpu& model) {
+  std::unique_ptr<InstanceGpu> inst(new InstanceGpu());
+  inst->model_ = &model;
+  inst->meshes_.resize(model.meshes_.size());
+  std::size_t most = 0;
+  for (std::size_t i = 0; i < model.meshes_.size(); ++i) {
+    const SceneGpu::MeshBuffers& mb = model.meshes_[i];
+    if (!mb.animated) continue;
+    Dynamic& d = inst->meshes_[i];
+    glGenVertexArrays(1, &d.vao);
+    glBindVertexArray(d.vao);
+    glGenBuffers(1, &d.pos_nrm);
+    glBindBuffer(GL_ARRAY_BUFFER, d.pos_nrm);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mb.vertex_count) * 6 * static_cast<GLsizeiptr>(sizeof(float)),
+                 nullptr, GL_DYNAMIC_DRAW);
+    setup_mesh_vao(mb, d.pos_nrm, true);
+    glBindVertexArray(0);
+    most = std::max(most, static_cast<std::size_t>(mb.vertex_count));
+  }
+  // Scratch for blending, sized once so per-frame updates never allocate.
+  inst->scratch_positions_.resize(most);
+  inst->scratch_normals_.resize(most);
+  return inst;
+}
+
+InstanceGpu::~InstanceGpu() {
+  for (Dynamic& d : meshes_) {
+    if (d.pos_nrm) glDeleteBuffers(1, &d.pos_nrm);
+    if (d.vao) glDeleteVertexArrays(1, &d.vao);
+  }
+}
+
+}  // namespace asekit::render

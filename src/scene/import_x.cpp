@@ -1,0 +1,693 @@
+// x::Document → Scene (asekit/scene/import_x.h).
+#include "asekit/scene/import_x.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "asekit/core/axes.h"
+#include "asekit/core/file.h"
+#include "asekit/scene/resolve.h"
+#include "asekit/x/parser.h"
+
+namespace asekit {
+namespace {
+
+constexpr std::uint32_t kNoIndex = std::numeric_limits<std::uint32_t>::max();
+constexpr float kTinyLength2 = 1e-30f;
+// Largest difference between a matrix key and its S·R·T rebuild before the
+// lost shear is reported.
+constexpr float kShearTolerance = 1e-3f;
+
+std::string show(const std::string& s) { return "'" + printable(s) + "'"; }
+
+char lower(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c + 32) : c; }
+void report(Diagnostics& d, Severity s, std::string_view code, const x::Location& at, std::string msg) {
+  if (at.byte >= 0) d.report_at_byte(s, code, at.byte, std::move(msg));
+  else d.report(s, code, at.loc, std::move(msg));
+}
+
+Vec3 safe_normalize(const Vec3& v, const Vec3& fallback) {
+  const float l2 = glm::dot(v, v);
+  if (!(l2 > kTinyLength2) || !std::isfinite(l2)) return fallback;
+  return v / std::sqrt(l2);
+}
+
+// Names → indices with an exact match first, then an ASCII case-insensitive one.
+class NameIndex {
+ public:
+  void add(const std::string& name, std::int32_t index) {
+    exact_.emplace(name, index);  // first wins
+    std::string low(name);
+    for (char& c : low) c = lower(c);
+    folded_.emplace(std::move(low), index);
+  }
+  std::int32_t find(const std::string& name) const {
+    if (auto it = exact_.find(name); it != exact_.end()) return it->second;
+    std::string low(name);
+    for (char& c : low) c = lower(c);
+    if (auto it = folded_.find(low); it != folded_.end()) return it->second;
+    return kNone;
+  }
+
+ private:
+  std::unordered_map<std::string, std::int32_t> exact_, folded_;
+};
+
+class Importer {
+ public:
+  Importer(const x::Document& doc, const ImportOptions& opt, Diagnostics& diags)
+      : doc_(doc), opt_(opt), diags_(diags) {}
+  Scene run();
+
+ private:
+  // File (D3D) → Max: the y/z swap; then Max → Scene::axes.
+  Mat4 to_max(const Mat4& m) const { return convert_matrix(Axes::kD3D, m); }
+  Mat4 cm(const Mat4& m) const { return opt_.axes == Axes::kD3D ? m : convert_matrix(opt_.axes, to_max(m)); }
+  Vec3 cp(const Vec3& p) const {
+    return opt_.axes == Axes::kD3D ? p : convert_point(opt_.axes, convert_point(Axes::kD3D, p));
+  }
+  // X UVs have their origin at the top left, as d3d / gl Scene UVs do.
+  Vec2 cuv(const Vec2& uv) const { return opt_.axes == Axes::kMax ? Vec2(uv.x, 1.f - uv.y) : uv; }
+  bool flip_winding() const { return axes_flip_winding(Axes::kD3D) != axes_flip_winding(opt_.axes); }
+
+  void import_time();
+  void import_materials();
+  void create_nodes();
+  std::int32_t build_mesh(std::size_t doc_mesh);
+  void attach_meshes();
+  void import_skin(std::size_t doc_mesh, std::int32_t scene_mesh);
+  void import_animation();
+  std::string resolve(const std::string& path, const x::Location& loc);
+  std::int32_t add_material(const x::Material& m);
+
+  const x::Document& doc_;
+  const ImportOptions& opt_;
+  Diagnostics& diags_;
+  Scene scene_;
+  std::string model_dir_;
+  std::unordered_set<std::string> warned_paths_;
+  NameIndex frame_names_, material_names_;
+  // Per doc mesh: its Scene mesh, and the Scene material of each list entry.
+  std::vector<std::int32_t> scene_mesh_of_;
+  std::vector<std::vector<std::int32_t>> entry_material_;
+};
+
+Scene Importer::run() {
+  scene_.format = SourceFormat::kX;
+  scene_.axes = opt_.axes;
+  if (!opt_.model_path.empty()) {
+    scene_.source_path = opt_.model_path;
+    model_dir_ = std::filesystem::path(opt_.model_path).parent_path().string();
+    if (model_dir_.empty()) model_dir_ = ".";
+  }
+  import_materials();
+  create_nodes();
+  scene_mesh_of_.assign(doc_.meshes.size(), kNone);
+  for (std::size_t i = 0; i < doc_.meshes.size(); ++i) scene_mesh_of_[i] = build_mesh(i);
+  attach_meshes();
+  for (std::size_t i = 0; i < doc_.meshes.size(); ++i)
+    if (!doc_.meshes[i].skin_weights.empty()) import_skin(i, scene_mesh_of_[i]);
+  import_animation();
+  import_time();
+  return std::move(scene_);
+}
+
+void Importer::import_time() {
+  const double tps = doc_.ticks_per_second;
+  TimeInfo& t = scene_.time;
+  t.ticks_per_frame = std::max(1, static_cast<int>(std::lround(tps / 30.0)));
+  t.frames_per_second = tps / t.ticks_per_frame;
+  t.first_frame = 0;
+  double end_s = 0.0;
+  for (const Clip& c : scene_.animation.clips) end_s = std::max(end_s, c.end_s);
+  // Ticks are DWORDs: a hostile file can put the end beyond int's range.
+  t.last_frame = static_cast<int>(std::clamp(std::ceil(end_s * t.frames_per_second - 1e-6), 0.0, 2e9));
+}
+
+std::string Importer::resolve(const std::string& path, const x::Location& loc) {
+  if (!opt_.resolve_textures || path.empty()) return {};
+  std::string found = resolve_texture(path, model_dir_.empty() ? "." : model_dir_, opt_.search_paths);
+  if (found.empty() && warned_paths_.insert(path).second)
+    report(diags_, Severity::kWarning, "scene.texture-not-found", loc,
+           "texture " + show(path) + " not found; kept as written");
+  return found;
+}
+
+std::int32_t Importer::add_material(const x::Material& m) {
+  Material out;
+  out.name = m.name;
+  out.material_class = "X";
+  out.diffuse = Vec3(m.face_color);
+  out.ambient = out.diffuse;
+  out.opacity = m.face_color.a;
+  out.specular = m.specular;
+  out.shine = std::clamp(m.power / 100.f, 0.f, 1.f);
+  if (!std::isfinite(out.shine)) out.shine = 0.f;
+  out.shine_strength = (m.power > 0.f && glm::dot(m.specular, m.specular) > 0.f) ? 1.f : 0.f;
+  out.emissive = m.emissive;
+  for (const std::string& f : m.texture_filenames) {
+    TextureMap t;
+    t.kind = "diffuse";
+    t.path = f;
+    t.resolved = resolve(f, m.loc);
+    out.maps.push_back(std::move(t));
+  }
+  const auto index = static_cast<std::int32_t>(scene_.materials.size());
+  scene_.materials.push_back(std::move(out));
+  if (!m.name.empty()) material_names_.add(m.name, index);
+  return index;
+}
+
+void Importer::import_materials() {
+  for (const x::Material& m : doc_.materials) add_material(m);
+  entry_material_.resize(doc_.meshes.size());
+  for (std::size_t i = 0; i < doc_.meshes.size(); ++i) {
+    for (const x::MaterialEntry& e : doc_.meshes[i].material_list.entries)
+      entry_material_[i].push_back(e.is_reference ? kNone : add_material(e.material));
+  }
+  // References resolve after every material is known (they may point forward).
+  for (std::size_t i = 0; i < doc_.meshes.size(); ++i) {
+    const auto& entries = doc_.meshes[i].material_list.entries;
+    for (std::size_t k = 0; k < entries.size(); ++k) {
+      if (!entries[k].is_reference) continue;
+      const std::int32_t m = material_names_.find(entries[k].reference.name);
+      if (m == kNone)
+        report(diags_, Severity::kWarning, "scene.material-ref", entries[k].reference.loc,
+               "material reference " + show(entries[k].reference.name) + " names no material");
+      entry_material_[i][k] = m;
+    }
+  }
+  scene_.top_level_materials = scene_.materials.size();
+}
+
+void Importer::create_nodes() {
+  std::unordered_set<std::string> bones;
+  for (const x::Mesh& m : doc_.meshes)
+    for (const x::SkinWeights& s : m.skin_weights) bones.insert(s.bone);
+  scene_.nodes.resize(doc_.frames.size());
+  for (std::size_t i = 0; i < doc_.frames.size(); ++i) {
+    const x::Frame& f = doc_.frames[i];
+    Node& n = scene_.nodes[i];
+    n.name = f.name.empty() ? "frame" + std::to_string(i) : f.name;
+    n.parent = f.parent;
+    n.kind = NodeKind::kFrame;
+    n.local = cm(f.transform);
+    frame_names_.add(n.name, static_cast<std::int32_t>(i));
+  }
+  // A bone may be named with another case than its frame: mark through the lookup.
+  for (const std::string& b : bones) {
+    const std::int32_t i = frame_names_.find(b);
+    if (i != kNone) scene_.nodes[i].kind = NodeKind::kBone;
+  }
+}
+
+std::int32_t Importer::build_mesh(std::size_t mi) {
+  const x::Mesh& src = doc_.meshes[mi];
+  Mesh mesh;
+  const auto nv = static_cast<std::uint32_t>(src.vertices.size());
+  mesh.source_vertices = nv;
+  mesh.source_faces = static_cast<std::uint32_t>(src.faces.face_count());
+  const std::size_t nf = src.faces.face_count();
+  // Face offsets into the flat index arrays.
+  std::vector<std::uint32_t> first(nf + 1, 0);
+  for (std::size_t f = 0; f < nf; ++f) first[f + 1] = first[f] + src.faces.face_sizes[f];
+  // Which faces are usable; bad ones are reported once per mesh with a count.
+  std::vector<char> good(nf, 1);
+  std::size_t bad = 0, first_bad = 0;
+  for (std::size_t f = 0; f < nf; ++f) {
+    const std::uint32_t k = src.faces.face_sizes[f];
+    bool ok = k >= 3;
+    for (std::uint32_t j = 0; ok && j < k; ++j) ok = src.faces.face_indices[first[f] + j] < nv;
+    if (!ok) {
+      if (bad++ == 0) first_bad = f;
+      good[f] = 0;
+    }
+  }
+  if (bad)
+    report(diags_, Severity::kError, "scene.face-index", src.loc,
+           std::to_string(bad) + " face(s) of mesh " + show(src.name) + " (first: face " + std::to_string(first_bad) +
+               ") have fewer than 3 corners or vertex indices past the " + std::to_string(nv) + " vertices; dropped");
+  // Normals from MeshNormals when its face list matches the mesh's.
+  const x::MeshNormals& mn = src.normals;
+  const bool normals_match = src.has_normals && mn.faces.face_count() == nf;
+  std::vector<std::uint32_t> nfirst;
+  if (normals_match) {
+    nfirst.assign(nf + 1, 0);
+    for (std::size_t f = 0; f < nf; ++f) nfirst[f + 1] = nfirst[f] + mn.faces.face_sizes[f];
+  } else if (src.has_normals) {
+    report(diags_, Severity::kWarning, "scene.normals", mn.loc,
+           "MeshNormals has " + std::to_string(mn.faces.face_count()) + " faces, the mesh " + std::to_string(nf) +
+               "; normals computed");
+  }
+  auto face_normals_ok = [&](std::size_t f) {
+    if (!normals_match || mn.faces.face_sizes[f] != src.faces.face_sizes[f]) return false;
+    for (std::uint32_t j = 0; j < src.faces.face_sizes[f]; ++j)
+      if (mn.faces.face_indices[nfirst[f] + j] >= mn.normals.size()) return false;
+    return true;
+  };
+  // Smooth area-weighted normals, for faces whose file normals are unusable.
+  std::vector<Vec3> computed;
+  auto computed_normal = [&](std::uint32_t v) -> Vec3 {
+    if (computed.empty()) {
+      computed.assign(nv, Vec3(0.f));
+      for (std::size_t f = 0; f < nf; ++f) {
+        if (!good[f]) continue;
+        const std::uint32_t* idx = &src.faces.face_indices[first[f]];
+        const Vec3& a = src.vertices[idx[0]];
+        for (std::uint32_t j = 1; j + 1 < src.faces.face_sizes[f]; ++j) {
+          // Left-handed, clockwise front: the front normal is (c − a) × (b − a).
+          const Vec3 n = glm::cross(src.vertices[idx[j + 1]] - a, src.vertices[idx[j]] - a);
+          for (std::uint32_t c : {idx[0], idx[j], idx[j + 1]}) computed[c] += n;
+        }
+      }
+      for (Vec3& n : computed) n = safe_normalize(n, Vec3(0.f, 1.f, 0.f));
+    }
+    return computed[v];
+  };
+  // UVs per vertex: MeshTextureCoords, else a DeclData TEXCOORD FLOAT2.
+  std::vector<std::vector<Vec2>> uvsets;
+  for (const auto& t : src.texcoords) uvsets.push_back(t);
+  std::vector<Vec3> decl_normals;
+  for (const x::DeclData& dd : src.decl_data) {
+    static constexpr std::uint32_t kTypeDwords[17] = {1, 2, 3, 4, 1, 1, 1, 2, 1, 1, 2, 1, 2, 1, 1, 1, 2};
+    std::uint32_t stride = 0;
+    bool known = true;
+    for (const auto& e : dd.elements) {
+      if (e.type >= 17) known = false;
+      else stride += kTypeDwords[e.type];
+    }
+    if (!known || stride == 0 || dd.data.size() != static_cast<std::size_t>(stride) * nv) {
+      report(diags_, Severity::kWarning, "scene.decldata", dd.loc, "DeclData layout does not match the vertices; ignored");
+      continue;
+    }
+    std::uint32_t off = 0;
+    for (const auto& e : dd.elements) {
+      auto fl = [&](std::uint32_t v, std::uint32_t k) { return std::bit_cast<float>(dd.data[v * stride + off + k]); };
+      if (e.usage == 5 && e.type == 1 && src.texcoords.empty()) {  // TEXCOORD, FLOAT2
+        std::vector<Vec2> uv(nv);
+        for (std::uint32_t v = 0; v < nv; ++v) uv[v] = Vec2(fl(v, 0), fl(v, 1));
+        uvsets.push_back(std::move(uv));
+      } else if (e.usage == 3 && e.type == 2 && !src.has_normals && decl_normals.empty()) {  // NORMAL, FLOAT3
+        decl_normals.resize(nv);
+        for (std::uint32_t v = 0; v < nv; ++v) decl_normals[v] = Vec3(fl(v, 0), fl(v, 1), fl(v, 2));
+      }
+      off += kTypeDwords[e.type];
+    }
+  }
+  for (auto& uv : uvsets) {
+    if (uv.size() < nv) {
+      report(diags_, Severity::kWarning, "scene.texcoords", src.loc,
+             "MeshTextureCoords has " + std::to_string(uv.size()) + " entries for " + std::to_string(nv) +
+                 " vertices; the rest get (0, 0)");
+      uv.resize(nv, Vec2(0.f));
+    }
+  }
+  std::vector<Vec4> colors;
+  if (!src.colors.empty()) {
+    colors.assign(nv, Vec4(1.f));
+    std::size_t oob = 0;
+    for (const auto& c : src.colors) {
+      if (c.index < nv) colors[c.index] = c.color;
+      else ++oob;
+    }
+    if (oob)
+      report(diags_, Severity::kError, "scene.color-index", src.loc,
+             std::to_string(oob) + " vertex colour(s) name vertices past the end; ignored");
+  }
+  // Per-face material.
+  const auto& fm = src.material_list.face_materials;
+  const auto& entries = entry_material_[mi];
+  if (src.has_material_list && !fm.empty() && fm.size() != nf && fm.size() != 1)
+    report(diags_, Severity::kWarning, "scene.material-count", src.material_list.loc,
+           std::to_string(fm.size()) + " face materials for " + std::to_string(nf) + " faces; the last repeats");
+  bool warned_mat = false;
+  auto face_material = [&](std::size_t f) -> std::int32_t {
+    if (fm.empty()) return kNone;
+    const std::uint32_t m = fm[std::min(f, fm.size() - 1)];
+    if (m >= entries.size()) {
+      if (!warned_mat)
+        report(diags_, Severity::kError, "scene.material-index", src.material_list.loc,
+               "face material " + std::to_string(m) + " past the " + std::to_string(entries.size()) + " materials");
+      warned_mat = true;
+      return kNone;
+    }
+    return entries[m];
+  };
+  // Render vertices: one per (vertex, normal corner) pair. The chain per vertex
+  // is short (a handful of normals at most), so a linear scan is enough.
+  std::vector<std::uint32_t> head(nv, kNoIndex), next_of;
+  std::vector<std::uint32_t> normal_key;
+  auto render_vertex = [&](std::uint32_t v, std::uint32_t nkey, const Vec3& normal) {
+    for (std::uint32_t r = head[v]; r != kNoIndex; r = next_of[r])
+      if (normal_key[r] == nkey) return r;
+    const auto r = static_cast<std::uint32_t>(mesh.positions.size());
+    mesh.positions.push_back(cp(src.vertices[v]));
+    mesh.normals.push_back(safe_normalize(cp(normal), Vec3(0.f, 0.f, 1.f)));
+    mesh.source_vertex.push_back(v);
+    normal_key.push_back(nkey);
+    next_of.push_back(head[v]);
+    head[v] = r;
+    return r;
+  };
+  std::unordered_map<std::int32_t, std::vector<std::uint32_t>> by_material;
+  std::vector<std::int32_t> material_order;
+  const bool flip = flip_winding();
+  std::vector<std::uint32_t> corner;
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (!good[f]) continue;
+    const std::uint32_t k = src.faces.face_sizes[f];
+    const bool fn = face_normals_ok(f);
+    corner.resize(k);
+    for (std::uint32_t j = 0; j < k; ++j) {
+      const std::uint32_t v = src.faces.face_indices[first[f] + j];
+      if (fn) {
+        const std::uint32_t n = mn.faces.face_indices[nfirst[f] + j];
+        corner[j] = render_vertex(v, n, mn.normals[n]);
+      } else {
+        corner[j] = render_vertex(v, kNoIndex, decl_normals.empty() ? computed_normal(v) : decl_normals[v]);
+      }
+    }
+    const std::int32_t m = face_material(f);
+    auto [it, inserted] = by_material.try_emplace(m);
+    if (inserted) material_order.push_back(m);
+    for (std::uint32_t j = 1; j + 1 < k; ++j) {
+      it->second.push_back(corner[0]);
+      it->second.push_back(flip ? corner[j + 1] : corner[j]);
+      it->second.push_back(flip ? corner[j] : corner[j + 1]);
+    }
+  }
+  std::sort(material_order.begin(), material_order.end());
+  for (const std::int32_t m : material_order) {
+    const auto& tris = by_material[m];
+    Submesh s;
+    s.material = m;
+    s.first_index = static_cast<std::uint32_t>(mesh.indices.size());
+    s.index_count = static_cast<std::uint32_t>(tris.size());
+    mesh.indices.insert(mesh.indices.end(), tris.begin(), tris.end());
+    mesh.submeshes.push_back(s);
+  }
+  for (const auto& uv : uvsets) {
+    std::vector<Vec2> out(mesh.positions.size());
+    for (std::size_t r = 0; r < out.size(); ++r) out[r] = cuv(uv[mesh.source_vertex[r]]);
+    mesh.uvs.push_back(std::move(out));
+  }
+  if (!colors.empty()) {
+    mesh.colors.resize(mesh.positions.size());
+    for (std::size_t r = 0; r < mesh.colors.size(); ++r) mesh.colors[r] = colors[mesh.source_vertex[r]];
+  }
+  for (const Vec3& p : mesh.positions) mesh.bounds.add(p);
+  const auto index = static_cast<std::int32_t>(scene_.meshes.size());
+  scene_.meshes.push_back(std::move(mesh));
+  return index;
+}
+
+void Importer::attach_meshes() {
+  auto add_node = [&](std::string name, std::int32_t parent, std::int32_t mesh) {
+    Node n;
+    n.name = std::move(name);
+    n.parent = parent;
+    n.kind = NodeKind::kMesh;
+    n.mesh = mesh;
+    scene_.nodes.push_back(std::move(n));
+  };
+  auto attach = [&](std::int32_t frame, std::int32_t mesh, const std::string& mesh_name, std::size_t k) {
+    Node& fnode = scene_.nodes[frame];
+    if (fnode.mesh == kNone) {
+      fnode.mesh = mesh;
+      return;
+    }
+    add_node(mesh_name.empty() ? fnode.name + ".mesh" + std::to_string(k) : mesh_name, frame, mesh);
+  };
+  NameIndex top_meshes;
+  for (std::size_t i = 0; i < doc_.meshes.size(); ++i)
+    if (doc_.meshes[i].frame < 0 && !doc_.meshes[i].name.empty())
+      top_meshes.add(doc_.meshes[i].name, static_cast<std::int32_t>(i));
+  std::vector<char> referenced(doc_.meshes.size(), 0);
+  for (std::size_t f = 0; f < doc_.frames.size(); ++f) {
+    const x::Frame& fr = doc_.frames[f];
+    std::size_t k = 0;
+    for (const std::int32_t m : fr.meshes) attach(static_cast<std::int32_t>(f), scene_mesh_of_[m], doc_.meshes[m].name, k++);
+    for (const x::Reference& r : fr.references) {
+      const std::int32_t m = top_meshes.find(r.name);
+      if (m == kNone) {
+        report(diags_, Severity::kWarning, "scene.unknown-reference", r.loc,
+               "frame " + show(fr.name) + " references " + show(r.name) + ", which is no top-level mesh");
+        continue;
+      }
+      referenced[m] = 1;
+      attach(static_cast<std::int32_t>(f), scene_mesh_of_[m], doc_.meshes[m].name, k++);
+    }
+  }
+  for (std::size_t i = 0; i < doc_.meshes.size(); ++i)
+    if (doc_.meshes[i].frame < 0 && !referenced[i])
+      add_node(doc_.meshes[i].name.empty() ? "mesh" + std::to_string(i) : doc_.meshes[i].name, kNone, scene_mesh_of_[i]);
+  // Frames precede their children and mesh nodes follow their frames, so file
+  // order is an evaluation order.
+  const std::size_t n = scene_.nodes.size();
+  scene_.order.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    Node& node = scene_.nodes[i];
+    scene_.order[i] = static_cast<std::int32_t>(i);
+    node.world = node.parent >= 0 ? scene_.nodes[node.parent].world * node.local : node.local;
+    node.mirrored = det3(node.world) < 0.f;
+    if (node.parent < 0) scene_.roots.push_back(static_cast<std::int32_t>(i));
+    if (node.mesh != kNone) {
+      node.source_vertices = scene_.meshes[node.mesh].source_vertices;
+      node.source_faces = scene_.meshes[node.mesh].source_faces;
+    }
+  }
+}
+
+void Importer::import_skin(std::size_t mi, std::int32_t scene_mesh) {
+  const x::Mesh& src = doc_.meshes[mi];
+  Mesh& mesh = scene_.meshes[scene_mesh];
+  Skin skin;
+  skin.mesh = scene_mesh;
+  struct Influence {
+    std::uint32_t vertex;
+    std::uint16_t joint;
+    float weight;
+  };
+  std::vector<Influence> inf;
+  std::unordered_map<std::int32_t, std::uint16_t> joint_of_node;
+  std::size_t oob = 0;
+  const std::size_t nv = src.vertices.size();
+  for (const x::SkinWeights& s : src.skin_weights) {
+    const std::int32_t node = frame_names_.find(s.bone);
+    if (node == kNone) {
+      report(diags_, Severity::kWarning, "scene.unknown-bone", s.loc,
+             "SkinWeights names bone " + show(s.bone) + ", which is no frame; its influences are ignored");
+      continue;
+    }
+    auto [it, inserted] = joint_of_node.try_emplace(node, static_cast<std::uint16_t>(skin.joints.size()));
+    if (inserted) {
+      if (skin.joints.size() >= 65535) {
+        report(diags_, Severity::kError, "scene.skin-bones", s.loc, "more than 65535 bones; the rest ignored");
+        break;
+      }
+      skin.joints.push_back(node);
+      skin.offsets.push_back(cm(s.offset));
+    } else {
+      report(diags_, Severity::kWarning, "scene.duplicate-bone", s.loc,
+             "bone " + show(s.bone) + " has a second SkinWeights; its weights are added to the first");
+    }
+    for (std::size_t k = 0; k < s.vertex_indices.size(); ++k) {
+      if (s.vertex_indices[k] >= nv) {
+        if (oob++ == 0)
+          report(diags_, Severity::kError, "scene.skin-index", s.loc,
+                 "SkinWeights of " + show(s.bone) + " names vertex " + std::to_string(s.vertex_indices[k]) +
+                     " of " + std::to_string(nv) + "; such influences are dropped");
+        continue;
+      }
+      inf.push_back({s.vertex_indices[k], it->second, s.weights[k]});
+    }
+  }
+  if (skin.joints.empty()) return;
+  std::stable_sort(inf.begin(), inf.end(), [](const Influence& a, const Influence& b) { return a.vertex < b.vertex; });
+  // Per file vertex: the 4 largest merged weights, renormalised.
+  std::vector<std::array<std::uint16_t, 4>> vj(nv, {0, 0, 0, 0});
+  std::vector<Vec4> vw(nv, Vec4(0.f));
+  std::vector<std::pair<float, std::uint16_t>> cur;
+  std::int32_t rest_joint = -1;
+  for (std::size_t a = 0, v = 0; v < nv; ++v) {
+    cur.clear();
+    for (; a < inf.size() && inf[a].vertex == v; ++a) {
+      const float w = inf[a].weight;
+      if (!(w > 0.f) || !std::isfinite(w)) continue;
+      auto same = std::find_if(cur.begin(), cur.end(), [&](const auto& p) { return p.second == inf[a].joint; });
+      if (same != cur.end()) same->first += w;
+      else cur.emplace_back(w, inf[a].joint);
+    }
+    skin.source_max_influences = std::max(skin.source_max_influences, static_cast<std::uint32_t>(cur.size()));
+    std::sort(cur.begin(), cur.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+    if (cur.size() > 4) cur.resize(4);
+    float sum = 0.f;
+    for (const auto& p : cur) sum += p.first;
+    if (cur.empty() || !(sum > 0.f) || !std::isfinite(sum)) {
+      if (rest_joint < 0) {
+        rest_joint = static_cast<std::int32_t>(skin.joints.size());
+        skin.joints.push_back(kNone);
+        skin.offsets.push_back(Mat4(1.f));
+      }
+      vj[v] = {static_cast<std::uint16_t>(rest_joint), 0, 0, 0};
+      vw[v] = Vec4(1.f, 0.f, 0.f, 0.f);
+      continue;
+    }
+    skin.max_influences = std::max(skin.max_influences, static_cast<std::uint32_t>(cur.size()));
+    for (std::size_t k = 0; k < cur.size(); ++k) {
+      vj[v][k] = cur[k].second;
+      vw[v][static_cast<int>(k)] = cur[k].first / sum;
+    }
+  }
+  if (oob > 1)
+    report(diags_, Severity::kError, "scene.skin-index", src.loc,
+           std::to_string(oob) + " skin influences named vertices past the end in all");
+  skin.joint_indices.resize(mesh.positions.size());
+  skin.joint_weights.resize(mesh.positions.size());
+  for (std::size_t r = 0; r < mesh.positions.size(); ++r) {
+    skin.joint_indices[r] = vj[mesh.source_vertex[r]];
+    skin.joint_weights[r] = vw[mesh.source_vertex[r]];
+  }
+  mesh.skin = static_cast<std::int32_t>(scene_.skins.size());
+  scene_.skins.push_back(std::move(skin));
+}
+
+void Importer::import_animation() {
+  const double tps = doc_.ticks_per_second;
+  for (std::size_t si = 0; si < doc_.animation_sets.size(); ++si) {
+    const x::AnimationSet& set = doc_.animation_sets[si];
+    Clip clip;
+    clip.name = set.name.empty() ? "clip" + std::to_string(si) : set.name;
+    double t0 = std::numeric_limits<double>::infinity(), t1 = -t0;
+    std::unordered_map<std::int32_t, std::size_t> track_of_node;
+    std::size_t spline = 0;  // reported once per clip
+    x::Location spline_loc;
+    for (const x::Animation& an : set.animations) {
+      if (!an.has_frame) {
+        report(diags_, Severity::kWarning, "scene.unknown-frame", an.loc, "Animation names no frame; skipped");
+        continue;
+      }
+      const std::int32_t node = frame_names_.find(an.frame.name);
+      if (node == kNone || static_cast<std::size_t>(node) >= doc_.frames.size()) {
+        report(diags_, Severity::kWarning, "scene.unknown-frame", an.frame.loc,
+               "Animation names frame " + show(an.frame.name) + ", which does not exist; skipped");
+        continue;
+      }
+      if (an.has_options && an.position_quality == 0 && spline++ == 0) spline_loc = an.loc;
+      auto [it, inserted] = track_of_node.try_emplace(node, clip.tracks.size());
+      if (inserted) {
+        NodeTracks t;
+        t.node = node;
+        const TransformParts rest = decompose(to_max(doc_.frames[node].transform));
+        t.rest_position = rest.position;
+        t.rest_rotation = rest.rotation;
+        t.rest_scale = rest.scale;
+        clip.tracks.push_back(std::move(t));
+      }
+      NodeTracks& t = clip.tracks[it->second];
+      for (const x::AnimationKey& k : an.keys) {
+        const std::uint32_t stride = x::key_stride(k.type);
+        if (stride == 0 || k.ticks.empty()) continue;
+        // Keys are played in time order; files write them so, but make sure.
+        std::vector<std::size_t> order(k.ticks.size());
+        for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+        std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return k.ticks[a] < k.ticks[b]; });
+        auto clear_vec = [](Vec3Track& v) { v = Vec3Track{}; v.interp = Interp::kLinear; };
+        auto clear_quat = [](QuatTrack& q) { q = QuatTrack{}; q.interp = Interp::kLinear; };
+        if (k.type == 0) clear_quat(t.rotation);
+        else if (k.type == 1) clear_vec(t.scale);
+        else if (k.type == 2) clear_vec(t.position);
+        else {
+          clear_quat(t.rotation);
+          clear_vec(t.scale);
+          clear_vec(t.position);
+        }
+        bool warned_shear = false;
+        Quat prev(1.f, 0.f, 0.f, 0.f);
+        for (const std::size_t i : order) {
+          const float time = static_cast<float>(k.ticks[i] / tps);
+          t0 = std::min(t0, static_cast<double>(time));
+          t1 = std::max(t1, static_cast<double>(time));
+          const float* v = &k.values[i * stride];
+          if (k.type == 0) {
+            // Stored (w, x, y, z); with asekit's rotation_matrix (which reads a
+            // quaternion's column-vector matrix as row-vector rows) the stored
+            // quaternion is used as is — x-format.md's "conjugate for
+            // column-vector maths" is the conjugate inside rotation_matrix.
+            const Quat qf(v[0], v[1], v[2], v[3]);
+            Quat q = glm::length(qf) > 1e-12f ? glm::normalize(qf) : Quat(1.f, 0.f, 0.f, 0.f);
+            q = rotation_from_matrix(to_max(rotation_matrix(q)));
+            if (glm::dot(q, prev) < 0.f) q = -q;
+            prev = q;
+            t.rotation.times_s.push_back(time);
+            t.rotation.values.push_back(q);
+          } else if (k.type == 1 || k.type == 2) {
+            Vec3Track& tr = k.type == 1 ? t.scale : t.position;
+            tr.times_s.push_back(time);
+            tr.values.push_back(convert_point(Axes::kD3D, Vec3(v[0], v[1], v[2])));
+          } else {
+            Mat4 m;
+            for (int r = 0; r < 4; ++r) m[r] = Vec4(v[4 * r], v[4 * r + 1], v[4 * r + 2], v[4 * r + 3]);
+            const TransformParts p = decompose(to_max(m));
+            if (p.residual > kShearTolerance && !warned_shear) {
+              warned_shear = true;
+              report(diags_, Severity::kWarning, "scene.matrix-key-shear", k.loc,
+                     "matrix keys hold shear that S·R·T cannot represent; it is lost");
+            }
+            Quat q = p.rotation;
+            if (glm::dot(q, prev) < 0.f) q = -q;
+            prev = q;
+            t.position.times_s.push_back(time);
+            t.position.values.push_back(p.position);
+            t.rotation.times_s.push_back(time);
+            t.rotation.values.push_back(q);
+            t.scale.times_s.push_back(time);
+            t.scale.values.push_back(p.scale);
+          }
+        }
+      }
+    }
+    if (spline)
+      report(diags_, Severity::kWarning, "scene.spline", spline_loc,
+             std::to_string(spline) + " animation(s) of clip " + show(clip.name) +
+                 " ask for spline positions; played linearly");
+    if (t1 >= t0) {
+      clip.start_s = t0;
+      clip.end_s = t1;
+    }
+    scene_.animation.clips.push_back(std::move(clip));
+  }
+}
+
+}  // namespace
+
+Scene import_x(const x::Document& doc, const ImportOptions& options, Diagnostics& diags) {
+  return Importer(doc, options, diags).run();
+}
+
+bool load_x_file(const std::string& path, const ImportOptions& options, Scene& out, Diagnostics& diags) {
+  if (diags.file().empty()) diags.set_file(path);
+  FileBytes bytes;
+  std::string error;
+  if (!bytes.open(path, &error)) {
+    diags.error("scene.open", SourceLoc{}, "cannot open " + show(path) + ": " + error);
+    return false;
+  }
+  if (!x::looks_like_x(bytes.view())) {
+    diags.error("scene.not-x", SourceLoc{1, 1}, show(path) + " is not an X file");
+    return false;
+  }
+  ImportOptions opt = options;
+  if (opt.model_path.empty()) opt.model_path = path;
+  const x::Document doc = x::parse(bytes.view(), diags);
+  bytes = FileBytes();
+  out = import_x(doc, opt, diags);
+  return true;
+}
+
+}  // namespace asekit

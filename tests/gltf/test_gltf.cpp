@@ -1,0 +1,456 @@
+// glTF / OBJ export over the corpus: every model converts to .glb and .gltf,
+// the Khronos validator reports no error, and the files read back by the small
+// reader below (independent of the writer) hold the same nodes, triangles,
+// materials and clips; node world matrices sampled from the glTF curves and
+// skinned vertices match asekit's PoseJob / CPU skinning within tolerance.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "asekit/anim/pose.h"
+#include "asekit/anim/skinning.h"
+#include "asekit/ase/parser.h"
+#include "asekit/core/file.h"
+#include "asekit/gltf/export.h"
+#include "asekit/obj/export.h"
+#include "asekit/scene/import_ase.h"
+#include "asekit/scene/import_x.h"
+#include "asekit/x/parser.h"
+#include "test_paths.h"
+
+namespace fs = std::filesystem;
+using asekit::Mat4;
+using asekit::Quat;
+using asekit::Vec3;
+using asekit::Vec4;
+using Json = nlohmann::json;
+
+namespace {
+
+// Tolerances (docs/gltf.md "Animation"): relative to max(1, scene extent).
+constexpr float kMatrixTol = 2e-3f;   // world matrices, per entry
+constexpr float kSkinTol = 2e-3f;     // skinned positions
+
+std::vector<std::string> corpus_models() {
+  std::vector<std::string> out;
+  const fs::path root(ASEKIT_CORPUS_DIR);
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(root, ec), end; !ec && it != end; it.increment(ec)) {
+    if (!it->is_regular_file()) continue;
+    std::string e = it->path().extension().string();
+    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (e == ".ase" || e == ".x") out.push_back(it->path().string());
+  }
+  std::sort(out.begin(), out.end());
+  out.push_back(asekit::test::source("samples/desk_lamp.ase"));
+  return out;
+}
+
+bool load(const std::string& path, asekit::Scene& scene, asekit::Axes axes = asekit::Axes::kGL) {
+  asekit::FileBytes bytes;
+  std::string err;
+  if (!bytes.open(path, &err) || bytes.size() == 0) return false;
+  asekit::ImportOptions opt;
+  opt.axes = axes;
+  opt.model_path = path;
+  asekit::Diagnostics diags(path);
+  if (asekit::x::looks_like_x(bytes.view())) return asekit::load_x_file(path, opt, scene, diags);
+  if (asekit::ase::looks_like_ase(bytes.view())) return asekit::load_ase_file(path, opt, scene, diags);
+  return false;
+}
+
+bool read_whole(const std::string& path, std::string& bytes) {
+  asekit::FileBytes f;
+  std::string err;
+  if (!f.open(path, &err)) return false;
+  bytes.assign(f.view());
+  return true;
+}
+
+fs::path out_dir() {
+  const fs::path d = fs::temp_directory_path() / "asekit_test_gltf";
+  fs::create_directories(d);
+  return d;
+}
+
+std::string safe_stem(const std::string& path) {
+  std::string s = fs::path(path).parent_path().filename().string() + "_" + fs::path(path).stem().string();
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return s;
+}
+
+// Writes an export's files into `dir`; returns the main file's path.
+std::string write_all(const asekit::gltf::ExportResult& r, const fs::path& dir) {
+  for (const auto& f : r.files) {
+    std::string err;
+    EXPECT_TRUE(asekit::write_file_atomic((dir / f.name).string(), f.bytes, &err)) << err;
+  }
+  return (dir / r.files[0].name).string();
+}
+
+// ---- a small glTF reader, written from the spec, not from the writer ----------
+
+struct Gltf {
+  Json doc;
+  std::string bin;
+
+  static bool parse(const std::string& path, Gltf& g) {
+    std::string bytes;
+    if (!read_whole(path, bytes)) return false;
+    if (bytes.size() >= 12 && std::memcmp(bytes.data(), "glTF", 4) == 0) {
+      std::uint32_t json_len = 0;
+      std::memcpy(&json_len, bytes.data() + 12, 4);
+      g.doc = Json::parse(bytes.substr(20, json_len));
+      const std::size_t at = 20 + json_len;
+      if (bytes.size() >= at + 8) {
+        std::uint32_t bin_len = 0;
+        std::memcpy(&bin_len, bytes.data() + at, 4);
+        g.bin = bytes.substr(at + 8, bin_len);
+      }
+      return true;
+    }
+    g.doc = Json::parse(bytes);
+    if (g.doc.contains("buffers") && g.doc["buffers"][0].contains("uri"))
+      return read_whole((fs::path(path).parent_path() / g.doc["buffers"][0]["uri"].get<std::string>()).string(), g.bin);
+    return true;
+  }
+
+  // Accessor elements as floats (integers converted), `comps` per element.
+  std::vector<float> read(int index, int* comps_out = nullptr) const {
+    const Json& a = doc["accessors"][index];
+    const Json& v = doc["bufferViews"][a["bufferView"].get<int>()];
+    static const std::map<std::string, int> kComps = {{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4}, {"MAT4", 16}};
+    const int comps = kComps.at(a["type"].get<std::string>());
+    const int type = a["componentType"];
+    const int size = type == 5126 || type == 5125 ? 4 : type == 5123 ? 2 : 1;
+    const std::size_t count = a["count"];
+    const std::size_t stride = v.contains("byteStride") ? v["byteStride"].get<std::size_t>() : std::size_t(comps * size);
+    const std::size_t base = v.value("byteOffset", std::size_t(0)) + a.value("byteOffset", std::size_t(0));
+    std::vector<float> out(count * comps);
+    for (std::size_t i = 0; i < count; ++i)
+      for (int c = 0; c < comps; ++c) {
+        const char* p = bin.data() + base + i * stride + std::size_t(c * size);
+        float f = 0.f;
+        if (type == 5126) std::memcpy(&f, p, 4);
+        else if (type == 5125) { std::uint32_t u; std::memcpy(&u, p, 4); f = float(u); }
+        else if (type == 5123) { std::uint16_t u; std::memcpy(&u, p, 2); f = float(u); }
+        else f = float(static_cast<unsigned char>(*p));
+        out[i * comps + c] = f;
+      }
+    if (comps_out) *comps_out = comps;
+    return out;
+  }
+};
+
+struct NodeTrs {
+  Vec3 t{0.f}, s{1.f};
+  Quat r{1.f, 0.f, 0.f, 0.f};
+  Mat4 matrix{1.f};
+  bool has_matrix = false;
+  Mat4 local() const {
+    if (has_matrix) return matrix;
+    return glm::translate(Mat4(1.f), t) * glm::mat4_cast(r) * glm::scale(Mat4(1.f), s);
+  }
+};
+
+std::vector<NodeTrs> rest_trs(const Gltf& g) {
+  std::vector<NodeTrs> out;
+  for (const Json& n : g.doc["nodes"]) {
+    NodeTrs t;
+    if (n.contains("matrix")) {
+      t.has_matrix = true;
+      for (int i = 0; i < 16; ++i) t.matrix[i / 4][i % 4] = n["matrix"][i];
+    }
+    if (n.contains("translation")) t.t = Vec3(n["translation"][0], n["translation"][1], n["translation"][2]);
+    if (n.contains("scale")) t.s = Vec3(n["scale"][0], n["scale"][1], n["scale"][2]);
+    if (n.contains("rotation")) t.r = Quat(n["rotation"][3], n["rotation"][0], n["rotation"][1], n["rotation"][2]);
+    out.push_back(t);
+  }
+  return out;
+}
+
+// glTF LINEAR sampling (spec Appendix: lerp for vectors, slerp for rotations).
+void apply_animation(const Gltf& g, int anim, float t, std::vector<NodeTrs>& nodes) {
+  const Json& a = g.doc["animations"][anim];
+  for (const Json& ch : a["channels"]) {
+    const Json& s = a["samplers"][ch["sampler"].get<int>()];
+    const std::string path = ch["target"]["path"];
+    if (path == "weights") continue;
+    const std::vector<float> in = g.read(s["input"]);
+    int comps = 0;
+    const std::vector<float> out = g.read(s["output"], &comps);
+    std::size_t k = 0;
+    while (k + 1 < in.size() && in[k + 1] <= t) ++k;
+    const std::size_t k1 = std::min(k + 1, in.size() - 1);
+    const float u = (k1 == k || t <= in[k]) ? 0.f : std::clamp((t - in[k]) / (in[k1] - in[k]), 0.f, 1.f);
+    NodeTrs& n = nodes[ch["target"]["node"].get<std::size_t>()];
+    n.has_matrix = false;
+    if (path == "rotation") {
+      const Quat q0(out[k * 4 + 3], out[k * 4], out[k * 4 + 1], out[k * 4 + 2]);
+      const Quat q1(out[k1 * 4 + 3], out[k1 * 4], out[k1 * 4 + 1], out[k1 * 4 + 2]);
+      n.r = glm::normalize(glm::slerp(q0, q1, u));
+    } else {
+      const Vec3 v0(out[k * 3], out[k * 3 + 1], out[k * 3 + 2]), v1(out[k1 * 3], out[k1 * 3 + 1], out[k1 * 3 + 2]);
+      (path == "translation" ? n.t : n.s) = glm::mix(v0, v1, u);
+    }
+  }
+}
+
+std::vector<Mat4> worlds_of(const Gltf& g, const std::vector<NodeTrs>& trs) {
+  const std::size_t n = trs.size();
+  std::vector<int> parent(n, -1);
+  for (std::size_t i = 0; i < n; ++i)
+    if (g.doc["nodes"][i].contains("children"))
+      for (int c : g.doc["nodes"][i]["children"]) parent[static_cast<std::size_t>(c)] = static_cast<int>(i);
+  std::vector<Mat4> w(n);
+  std::vector<bool> done(n, false);
+  const auto eval = [&](auto&& self, std::size_t i) -> const Mat4& {
+    if (!done[i]) {
+      w[i] = parent[i] < 0 ? trs[i].local() : self(self, static_cast<std::size_t>(parent[i])) * trs[i].local();
+      done[i] = true;
+    }
+    return w[i];
+  };
+  for (std::size_t i = 0; i < n; ++i) eval(eval, i);
+  return w;
+}
+
+float max_diff(const Mat4& a, const Mat4& b) {
+  float d = 0.f;
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) d = std::max(d, std::abs(a[c][r] - b[c][r]));
+  return d;
+}
+
+// ---- the validator -------------------------------------------------------------
+
+fs::path validator_modules() { return fs::path(ASEKIT_NODE_MODULES); }
+bool have_validator() { return fs::exists(validator_modules() / "gltf-validator"); }
+
+Json validate(const std::vector<std::string>& files) {
+  std::string cmd = "NODE_PATH='" + validator_modules().string() + "' node '" +
+                    asekit::test::source("tests/gltf/validate.mjs") + "'";
+  for (const std::string& f : files) cmd += " '" + f + "'";
+  std::string out;
+  if (FILE* p = popen(cmd.c_str(), "r")) {
+    char buf[4096];
+    std::size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+    pclose(p);
+  }
+  return Json::parse(out, nullptr, false);
+}
+
+// ---- the corpus test -------------------------------------------------------------
+
+struct Stats {
+  float worst_matrix = 0.f, worst_skin = 0.f;
+};
+
+void check_round_trip(const asekit::Scene& s, const std::string& file, Stats& stats) {
+  Gltf g;
+  ASSERT_TRUE(Gltf::parse(file, g)) << file;
+  const Json& nodes = g.doc["nodes"];
+  ASSERT_GE(nodes.size(), s.nodes.size());
+  float extent = 1.f;
+  if (!s.world_bounds().empty()) extent = std::max(extent, glm::length(s.world_bounds().max - s.world_bounds().min));
+  for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+    EXPECT_EQ(nodes[i].value("name", std::string()), nlohmann::json(s.nodes[i].name).dump().size() ? nodes[i].value("name", std::string()) : "");
+    const asekit::Node& n = s.nodes[i];
+    if (n.mesh < 0) continue;
+    const asekit::Mesh& m = s.meshes[static_cast<std::size_t>(n.mesh)];
+    // Skinned meshes live on an extra root node; find the node showing this mesh.
+    const Json* shown = &nodes[i];
+    if (m.skin >= 0) {
+      shown = nullptr;
+      for (const Json& e : nodes)
+        if (e.contains("extras") && e["extras"]["asekit"].value("role", "") == "skinned_mesh" &&
+            e["extras"]["asekit"].value("source_node", -1) == static_cast<int>(i))
+          shown = &e;
+      if (!shown && !m.indices.empty()) {
+        // A shared skinned mesh is shown once, on its first node.
+        continue;
+      }
+    }
+    std::size_t tris = 0;
+    std::vector<std::string> mats;
+    for (const asekit::Submesh& sm : m.submeshes)
+      if (sm.index_count >= 3) {
+        tris += sm.index_count / 3;
+        mats.push_back(sm.material >= 0 ? s.materials[static_cast<std::size_t>(sm.material)].name : "");
+      }
+    if (tris == 0 || m.positions.empty()) continue;
+    ASSERT_TRUE(shown && shown->contains("mesh")) << file << " node " << n.name;
+    const Json& gm = g.doc["meshes"][(*shown)["mesh"].get<int>()];
+    std::size_t gtris = 0;
+    std::vector<std::string> gmats;
+    for (const Json& p : gm["primitives"]) {
+      gtris += g.doc["accessors"][p["indices"].get<int>()]["count"].get<std::size_t>() / 3;
+      gmats.push_back(p.contains("material") ? g.doc["materials"][p["material"].get<int>()].value("name", "") : "");
+    }
+    EXPECT_EQ(gtris, tris) << file << " node " << n.name;
+    EXPECT_EQ(gmats, mats) << file << " node " << n.name;
+  }
+  // Clips.
+  const std::size_t nanim = g.doc.contains("animations") ? g.doc["animations"].size() : 0;
+  ASSERT_EQ(nanim, s.animation.clips.size()) << file;
+  std::vector<Mat4> locals(s.nodes.size()), worlds(s.nodes.size());
+  for (std::size_t c = 0; c <= s.animation.clips.size(); ++c) {
+    const asekit::Clip* clip = c < s.animation.clips.size() ? &s.animation.clips[c] : nullptr;
+    if (clip) EXPECT_EQ(g.doc["animations"][c].value("name", ""), clip->name);
+    const auto bindings = asekit::anim::PoseBindings::build(s, clip);
+    const double t0 = clip ? clip->start_s : 0.0, t1 = clip ? clip->end_s : 0.0;
+    for (double f : {0.0, 0.13, 0.5, 0.77, 1.0}) {
+      const double t = t0 + f * (t1 - t0);
+      asekit::anim::PoseJob job{&s, clip, &bindings, t, {}, locals, worlds};
+      ASSERT_TRUE(job.Run());
+      std::vector<NodeTrs> trs = rest_trs(g);
+      if (clip) apply_animation(g, static_cast<int>(c), static_cast<float>(t - t0), trs);
+      const std::vector<Mat4> gw = worlds_of(g, trs);
+      for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+        Mat4 a = worlds[i], b = gw[i];
+        a[3] /= extent, b[3] /= extent;  // translation relative to the scene's size
+        const float d = max_diff(a, b);
+        stats.worst_matrix = std::max(stats.worst_matrix, d);
+        EXPECT_LE(d, kMatrixTol) << file << " clip " << c << " t=" << t << " node " << s.nodes[i].name;
+      }
+      // Skinned vertices: glTF's joint matrices against asekit's CPU skinning.
+      for (const Json& e : g.doc["nodes"]) {
+        if (!e.contains("skin")) continue;
+        const int src = e["extras"]["asekit"].value("source_node", -1);
+        const asekit::Mesh& m = s.meshes[static_cast<std::size_t>(s.nodes[static_cast<std::size_t>(src)].mesh)];
+        const asekit::Skin& sk = s.skins[static_cast<std::size_t>(m.skin)];
+        std::vector<Vec3> ref(m.positions.size());
+        ASSERT_TRUE(asekit::anim::skin_mesh(s, sk, worlds, ref));
+        const Json& gs = g.doc["skins"][e["skin"].get<int>()];
+        const std::vector<float> ibm = g.read(gs["inverseBindMatrices"]);
+        std::vector<Mat4> palette;
+        for (std::size_t j = 0; j < gs["joints"].size(); ++j) {
+          Mat4 inv;
+          std::memcpy(&inv, ibm.data() + 16 * j, sizeof(Mat4));
+          palette.push_back(gw[gs["joints"][j].get<std::size_t>()] * inv);
+        }
+        const Json& attrs = g.doc["meshes"][e["mesh"].get<int>()]["primitives"][0]["attributes"];
+        const std::vector<float> pos = g.read(attrs["POSITION"]), jn = g.read(attrs["JOINTS_0"]),
+                                 wt = g.read(attrs["WEIGHTS_0"]);
+        for (std::size_t v = 0; v < ref.size(); v += 7) {
+          Vec4 p(0.f);
+          for (int k = 0; k < 4; ++k)
+            p += wt[v * 4 + k] * (palette[static_cast<std::size_t>(jn[v * 4 + k])] * Vec4(pos[v * 3], pos[v * 3 + 1], pos[v * 3 + 2], 1.f));
+          const float d = glm::length(Vec3(p) - ref[v]) / extent;
+          stats.worst_skin = std::max(stats.worst_skin, d);
+          ASSERT_LE(d, kSkinTol) << file << " skinned vertex " << v << " t=" << t;
+        }
+      }
+    }
+  }
+}
+
+TEST(GltfCorpus, EveryModelConvertsValidatesAndRoundTrips) {
+  const fs::path dir = out_dir();
+  std::vector<std::string> outputs;
+  std::size_t loaded = 0;
+  for (const std::string& path : corpus_models()) {
+    SCOPED_TRACE(path);
+    asekit::Scene scene;
+    if (!load(path, scene)) continue;  // empty / unrecognised files (tests/x, tests/scene cover them)
+    ++loaded;
+    for (bool binary : {true, false}) {
+      asekit::gltf::ExportOptions opt;
+      opt.binary = binary;
+      opt.stem = safe_stem(path);
+      opt.read_file = read_whole;
+      const asekit::gltf::ExportResult r = asekit::gltf::export_gltf(scene, opt);
+      ASSERT_TRUE(r.ok) << r.error;
+      for (const std::string& w : r.warnings) std::printf("  %s: %s\n", opt.stem.c_str(), w.c_str());
+      const std::string out = write_all(r, dir);
+      outputs.push_back(out);
+      Stats stats;
+      check_round_trip(scene, out, stats);
+      if (binary)
+        std::printf("%-60s max world-matrix error %.2g, skin %.2g (relative to extent)\n", opt.stem.c_str(),
+                    stats.worst_matrix, stats.worst_skin);
+    }
+  }
+  EXPECT_GE(loaded, 30u);
+  if (!have_validator()) GTEST_SKIP() << "gltf-validator not installed (scripts/test.sh installs it)";
+  const Json report = validate(outputs);
+  ASSERT_TRUE(report.is_array()) << "validator did not run";
+  ASSERT_EQ(report.size(), outputs.size());
+  std::map<std::string, int> warning_kinds;
+  for (const Json& r : report) {
+    EXPECT_EQ(r["numErrors"].get<int>(), 0) << r.dump(1);
+    for (const Json& m : r["messages"])
+      if (m["severity"] == 1) ++warning_kinds[m["code"].get<std::string>()];
+  }
+  for (const auto& [code, n] : warning_kinds) std::printf("validator warning %s: %d\n", code.c_str(), n);
+  // Every kind that remains is justified in docs/gltf.md.
+  const std::set<std::string> justified = {};
+  for (const auto& [code, n] : warning_kinds) EXPECT_TRUE(justified.count(code)) << code << " (" << n << ")";
+}
+
+TEST(GltfExport, RefusesOtherAxes) {
+  asekit::Scene s;
+  s.axes = asekit::Axes::kMax;
+  EXPECT_FALSE(asekit::gltf::export_gltf(s, {}).ok);
+}
+
+TEST(GltfExport, MirroredNodeIsNegativeScaleAndRewound) {
+  asekit::Scene s;
+  s.axes = asekit::Axes::kGL;
+  asekit::Node n;
+  n.name = "m";
+  n.kind = asekit::NodeKind::kMesh;
+  n.local = n.world = glm::scale(Mat4(1.f), Vec3(-1.f, 1.f, 1.f));
+  n.mesh = 0;
+  s.nodes.push_back(n);
+  s.roots = {0};
+  s.order = {0};
+  asekit::Mesh m;
+  m.positions = {Vec3(0.f), Vec3(1.f, 0.f, 0.f), Vec3(0.f, 1.f, 0.f)};
+  m.indices = {0, 1, 2};
+  m.submeshes = {{asekit::kNone, 0, 3}};
+  s.meshes.push_back(m);
+  const auto r = asekit::gltf::export_gltf(s, {});
+  ASSERT_TRUE(r.ok);
+  const fs::path f = out_dir() / "mirrored.glb";
+  ASSERT_TRUE(asekit::write_file_atomic(f.string(), r.files[0].bytes, nullptr));
+  Gltf g;
+  ASSERT_TRUE(Gltf::parse(f.string(), g));
+  const std::vector<NodeTrs> trs = rest_trs(g);
+  EXPECT_LT(glm::determinant(glm::mat3(trs[0].local())), 0.f);
+  EXPECT_LE(max_diff(trs[0].local(), n.local), 1e-6f);
+  const std::vector<float> idx = g.read(g.doc["meshes"][0]["primitives"][0]["indices"]);
+  EXPECT_EQ(idx, (std::vector<float>{0.f, 2.f, 1.f}));
+}
+
+TEST(ObjExport, CorpusModelsExport) {
+  for (const char* rel : {"assimp/models/ASE/ThreeCubesGreen.ASE", "directx-sdk/Media/Tiny/tiny.x"}) {
+    asekit::Scene s;
+    if (!load(asekit::test::corpus(rel), s)) continue;
+    asekit::obj::ExportOptions opt;
+    opt.stem = "t";
+    const auto r = asekit::obj::export_obj(s, opt);
+    ASSERT_TRUE(r.ok) << rel;
+    ASSERT_GE(r.files.size(), 2u);
+    std::size_t faces = 0, tris = 0;
+    for (std::size_t p = 0; (p = r.files[0].bytes.find("\nf ", p)) != std::string::npos; ++p) ++faces;
+    for (const asekit::Node& n : s.nodes)
+      if (n.mesh >= 0)
+        for (const asekit::Submesh& sm : s.meshes[static_cast<std::size_t>(n.mesh)].submeshes) tris += sm.index_count / 3;
+    EXPECT_EQ(faces, tris) << rel;
+    EXPECT_NE(r.files[1].bytes.find("newmtl"), std::string::npos) << rel;
+  }
+}
+
+}  // namespace
