@@ -30,3 +30,11 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_x.cpp)
   endif()
   asekit_warnings(bench_x)
 endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_convert.cpp AND TARGET asekit_gltf)
+  add_executable(bench_convert bench_convert.cpp)
+  target_link_libraries(bench_convert PRIVATE asekit_gltf asekit_ase asekit_x asekit_scene benchmark::benchmark)
+  target_compile_definitions(bench_convert PRIVATE ASEKIT_CORPUS_DIR="${ASEKIT_CORPUS_DIR}"
+                             ASEKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  asekit_warnings(bench_convert)
+endif()

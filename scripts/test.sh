@@ -14,6 +14,10 @@ step() { printf '\n=== %s ===\n' "$*"; }
 step "Release build (-Werror) and tests"
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DASEKIT_WERROR=ON >/dev/null
 cmake --build build -j "$jobs"
+# The Khronos glTF validator for tests/gltf (once; it runs on the machine's Node.js).
+if command -v npm >/dev/null && [[ ! -d build/node/node_modules/gltf-validator ]]; then
+  npm install --silent --prefix build/node gltf-validator@2.0.0-dev.3.10 >/dev/null || echo "warning: gltf-validator not installed"
+fi
 ctest --test-dir build --output-on-failure -j "$jobs"
 
 if [[ "${ASEKIT_SKIP_SANITIZE:-0}" != 1 ]]; then

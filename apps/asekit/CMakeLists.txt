@@ -23,6 +23,8 @@ if(ASEKIT_BUILD_VIEWER AND TARGET asekit_render_glfw)
     # libimgui.a's backends call GLFW and dlopen libGL: GLFW after ImGui.
     target_link_libraries(asekit_cli PRIVATE ${ASEKIT_IMGUI_LINK_LIBRARIES} asekit_render_glfw ${CMAKE_DL_LIBS})
     target_compile_definitions(asekit_cli PRIVATE ASEKIT_HAVE_VIEWER=1)
+    # tests/ adds the viewer's tests only when it is built.
+    set_property(GLOBAL PROPERTY ASEKIT_HAVE_VIEWER ON)
   else()
     message(STATUS "asekit view: Dear ImGui (libimgui-dev) not found, the viewer is not built")
   endif()

@@ -4,11 +4,7 @@
 #include <cstdio>
 #include <fmt/format.h>
 
-#include "asekit/ase/parser.h"
-#include "asekit/core/file.h"
-#include "asekit/scene/import_ase.h"
-#include "asekit/scene/import_x.h"
-#include "asekit/x/parser.h"
+#include "asekit/scene/load.h"
 
 namespace asekit::cli {
 
@@ -58,26 +54,15 @@ bool resolve_time(const Scene& s, const TimeArgs& a, const Clip*& clip, double& 
 Loaded load_model(const InputOptions& in) {
   Loaded m;
   m.diags.set_file(in.path);
-  FileBytes bytes;
-  std::string err;
-  if (!bytes.open(in.path, &err)) {
-    m.diags.error("io.open", {}, fmt::format("cannot read file: {}", err));
-    print_diagnostics(m.diags);
-    return m;
-  }
-  const bool is_x = x::looks_like_x(bytes.view());
-  if (!is_x && !ase::looks_like_ase(bytes.view())) {
-    m.diags.error("io.format", {},
-                  bytes.size() == 0 ? std::string("empty file: not an ASE file")
-                                    : std::string("not a recognised model file (expected ASE or X)"));
-    print_diagnostics(m.diags);
-    return m;
-  }
   ImportOptions opt;
-  opt.axes = parse_axes(in.axes).value_or(Axes::kMax);
   opt.model_path = in.path;
   opt.search_paths = in.texture_dirs;
-  m.ok = is_x ? load_x_file(in.path, opt, m.scene, m.diags) : load_ase_file(in.path, opt, m.scene, m.diags);
+  // Without --axes the output keeps the file's own convention (docs/cli.md):
+  // the format is only known once the bytes are read, so ask for it then.
+  const std::optional<Axes> axes = parse_axes(in.axes);
+  opt.axes = axes.value_or(Axes::kMax);
+  opt.axes_from_format = !axes;
+  m.ok = load_model_file(in.path, opt, m.scene, m.diags);
   print_diagnostics(m.diags);
   return m;
 }

@@ -15,6 +15,7 @@ void register_view(CLI::App& root, RunFn& run) {
   cmd->add_option("--texture-dir", o->texture_dirs, "Extra folder to look for textures in (repeatable)");
   cmd->add_option("--frame", o->frame, "Start paused at this frame (fractional allowed)");
   cmd->add_option("--clip", o->clip, "Clip to play (default: the first)");
+  cmd->add_option("--select", o->select, "Select (highlight) the node with this name at start");
   auto* shot = cmd->add_option("--screenshot", o->screenshot, "Save the window's image to this PNG, then exit");
   auto* n = cmd->add_option("--exit-after-frames", o->exit_after_frames, "Render N frames, then exit (with --screenshot: save it first)")
                 ->check(CLI::Range(1, 1000000));

@@ -170,6 +170,7 @@ void Viewer::open(const std::string& path) {
     }
     if (playing) clock.play(); else clock.pause();
     model_->instance->update_pose();
+    if (!same && !opt_.select.empty()) selected_name = opt_.select;
     if (!selected_name.empty()) overlays_.selected = sc.find_node(selected_name);
     if (!same) {
       camera_mode_ = CameraMode::kOrbit;
@@ -227,8 +228,17 @@ void Viewer::select_clip(std::size_t index) {
 void Viewer::frame_model() {
   Bounds b;
   if (model_) b = model_->bounds;
-  const float aspect = static_cast<float>(std::max(1, ctx_->width())) / static_cast<float>(std::max(1, ctx_->height()));
-  orbit_.frame(b, aspect);
+  // Frame into the part of the window the panels leave free, then shift the
+  // view so the model sits in the middle of that part.
+  int ww = 1, wh = 1;
+  glfwGetWindowSize(ctx_->window(), &ww, &wh);
+  const float w = static_cast<float>(std::max(1, ww)), h = static_cast<float>(std::max(1, wh));
+  const float left = show_panels_ ? std::min(kScenePanelWidth, w * 0.5f) : 0.f;
+  const float bottom = show_panels_ ? std::min(kTimelineHeight, h * 0.5f) : 0.f;
+  orbit_.frame(b, (w - left) / std::max(1.f, h - bottom));
+  const float scale = h / std::max(1.f, h - bottom);  // view height at the target over the free height
+  orbit_.distance *= scale;
+  orbit_.pan(-0.5f * left / h, -0.5f * bottom / h);
   if (camera_mode_ != CameraMode::kOrbit) camera_mode_ = CameraMode::kOrbit;
 }
 
@@ -433,8 +443,10 @@ int Viewer::run() {
     glfwPollEvents();
     const double now = glfwGetTime();
     // A stall (window drag, breakpoint) must not make the animation jump.
-    const double dt = std::clamp(now - last, 0.0, 0.1);
+    const double real_dt = std::clamp(now - last, 0.0, 0.1);
     last = now;
+    // Automated runs advance by a fixed step so their screenshots repeat.
+    const double dt = automated ? 1.0 / 60.0 : real_dt;
     now_s_ = now;
     if (!pending_open_.empty()) {
       const std::string p = std::move(pending_open_);
@@ -447,9 +459,9 @@ int Viewer::run() {
     advance(dt);
     draw_frame();
     ++frames_drawn_;
-    frame_ms_ = frame_ms_ == 0.0 ? dt * 1000.0 : frame_ms_ * 0.9 + dt * 100.0;
-    fps_acc += dt;
-    if (++fps_frames >= 10 || fps_acc >= 0.5) {
+    frame_ms_ = frame_ms_ == 0.0 ? real_dt * 1000.0 : frame_ms_ * 0.9 + real_dt * 100.0;
+    fps_acc += real_dt;
+    if (++fps_frames >= 30 || fps_acc >= 0.5 || (fps_ == 0.0 && fps_frames >= 2)) {
       fps_ = fps_acc > 0 ? fps_frames / fps_acc : 0.0;
       fps_acc = 0.0;
       fps_frames = 0;

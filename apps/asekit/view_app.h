@@ -30,6 +30,7 @@ struct ViewerOptions {
   std::vector<std::string> texture_dirs;
   std::optional<double> frame;          // start paused at this frame
   std::string clip;                     // empty: the first
+  std::string select;                   // node selected at start (by name)
   std::string screenshot;               // with exit_after_frames: save the window here, then exit
   int exit_after_frames = 0;            // 0: run until the window is closed
   std::string script;                   // keys injected one per frame ("W,G,space", docs/viewer.md)
@@ -49,6 +50,10 @@ struct KeyEvent {
 // Parses "W,G,space,shift+left,wait" (case-insensitive names); false with a
 // message naming the bad token.
 bool parse_key_script(const std::string& script, std::vector<KeyEvent>& out, std::string* error);
+
+// Fixed panel sizes (screen coordinates), which framing leaves free.
+inline constexpr float kScenePanelWidth = 330.f;
+inline constexpr float kTimelineHeight = 96.f;
 
 enum class CameraMode { kOrbit, kFly, kFile };
 

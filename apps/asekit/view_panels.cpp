@@ -18,9 +18,6 @@ namespace asekit::view {
 
 namespace {
 
-constexpr float kPanelWidth = 330.f;
-constexpr float kTimelineHeight = 96.f;
-
 // Every binding, in the order the help overlay and docs/viewer.md list them.
 struct Binding {
   const char* keys;
@@ -166,7 +163,7 @@ void Viewer::ui_scene_panel() {
   const ImVec2 ds = ImGui::GetIO().DisplaySize;
   const float top = ImGui::GetFrameHeight();
   ImGui::SetNextWindowPos(ImVec2(0.f, top), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(kPanelWidth, std::max(100.f, ds.y - top - kTimelineHeight)), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(kScenePanelWidth, std::max(100.f, ds.y - top - kTimelineHeight)), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(0.88f);
   ImGui::Begin("Scene", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   if (ImGui::CollapsingHeader("Scene info", ImGuiTreeNodeFlags_DefaultOpen)) {

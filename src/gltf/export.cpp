@@ -62,24 +62,41 @@ Trs decompose_trs(const Mat4& m) {
   out.t = Vec3(m[3]);
   const glm::mat3 a(m);
   const float sign = glm::determinant(a) < 0.f ? -1.f : 1.f;
-  bool degenerate = false;
+  Vec3 axis[3];
+  bool ok[3];
+  int good = 0;
   for (int i = 0; i < 3; ++i) {
     const float len = glm::length(a[i]);
-    out.s[i] = sign * len;
-    if (!(len > 1e-12f) || !std::isfinite(len)) degenerate = true;
+    ok[i] = len > 1e-12f && std::isfinite(len);
+    out.s[i] = ok[i] ? sign * len : 0.f;
+    if (ok[i]) axis[i] = a[i] / out.s[i], ++good;
   }
-  if (!degenerate) {
-    const Vec3 x = glm::normalize(a[0] / out.s.x);
-    const Vec3 y1 = a[1] / out.s.y;
-    const Vec3 y = glm::normalize(y1 - glm::dot(y1, x) * x);
-    const glm::mat3 rot(x, y, glm::cross(x, y));
-    out.r = glm::normalize(glm::quat_cast(rot));
-    if (!std::isfinite(out.r.w) || !std::isfinite(out.r.x) || !std::isfinite(out.r.y) || !std::isfinite(out.r.z))
-      out.r = Quat(1.f, 0.f, 0.f, 0.f);
+  // Degenerate locals (a zero axis: scene.x's "Camera") are still TRS with a
+  // zero scale; the missing axes of the rotation are completed to a proper
+  // orthonormal basis, as the validator's own decomposition expects.
+  if (good == 3) {
+    // Gram–Schmidt absorbs the file's rounding.
+    axis[0] = glm::normalize(axis[0]);
+    axis[1] = glm::normalize(axis[1] - glm::dot(axis[1], axis[0]) * axis[0]);
+    axis[2] = glm::cross(axis[0], axis[1]);
+  } else if (good == 2) {
+    const int miss = !ok[0] ? 0 : !ok[1] ? 1 : 2;
+    const int i = (miss + 1) % 3, j = (miss + 2) % 3;
+    axis[i] = glm::normalize(axis[i]);
+    axis[j] = glm::normalize(axis[j] - glm::dot(axis[j], axis[i]) * axis[i]);
+    axis[miss] = glm::cross(axis[i], axis[j]);
+  } else if (good == 1) {
+    const int i = ok[0] ? 0 : ok[1] ? 1 : 2, j = (i + 1) % 3, k = (i + 2) % 3;
+    axis[i] = glm::normalize(axis[i]);
+    const Vec3 helper = std::abs(axis[i].x) < 0.9f ? Vec3(1.f, 0.f, 0.f) : Vec3(0.f, 1.f, 0.f);
+    axis[j] = glm::normalize(glm::cross(helper, axis[i]));
+    axis[k] = glm::cross(axis[i], axis[j]);
   } else {
-    for (int i = 0; i < 3; ++i)
-      if (!std::isfinite(out.s[i])) out.s[i] = 0.f;
+    axis[0] = Vec3(1.f, 0.f, 0.f), axis[1] = Vec3(0.f, 1.f, 0.f), axis[2] = Vec3(0.f, 0.f, 1.f);
   }
+  out.r = glm::normalize(glm::quat_cast(glm::mat3(axis[0], axis[1], axis[2])));
+  if (!std::isfinite(out.r.w) || !std::isfinite(out.r.x) || !std::isfinite(out.r.y) || !std::isfinite(out.r.z))
+    out.r = Quat(1.f, 0.f, 0.f, 0.f);
   const glm::mat3 back = glm::mat3_cast(out.r) * glm::mat3(out.s.x, 0.f, 0.f, 0.f, out.s.y, 0.f, 0.f, 0.f, out.s.z);
   for (int c = 0; c < 3; ++c)
     for (int r = 0; r < 3; ++r) {
@@ -153,7 +170,6 @@ class Builder {
   std::vector<int> morph_node_;     // per Scene mesh: glTF node that shows its morph targets, −1
   std::vector<int> morph_targets_;  // per Scene mesh: morph target count
   std::vector<std::vector<int>> children_;  // per Scene node
-  std::vector<bool> animated_;              // per Scene node: has a track in some clip
 };
 
 // ---- materials -----------------------------------------------------------
@@ -401,17 +417,12 @@ Json Builder::node_json(std::int32_t i) {
   const Node& n = scene_.nodes[static_cast<std::size_t>(i)];
   Json j = {{"name", n.name}};
   const Trs trs = decompose_trs(n.local);
-  const bool animated = animated_[static_cast<std::size_t>(i)];
-  if (trs.residual > kTrsResidual * std::max(1.f, std::abs(glm::determinant(glm::mat3(n.local)))) && !animated) {
-    // Shear: glTF's `matrix` holds any affine matrix, column-major as asekit's.
-    Json m = Json::array();
-    for (int c = 0; c < 4; ++c)
-      for (int r = 0; r < 4; ++r) m.push_back(num(c == 3 || r < 3 ? n.local[c][r] : 0.f));
-    m[15] = 1.0;
-    j["matrix"] = std::move(m);
-  } else {
-    put_trs(j, trs);
-  }
+  // glTF nodes hold only TRS-decomposable transforms (the validator rejects a
+  // sheared `matrix` too): shear is dropped, with a warning.
+  if (trs.residual > kTrsResidual * std::max(1.f, glm::length(Vec3(n.local[0])) + glm::length(Vec3(n.local[1])) +
+                                                   glm::length(Vec3(n.local[2]))))
+    warn("node \"" + printable(n.name) + "\": sheared transform written as its nearest TRS");
+  put_trs(j, trs);
   if (n.mesh >= 0 && static_cast<std::size_t>(n.mesh) < scene_.meshes.size()) {
     const Mesh& m = scene_.meshes[static_cast<std::size_t>(n.mesh)];
     const bool skinned = m.skin >= 0 && static_cast<std::size_t>(m.skin) < scene_.skins.size();
@@ -694,14 +705,10 @@ ExportResult Builder::run() {
   morph_node_.assign(scene_.meshes.size(), -1);
   morph_targets_.assign(scene_.meshes.size(), 0);
   children_.assign(scene_.nodes.size(), {});
-  animated_.assign(scene_.nodes.size(), false);
   for (std::size_t c = 0; c < scene_.nodes.size(); ++c) {
     const std::int32_t p = scene_.nodes[c].parent;
     if (p >= 0 && static_cast<std::size_t>(p) < scene_.nodes.size()) children_[static_cast<std::size_t>(p)].push_back(static_cast<int>(c));
   }
-  for (const Clip& c : scene_.animation.clips)
-    for (const NodeTracks& t : c.tracks)
-      if (t.node >= 0 && static_cast<std::size_t>(t.node) < animated_.size()) animated_[static_cast<std::size_t>(t.node)] = true;
   for (std::size_t i = 0; i < scene_.nodes.size(); ++i) nodes_.push_back(node_json(static_cast<std::int32_t>(i)));
   for (std::int32_t r : scene_.roots)
     if (r >= 0 && static_cast<std::size_t>(r) < scene_.nodes.size()) roots_.push_back(r);

@@ -986,35 +986,12 @@ void Importer::convert_nodes() {
   }
 }
 
-void drop_before_cb(void* user, std::size_t offset) { static_cast<FileBytes*>(user)->drop_before(offset); }
-
 }  // namespace
 
 Scene import_ase(const ase::Document& doc, const ImportOptions& options, Diagnostics& diags) {
   Scene scene;
   Importer(doc, options, diags, scene).run();
   return scene;
-}
-
-bool load_ase_file(const std::string& path, const ImportOptions& options, Scene& out, Diagnostics& diags) {
-  if (diags.file().empty()) diags.set_file(path);
-  FileBytes bytes;
-  std::string error;
-  if (!bytes.open(path, &error)) {
-    diags.error("scene.open", SourceLoc{}, "cannot open " + show(path) + ": " + error);
-    return false;
-  }
-  if (!ase::looks_like_ase(bytes.view())) {
-    diags.error("scene.not-ase", SourceLoc{1, 1}, show(path) + " is not an ASE file");
-    return false;
-  }
-  ImportOptions opt = options;
-  if (opt.model_path.empty()) opt.model_path = path;
-  ase::Document doc = ase::parse(bytes.view(), diags, {}, &drop_before_cb, &bytes);
-  // The document owns its data; the mapping is no longer needed while importing.
-  bytes = FileBytes();
-  out = import_ase(doc, opt, diags);
-  return true;
 }
 
 }  // namespace asekit

@@ -670,24 +670,4 @@ Scene import_x(const x::Document& doc, const ImportOptions& options, Diagnostics
   return Importer(doc, options, diags).run();
 }
 
-bool load_x_file(const std::string& path, const ImportOptions& options, Scene& out, Diagnostics& diags) {
-  if (diags.file().empty()) diags.set_file(path);
-  FileBytes bytes;
-  std::string error;
-  if (!bytes.open(path, &error)) {
-    diags.error("scene.open", SourceLoc{}, "cannot open " + show(path) + ": " + error);
-    return false;
-  }
-  if (!x::looks_like_x(bytes.view())) {
-    diags.error("scene.not-x", SourceLoc{1, 1}, show(path) + " is not an X file");
-    return false;
-  }
-  ImportOptions opt = options;
-  if (opt.model_path.empty()) opt.model_path = path;
-  const x::Document doc = x::parse(bytes.view(), diags);
-  bytes = FileBytes();
-  out = import_x(doc, opt, diags);
-  return true;
-}
-
 }  // namespace asekit

@@ -2,11 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <random>
 #include <string>
+#include <type_traits>
 
 #include "number.h"
 
@@ -58,4 +60,52 @@ TEST(FixedPoint, EdgesAndRefusals) {
   EXPECT_FALSE(parse_fixed_point_fast("0.00000000001", v));  // 11 decimals
   EXPECT_TRUE(parse_fixed_point_fast("5.", v));
   EXPECT_EQ(v, 5.f);
+}
+
+// The eight-bytes-at-a-time readers must stop where the byte loops stop, with
+// the same value, whenever they answer (they may decline anything).
+namespace {
+template <class Short, class Loop, class T>
+void expect_short_agrees(const std::string& s, Short short_read, Loop loop_read, T) {
+  std::string buf = s + std::string(16, '\n');  // nine readable bytes at least
+  const char* a = buf.data();
+  const char* b = buf.data();
+  T fast{}, ref{};
+  if (!short_read(a, fast)) {
+    ASSERT_EQ(a, buf.data()) << s;  // declined: nothing consumed
+    return;
+  }
+  ASSERT_TRUE(loop_read(b, buf.data() + buf.size(), ref)) << s;
+  ASSERT_EQ(a, b) << s;
+  if constexpr (std::is_same_v<T, float>) {
+    ASSERT_EQ(bits(fast), bits(ref)) << s;
+  } else {
+    ASSERT_EQ(fast, ref) << s;
+  }
+}
+}  // namespace
+
+TEST(FixedPoint, ShortReadersAgreeWithByteLoops) {
+  using asekit::ase::scan_fixed_point;
+  using asekit::ase::scan_int;
+  using asekit::ase::scan_short_fixed_point;
+  using asekit::ase::scan_short_int;
+  const char alphabet[] = "0123456789.-+\t :,e*\"\x80";
+  std::mt19937 rng(777);
+  for (int i = 0; i < 300000; ++i) {
+    std::string s;
+    const int n = static_cast<int>(rng() % 12);
+    for (int k = 0; k < n; ++k) {
+      // Mostly digits, so that real numbers come up often.
+      const auto r = rng() % 32;
+      s += r < 20 ? static_cast<char>('0' + r % 10) : alphabet[r % (sizeof alphabet - 1)];
+    }
+    expect_short_agrees(s, scan_short_fixed_point, scan_fixed_point, 0.f);
+    expect_short_agrees(s, scan_short_int, scan_int, std::int64_t{0});
+  }
+  for (const char* s : {"0.9256\t", "-0.0014\t", "19.4919\n", "-24.7863 ", "1057\t", "5.\t", ".5 ", "-0.0000\n",
+                        "1234567\t", "123.4567", "0000000.1", "-", ".", "1.2.3"}) {
+    expect_short_agrees(s, scan_short_fixed_point, scan_fixed_point, 0.f);
+    expect_short_agrees(s, scan_short_int, scan_int, std::int64_t{0});
+  }
 }

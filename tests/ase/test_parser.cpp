@@ -683,3 +683,158 @@ TEST(AseParser, ReentrantAndDocumentOwnsItsStrings) {
 }
 
 }  // namespace
+
+namespace {
+
+// The same text with every space and tab turned into a vertical tab: a blank
+// to the lexer, but outside the exporter's shape, so every line goes through
+// the token path. Columns stay the same (one byte for one byte).
+std::string token_path_only(std::string s) {
+  for (char& c : s) {
+    if (c == ' ' || c == '\t') c = '\v';
+  }
+  return s;
+}
+
+void expect_same_loc(const SourceLoc& a, const SourceLoc& b) {
+  EXPECT_EQ(a.line, b.line);
+  EXPECT_EQ(a.column, b.column);
+}
+
+void expect_same_mesh(const Mesh& a, const Mesh& b) {
+  ASSERT_EQ(a.vertices.size(), b.vertices.size());
+  for (std::size_t i = 0; i < a.vertices.size(); ++i) {
+    EXPECT_EQ(a.vertices[i], b.vertices[i]) << i;
+    EXPECT_EQ(a.vertex_index[i], b.vertex_index[i]) << i;
+  }
+  ASSERT_EQ(a.faces.size(), b.faces.size());
+  for (std::size_t i = 0; i < a.faces.size(); ++i) {
+    const Face& f = a.faces[i];
+    const Face& g = b.faces[i];
+    EXPECT_EQ(f.index, g.index);
+    EXPECT_EQ(f.v[0], g.v[0]);
+    EXPECT_EQ(f.v[1], g.v[1]);
+    EXPECT_EQ(f.v[2], g.v[2]);
+    EXPECT_EQ(f.edge_visible, g.edge_visible) << i;
+    EXPECT_EQ(f.has_edges, g.has_edges) << i;
+    EXPECT_EQ(f.smoothing, g.smoothing) << i;
+    EXPECT_EQ(f.mtlid, g.mtlid) << i;
+    expect_same_loc(f.loc, g.loc);
+  }
+  ASSERT_EQ(a.channels.size(), b.channels.size());
+  for (std::size_t c = 0; c < a.channels.size(); ++c) {
+    ASSERT_EQ(a.channels[c].tverts.size(), b.channels[c].tverts.size());
+    for (std::size_t i = 0; i < a.channels[c].tverts.size(); ++i) EXPECT_EQ(a.channels[c].tverts[i], b.channels[c].tverts[i]);
+    ASSERT_EQ(a.channels[c].tfaces.size(), b.channels[c].tfaces.size());
+    for (std::size_t i = 0; i < a.channels[c].tfaces.size(); ++i) {
+      EXPECT_EQ(a.channels[c].tfaces[i].v[2], b.channels[c].tfaces[i].v[2]);
+      expect_same_loc(a.channels[c].tfaces[i].loc, b.channels[c].tfaces[i].loc);
+    }
+  }
+  ASSERT_EQ(a.cverts.size(), b.cverts.size());
+  for (std::size_t i = 0; i < a.cverts.size(); ++i) EXPECT_EQ(a.cverts[i], b.cverts[i]);
+  ASSERT_EQ(a.cfaces.size(), b.cfaces.size());
+  for (std::size_t i = 0; i < a.cfaces.size(); ++i) expect_same_loc(a.cfaces[i].loc, b.cfaces[i].loc);
+  ASSERT_EQ(a.normals.size(), b.normals.size());
+  for (std::size_t i = 0; i < a.normals.size(); ++i) {
+    const FaceNormals& n = a.normals[i];
+    const FaceNormals& m = b.normals[i];
+    EXPECT_EQ(n.face, m.face);
+    EXPECT_EQ(n.normal, m.normal);
+    ASSERT_EQ(n.corner_count, m.corner_count) << i;
+    for (int k = 0; k < n.corner_count; ++k) {
+      EXPECT_EQ(n.corner_vertex[k], m.corner_vertex[k]);
+      EXPECT_EQ(n.corner[k], m.corner[k]);
+    }
+    expect_same_loc(n.loc, m.loc);
+  }
+}
+
+void expect_same_parse(const std::string& text) {
+  Diagnostics da("mem.ase"), db("mem.ase");
+  const Document a = parse(text, da);
+  const Document b = parse(token_path_only(text), db);
+  EXPECT_EQ(dump(da), dump(db));
+  ASSERT_EQ(a.objects.size(), b.objects.size());
+  for (std::size_t o = 0; o < a.objects.size(); ++o) {
+    ASSERT_EQ(a.objects[o].mesh.has_value(), b.objects[o].mesh.has_value());
+    if (a.objects[o].mesh) expect_same_mesh(*a.objects[o].mesh, *b.objects[o].mesh);
+    ASSERT_EQ(a.objects[o].tm_animations.size(), b.objects[o].tm_animations.size());
+    for (std::size_t t = 0; t < a.objects[o].tm_animations.size(); ++t) {
+      const auto& ta = a.objects[o].tm_animations[t].tracks;
+      const auto& tb = b.objects[o].tm_animations[t].tracks;
+      ASSERT_EQ(ta.size(), tb.size());
+      for (std::size_t k = 0; k < ta.size(); ++k) {
+        EXPECT_EQ(ta[k].ticks, tb[k].ticks);
+        EXPECT_EQ(ta[k].values, tb[k].values);
+        ASSERT_EQ(ta[k].key_locs.size(), tb[k].key_locs.size());
+        for (std::size_t i = 0; i < ta[k].key_locs.size(); ++i) expect_same_loc(ta[k].key_locs[i], tb[k].key_locs[i]);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+// The hot list lines are read straight from the bytes when they have the
+// exporter's shape; what that reads must be what the token path reads, line
+// for line, also when odd lines are mixed in (the fast path then gives way).
+TEST(AseParser, FixedShapeFastPathMatchesTokenPath) {
+  const std::string mesh =
+      "*GEOMOBJECT {\n\t*MESH {\n\t\t*MESH_NUMVERTEX 4\n\t\t*MESH_NUMFACES 4\n"
+      "\t\t*MESH_VERTEX_LIST {\n"
+      "\t\t\t*MESH_VERTEX    0\t0.3224\t19.4919\t-36.0913\n"
+      "\t\t\t*MESH_VERTEX    1\t1.5e1\t-0.0000\t7\n"          // exponent: token path
+      "\t\t\t*MESH_VERTEX 2:\t123456.7\t0.12345678\t-16777216\r\n"  // long numbers, CRLF
+      "\t\t\t*MESH_VERTEX    3\t1\t2\t3 extra\n"               // trailing junk is skipped
+      "\t\t}\n"
+      "\t\t*MESH_FACE_LIST {\n"
+      "\t\t\t*MESH_FACE    0:    A:    0 B:    1 C:    2 AB:    1 BC:    1 CA:    0\t *MESH_SMOOTHING 1 \t*MESH_MTLID 3\n"
+      "\t\t\t*MESH_FACE 1: A:0 B:1 C:3 *MESH_SMOOTHING 2,5, *MESH_MTLID -1\n"  // glued labels
+      "\t\t\t*MESH_FACE 2: C: 2 A: 1 B: 0 CA: 1\n"
+      "\t\t\t*MESH_SMOOTHING 4\n"
+      "\t\t\t*MESH_MTLID 2\n"
+      "\t\t\t*MESH_FACE 3: A: 3 B: 2 C: 1 *MESH_SMOOTHING *MESH_MTLID 0\n"
+      "\t\t}\n"
+      "\t\t*MESH_NUMTVERTEX 2\n\t\t*MESH_TVERTLIST {\n"
+      "\t\t\t*MESH_TVERT 0\t0.5\t0.25\t0.0\n\t\t\t*MESH_TVERT 1\t0.75\t1.0\n\t\t}\n"
+      "\t\t*MESH_NUMTVFACES 1\n\t\t*MESH_TFACELIST {\n\t\t\t*MESH_TFACE 0\t0\t1\t1\n\t\t}\n"
+      "\t\t*MESH_NUMCVERTEX 1\n\t\t*MESH_CVERTLIST {\n\t\t\t*MESH_VERTCOL 0\t1.0\t0.5\t0.25\n\t\t}\n"
+      "\t\t*MESH_NUMCVFACES 1\n\t\t*MESH_CFACELIST {\n\t\t\t*MESH_CFACE 0\t0\t0\t0\n\t\t}\n"
+      "\t\t*MESH_NORMALS {\n"
+      "\t\t\t*MESH_FACENORMAL 0\t0.0\t0.0\t1.0\n"
+      "\t\t\t\t*MESH_VERTEXNORMAL 0\t0.0\t0.0\t1.0\n"
+      "\t\t\t\t*MESH_VERTEXNORMAL 1\t0.0\t1e0\t0.0\n"
+      "\t\t\t\t*MESH_VERTEXNORMAL 2\t1.0\t0.0\t0.0\n"
+      "\t\t\t*MESH_FACENORMAL 1\t0.0\t-1.0\t0.0\n"
+      "\t\t\t\t*MESH_VERTEXNORMAL 3\t0.5\t0.5\t0.5\n"
+      "\t\t}\n\t}\n"
+      "\t*TM_ANIMATION {\n\t\t*NODE_NAME \"n\"\n\t\t*CONTROL_ROT_TRACK {\n"
+      "\t\t\t*CONTROL_ROT_SAMPLE 0\t-0.0014\t-0.0015\t1.0000\t1.5410\n"
+      "\t\t\t*CONTROL_ROT_SAMPLE 800\t0.9256\t0.0267\t0.3775\t0.0052\n"
+      "\t\t\t*CONTROL_ROT_SAMPLE -160\t1\t2\t3\t4 5\n"
+      "\t\t\t*CONTROL_ROT_SAMPLE 2400\t1\t2\t3\n"           // short: reported, dropped
+      "\t\t\t*CONTROL_ROT_SAMPLE 3200\t0.5\t0.5\t0.5\t0.5\n"
+      "\t\t}\n\t}\n}\n";
+  expect_same_parse(mesh);
+  // Cut anywhere, the two paths still agree (truncation diagnostics included).
+  for (std::size_t n = 0; n < mesh.size(); n += 7) expect_same_parse(mesh.substr(0, n));
+
+  Diagnostics d("mem.ase");
+  const Document doc = parse(mesh, d);
+  ASSERT_EQ(doc.objects.size(), 1u);
+  const Mesh& m = *doc.objects[0].mesh;
+  ASSERT_EQ(m.vertices.size(), 4u);
+  EXPECT_EQ(m.vertices[0], Vec3(0.3224f, 19.4919f, -36.0913f));
+  ASSERT_EQ(m.faces.size(), 4u);
+  EXPECT_EQ(m.faces[0].smoothing, 1u);
+  EXPECT_EQ(m.faces[0].mtlid, 3);
+  EXPECT_EQ(m.faces[0].edge_visible, 3u);
+  EXPECT_EQ(m.faces[0].loc.line, 12u);
+  EXPECT_EQ(m.faces[0].loc.column, 4u);
+  EXPECT_EQ(m.faces[2].smoothing, 8u);
+  const Track& tr = doc.objects[0].tm_animations.at(0).tracks.at(0);
+  EXPECT_EQ(tr.ticks, (std::vector<std::int32_t>{0, 800, -160, 3200}));
+  EXPECT_EQ(tr.key_locs.at(1).line, 49u);
+  EXPECT_EQ(tr.key_locs.at(1).column, 4u);
+}

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/gtc/type_ptr.hpp>
+
 #include "asekit/anim/pose.h"
 #include "asekit/anim/skinning.h"
 #include "asekit/ase/parser.h"
@@ -307,7 +309,9 @@ void check_round_trip(const asekit::Scene& s, const std::string& file, Stats& st
   std::vector<Mat4> locals(s.nodes.size()), worlds(s.nodes.size());
   for (std::size_t c = 0; c <= s.animation.clips.size(); ++c) {
     const asekit::Clip* clip = c < s.animation.clips.size() ? &s.animation.clips[c] : nullptr;
-    if (clip) EXPECT_EQ(g.doc["animations"][c].value("name", ""), clip->name);
+    if (clip) {
+      EXPECT_EQ(g.doc["animations"][c].value("name", ""), clip->name);
+    }
     const auto bindings = asekit::anim::PoseBindings::build(s, clip);
     const double t0 = clip ? clip->start_s : 0.0, t1 = clip ? clip->end_s : 0.0;
     for (double f : {0.0, 0.13, 0.5, 0.77, 1.0}) {
@@ -336,8 +340,7 @@ void check_round_trip(const asekit::Scene& s, const std::string& file, Stats& st
         const std::vector<float> ibm = g.read(gs["inverseBindMatrices"]);
         std::vector<Mat4> palette;
         for (std::size_t j = 0; j < gs["joints"].size(); ++j) {
-          Mat4 inv;
-          std::memcpy(&inv, ibm.data() + 16 * j, sizeof(Mat4));
+          const Mat4 inv = glm::make_mat4(ibm.data() + 16 * j);
           palette.push_back(gw[gs["joints"][j].get<std::size_t>()] * inv);
         }
         const Json& attrs = g.doc["meshes"][e["mesh"].get<int>()]["primitives"][0]["attributes"];

@@ -12,7 +12,8 @@
 // column-vector matrices.
 // What is written (docs/gltf.md has the mapping and its tolerances):
 //   - nodes 0..N−1 are Scene::nodes in order (same names, same hierarchy, TRS of
-//     Node::local; a local that TRS cannot hold (shear) is written as `matrix`);
+//     Node::local, degenerate axes as zero scale; glTF cannot hold shear at
+//     all, so a sheared local becomes its nearest TRS with a warning);
 //     extra nodes follow: one per camera / light (glTF looks down −Z, asekit's
 //     GL-converted Max nodes look down −Y), one root node per skinned mesh (glTF
 //     ignores a skinned mesh node's transform, as asekit does), and a rest joint
@@ -22,7 +23,7 @@
 //     their triangles rewound (glTF flips the front face itself for a negative
 //     determinant); MESH_ANIMATION snapshots → morph targets + a weights channel;
 //   - materials (used ones only) as metallic-roughness approximations, plus
-//     KHR_materials_specular and KHR_materials_emissive_strength where needed;
+//     KHR_materials_specular where the material has a highlight;
 //   - textures: only TextureMap::resolved files, read through `read_file`;
 //     PNG / JPEG kept as they are, BMP / TGA / PSD / GIF / HDR re-encoded as
 //     PNG, anything else (DDS) skipped with a warning;

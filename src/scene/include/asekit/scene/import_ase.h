@@ -74,6 +74,9 @@ inline constexpr float kAseCameraAspect = 4.f / 3.f;
 
 struct ImportOptions {
   Axes axes = Axes::kMax;
+  // load_model_file() only: ignore `axes` and keep the file's own convention
+  // (max for ASE, d3d for X), as the CLI does without --axes.
+  bool axes_from_format = false;
   std::string model_path;                 // the file's path, for resolving textures
   std::vector<std::string> search_paths;  // extra folders for textures (never read outside these and the model's folder)
   bool resolve_textures = true;
@@ -81,9 +84,10 @@ struct ImportOptions {
 
 Scene import_ase(const ase::Document& doc, const ImportOptions& options, Diagnostics& diags);
 
-// Convenience: read, parse and import a file. Returns false (with a diagnostic)
-// when the file cannot be read or is not ASE. Parse errors do not make it fail:
-// what could be kept is returned.
+// Convenience: read, parse and import a file (asekit/scene/load.h has the
+// format-detecting version). Returns false (with a diagnostic) when the file
+// cannot be read or is not ASE. Parse errors do not make it fail: what could be
+// kept is returned.
 bool load_ase_file(const std::string& path, const ImportOptions& options, Scene& out,
                    Diagnostics& diags);
 

@@ -1,0 +1,187 @@
+#!/usr/bin/env python3
+"""`asekit view` under Xvfb (docs/viewer.md, "Testing the viewer").
+
+usage: test_view.py ASEKIT SOURCE_DIR OUT_DIR
+
+Runs the viewer in a virtual X server with --screenshot/--exit-after-frames and
+checks the PNG (exists, the window's size, not one flat colour), the exit codes
+for bad and missing files, and keyboard input through --script (the same
+handler GLFW's key callback calls) via the --state-json report.
+Exits 77 (CTest: skipped) only when xvfb-run is not installed.
+"""
+import json
+import os
+import shutil
+import struct
+import subprocess
+import sys
+import zlib
+
+asekit, source, out = sys.argv[1], sys.argv[2], sys.argv[3]
+sample = os.path.join(source, "samples", "desk_lamp.ase")
+os.makedirs(out, exist_ok=True)
+failures = []
+
+xvfb = shutil.which("xvfb-run")
+if not xvfb:
+    print("SKIP: xvfb-run not found (apt-get install xvfb xauth, or scripts/install-deps.sh)")
+    sys.exit(77)
+
+
+def check(cond, what):
+    print(("ok   " if cond else "FAIL ") + what)
+    if not cond:
+        failures.append(what)
+
+
+def read_png(path):
+    """Decodes an 8-bit RGB/RGBA PNG (what write_png_file writes) to (w, h, channels, rows)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+    pos, idat, w, h, ch = 8, b"", 0, 0, 0
+    while pos < len(data):
+        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + n]
+        if kind == b"IHDR":
+            w, h, depth, ctype = struct.unpack(">IIBB", body[:10])
+            assert depth == 8 and ctype in (2, 6), "unexpected PNG format"
+            ch = 3 if ctype == 2 else 4
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + n
+    raw = zlib.decompress(idat)
+    stride = w * ch
+    rows, prev = [], bytearray(stride)
+    for y in range(h):
+        ftype = raw[y * (stride + 1)]
+        line = bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - ch] if i >= ch else 0
+            b = prev[i]
+            c = prev[i - ch] if i >= ch else 0
+            if ftype == 1:
+                line[i] = (line[i] + a) & 255
+            elif ftype == 2:
+                line[i] = (line[i] + b) & 255
+            elif ftype == 3:
+                line[i] = (line[i] + (a + b) // 2) & 255
+            elif ftype == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append(bytes(line))
+        prev = line
+    return w, h, ch, rows
+
+
+def distinct_colours(png):
+    w, h, ch, rows = png
+    seen = set()
+    for y in range(0, h, 7):
+        r = rows[y]
+        for x in range(0, w, 7):
+            seen.add(r[x * ch:x * ch + 3])
+    return len(seen)
+
+
+def differing_pixels(a, b):
+    (w, h, ch, ra), (_, _, chb, rb) = a, b
+    n = 0
+    for y in range(0, h, 3):
+        for x in range(0, w, 3):
+            if ra[y][x * ch:x * ch + 3] != rb[y][x * chb:x * chb + 3]:
+                n += 1
+    return n
+
+
+def view(name, args, size=(640, 480), frames=5):
+    png = os.path.join(out, name + ".png")
+    state = os.path.join(out, name + ".json")
+    for p in (png, state):
+        if os.path.exists(p):
+            os.remove(p)
+    cmd = [xvfb, "-a", "-s", "-screen 0 1600x1200x24", asekit, "view", *args,
+           "--size", "%dx%d" % size, "--screenshot", png, "--exit-after-frames", str(frames),
+           "--state-json", state]
+    try:
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    except subprocess.TimeoutExpired:
+        check(False, name + ": finished within 120 s")
+        return None, None, None
+    if r.returncode not in (0, 1):
+        print(r.stdout + r.stderr)
+    st = None
+    if os.path.exists(state):
+        with open(state) as f:
+            st = json.load(f)
+    return r, (read_png(png) if os.path.exists(png) else None), st
+
+
+# 1. The sample: starts, renders, screenshot of the window's size, not flat.
+r, png, st = view("sample", [sample])
+check(r is not None and r.returncode == 0, "sample: exit 0 (%s)" % (r.stderr.strip()[-300:] if r else ""))
+check(png is not None, "sample: screenshot written")
+if png:
+    check((png[0], png[1]) == (640, 480), "sample: screenshot is the window's size (got %dx%d)" % (png[0], png[1]))
+    check(distinct_colours(png) > 20, "sample: screenshot is not a flat colour")
+check(st is not None and st["loaded"] and st["triangles"] > 0, "sample: model loaded and drawn")
+
+# 2. Keyboard: W (wireframe), G (grid off), B (skeleton), space (pause), H (help).
+r2, png2, st2 = view("keys", [sample, "--frame", "0", "--script", "W,G,B,H,right,right,right"])
+check(r2 is not None and r2.returncode == 0, "keys: exit 0")
+if st2:
+    o = st2["overlays"]
+    check(o["wireframe"] and not o["grid"] and o["skeleton"], "keys: W, G, B toggled wireframe, grid, skeleton")
+    check(st2["help"], "keys: H opened the help overlay")
+    check(not st2["playing"] and abs(st2["frame"] - 3.0) < 1e-6, "keys: --frame 0 paused, 3x right = frame 3 (got %s)"
+          % st2.get("frame"))
+else:
+    check(False, "keys: state written")
+r3, _, st3 = view("play", [sample, "--script", "space,l,l,rbracket"])
+if st3:
+    check(not st3["playing"] and st3["mode"] == "ping-pong" and st3["speed"] == 2.0,
+          "keys: space paused, L twice = ping-pong, ] doubled the speed")
+if png and png2:
+    check(differing_pixels(png, png2) > 100, "keys: the toggles changed the picture")
+r4, _, _ = view("badscript", [sample, "--script", "W,nosuchkey"])
+check(r4 is not None and r4.returncode == 2, "keys: an unknown --script key is a usage error (exit 2)")
+
+# 3. A bad file: the viewer still runs, shows the error and exits 0.
+bad = os.path.join(out, "bad.ase")
+with open(bad, "wb") as f:
+    f.write(b"this is not a model\x00\xff\n")
+r5, png5, st5 = view("bad", [bad])
+check(r5 is not None and r5.returncode == 0, "bad file: exit 0")
+check(png5 is not None and distinct_colours(png5) > 5, "bad file: screenshot written, not flat")
+check(st5 is not None and not st5["loaded"] and st5["errors"] >= 1, "bad file: not loaded, error reported")
+truncated = os.path.join(out, "truncated.ase")
+with open(sample, "rb") as f:
+    data = f.read()
+with open(truncated, "wb") as f:
+    f.write(data[:len(data) // 2])
+r6, png6, _ = view("truncated", [truncated])
+check(r6 is not None and r6.returncode == 0 and png6 is not None, "truncated file: exit 0 with a screenshot")
+
+# 4. A missing file: the window shows the error, the screenshot is written, exit 1.
+r7, png7, st7 = view("missing", [os.path.join(out, "no-such-file.ase")])
+check(r7 is not None and r7.returncode == 1, "missing file: exit 1 in automated mode")
+check(png7 is not None and st7 is not None and not st7["loaded"], "missing file: screenshot of the error written")
+
+# 5. No file at all: an empty viewer.
+r8, png8, _ = view("empty", [])
+check(r8 is not None and r8.returncode == 0 and png8 is not None, "no file: empty viewer, exit 0")
+
+# 6. Without a display the viewer fails fast with exit 1 (run-sample.sh relies on it).
+env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+try:
+    r9 = subprocess.run([asekit, "view", sample, "--exit-after-frames", "1"], env=env, capture_output=True,
+                        text=True, timeout=60)
+    check(r9.returncode == 1 and "cannot open a window" in r9.stderr, "no display: exit 1 with a message")
+except subprocess.TimeoutExpired:
+    check(False, "no display: does not hang")
+
+if failures:
+    print("%d check(s) failed; images in %s" % (len(failures), out))
+    sys.exit(1)
+print("all viewer checks passed")
