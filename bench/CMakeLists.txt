@@ -38,3 +38,11 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_convert.cpp AND TARGET asekit_gltf)
                              ASEKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   asekit_warnings(bench_convert)
 endif()
+
+if(TARGET asekit_render)
+  add_executable(bench_render bench_render.cpp)
+  target_link_libraries(bench_render PRIVATE asekit_render asekit_scene asekit_anim benchmark::benchmark)
+  target_compile_definitions(bench_render PRIVATE ASEKIT_CORPUS_DIR="${ASEKIT_CORPUS_DIR}"
+                             ASEKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  asekit_warnings(bench_render)
+endif()

@@ -3,6 +3,7 @@
 // contact sheet (--contact-sheet N). No display or X server needed.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -25,6 +26,7 @@ struct RenderArgs {
   std::string size = "640x480";
   std::string camera = "auto";
   std::string clip;
+  std::string show_weights;  // bone (node) name: colour skinned meshes by its weights
   bool wireframe = false, skeleton = false, no_grid = false, world_axes = false, bounds = false,
        normals = false, no_gizmos = false, no_shading = false;
   std::string background;
@@ -147,6 +149,17 @@ int run_render(RenderArgs a) {
       return kExitUsage;
     }
   }
+  if (!a.show_weights.empty()) {
+    ro.weight_joint = scene->find_node(a.show_weights);
+    bool is_joint = false;
+    for (const Skin& skin : scene->skins) {
+      is_joint |= std::find(skin.joints.begin(), skin.joints.end(), ro.weight_joint) != skin.joints.end();
+    }
+    if (ro.weight_joint == kNone || !is_joint) {
+      std::fprintf(stderr, "error: --show-weights: no bone named '%s'\n", printable(a.show_weights).c_str());
+      return kExitUsage;
+    }
+  }
   Diagnostics rdiags(a.in.path);
   std::string err;
   auto r = render::HeadlessRenderer::create(scene, ro, rdiags, &err);
@@ -200,6 +213,8 @@ void register_render(CLI::App& root, RunFn& run) {
   cmd->add_option("--size", args->size, "Image size WxH in pixels (default 640x480)");
   cmd->add_option("--camera", args->camera, "auto (frames the animated model) or a camera node's name");
   cmd->add_option("--clip", args->clip, "Clip to play (default: the first)");
+  cmd->add_option("--show-weights", args->show_weights,
+                  "Colour skinned meshes by their weights for this bone (blue 0, green, red 1)");
   cmd->add_flag("--wireframe", args->wireframe, "Draw mesh edges over the shaded model");
   cmd->add_flag("--no-shading", args->no_shading, "Edges only (with --wireframe or alone)");
   cmd->add_flag("--skeleton", args->skeleton, "Draw the node hierarchy as lines and joint markers");

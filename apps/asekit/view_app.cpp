@@ -198,12 +198,11 @@ void Viewer::poll_file_change() {
   const auto t = file_mtime(path_);
   if (t != mtime_) {
     // An editor may still be writing: reload on the poll after the time settled.
-    static std::optional<std::filesystem::file_time_type> seen;
-    if (seen == t) {
+    if (changed_mtime_ == t) {
       reload();
-      seen.reset();
+      changed_mtime_.reset();
     } else {
-      seen = t;
+      changed_mtime_ = t;
     }
   }
 }

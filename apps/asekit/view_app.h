@@ -124,6 +124,7 @@ class Viewer {
   Diagnostics diags_;                  // of the last open() (load + GPU upload)
   bool load_failed_ = false;
   std::optional<std::filesystem::file_time_type> mtime_;
+  std::optional<std::filesystem::file_time_type> changed_mtime_;  // seen once, not yet reloaded
   double next_poll_s_ = 0.0;
   std::vector<Thumb> thumbs_;
 

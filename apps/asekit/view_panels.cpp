@@ -254,7 +254,7 @@ void Viewer::ui_node_details() {
   const Clip* clip = model_->model->clip();
   if (track >= 0 && clip && static_cast<std::size_t>(track) < clip->tracks.size()) {
     const auto& t = clip->tracks[static_cast<std::size_t>(track)];
-    ImGui::Text("tracks: %zu position, %zu rotation, %zu scale keys", t.position.times_s.size(), t.rotation.times_s.size(),
+    ImGui::Text("keys: %zu position, %zu rotation, %zu scale", t.position.times_s.size(), t.rotation.times_s.size(),
                 t.scale.times_s.size());
   } else {
     ImGui::TextUnformatted("tracks: none (static)");

@@ -148,7 +148,7 @@ class Builder {
 
   int material(std::int32_t index);
   int texture(const TextureMap& map);
-  int mesh(std::int32_t mesh_index, bool flip, bool skinned);
+  int mesh(std::int32_t mesh_index, bool flip, bool skinned, const Mat4* bake = nullptr, int bake_key = -1);
   void cameras_and_lights();
   void skins();
   void animations();
@@ -165,11 +165,20 @@ class Builder {
   std::vector<int> roots_;
   std::map<std::int32_t, int> material_of_;
   std::map<std::string, int> texture_of_;
-  std::map<std::tuple<std::int32_t, bool, bool>, int> mesh_of_;
+  std::map<std::tuple<std::int32_t, bool, bool, int>, int> mesh_of_;
   std::set<std::string> extensions_;
   std::vector<int> morph_node_;     // per Scene mesh: glTF node that shows its morph targets, −1
   std::vector<int> morph_targets_;  // per Scene mesh: morph target count
   std::vector<std::vector<int>> children_;  // per Scene node
+  // Shear glTF nodes cannot hold: per node, the part of its (effective) local
+  // that its nearest TRS misses, pushed into its mesh and its children's
+  // locals (identity for almost every node). See node_json().
+  std::vector<Mat4> shear_;
+  std::vector<bool> baked_;
+  Mat4 effective_local(std::size_t i, const Mat4& local) const {
+    const std::int32_t p = scene_.nodes[i].parent;
+    return p >= 0 && static_cast<std::size_t>(p) < shear_.size() ? shear_[static_cast<std::size_t>(p)] * local : local;
+  }
 };
 
 // ---- materials -----------------------------------------------------------
@@ -254,8 +263,10 @@ int Builder::texture(const TextureMap& map) {
 
 // ---- meshes ----------------------------------------------------------------
 
-int Builder::mesh(std::int32_t mesh_index, bool flip, bool skinned) {
-  const auto key = std::make_tuple(mesh_index, flip, skinned);
+// `bake`: a matrix applied to the vertices (normals by its inverse transpose),
+// for the shear a glTF node cannot hold; `bake_key` keeps such copies apart.
+int Builder::mesh(std::int32_t mesh_index, bool flip, bool skinned, const Mat4* bake, int bake_key) {
+  const auto key = std::make_tuple(mesh_index, flip, skinned, bake_key);
   if (auto it = mesh_of_.find(key); it != mesh_of_.end()) return it->second;
   const Mesh& m = scene_.meshes[static_cast<std::size_t>(mesh_index)];
   int result = -1;
@@ -266,6 +277,10 @@ int Builder::mesh(std::int32_t mesh_index, bool flip, bool skinned) {
   }
   // Attributes shared by all primitives of the mesh.
   std::vector<Vec3> pos(m.positions);
+  const glm::mat3 bake3 = bake ? glm::mat3(*bake) : glm::mat3(1.f);
+  const glm::mat3 bake_n = glm::transpose(glm::inverse(bake3));
+  if (bake)
+    for (Vec3& p : pos) p = transform_point(*bake, p);
   bool bad = false;
   for (Vec3& p : pos)
     if (!finite3(p)) p = Vec3(0.f), bad = true;
@@ -274,6 +289,7 @@ int Builder::mesh(std::int32_t mesh_index, bool flip, bool skinned) {
   if (m.normals.size() == n) {
     std::vector<Vec3> nor(m.normals);
     for (Vec3& v : nor) {
+      v = bake_n * v;
       const float len = glm::length(v);
       // glTF requires unit normals; a degenerate one gets an arbitrary unit axis.
       v = (len > 1e-20f && std::isfinite(len)) ? v / len : Vec3(0.f, 1.f, 0.f);
@@ -329,16 +345,17 @@ int Builder::mesh(std::int32_t mesh_index, bool flip, bool skinned) {
       const Mesh::Snapshot& s = m.snapshots[k];
       std::vector<Vec3> d(n);
       for (std::size_t v = 0; v < n; ++v) {
-        d[v] = s.positions[v] - pos[v];
+        d[v] = (bake ? transform_point(*bake, s.positions[v]) : s.positions[v]) - pos[v];
         if (!finite3(d[v])) d[v] = Vec3(0.f);
       }
       Json t = {{"POSITION", vec3_accessor(d, kArrayBuffer, true)}};
       if (attrs.contains("NORMAL") && s.normals.size() == n) {
         for (std::size_t v = 0; v < n; ++v) {
-          const float len = glm::length(s.normals[v]);
-          Vec3 a = len > 1e-20f ? s.normals[v] / len : Vec3(0.f, 1.f, 0.f);
-          const float len0 = glm::length(m.normals[v]);
-          const Vec3 b = len0 > 1e-20f ? m.normals[v] / len0 : Vec3(0.f, 1.f, 0.f);
+          const Vec3 sn = bake_n * s.normals[v], rn = bake_n * m.normals[v];
+          const float len = glm::length(sn);
+          Vec3 a = len > 1e-20f ? sn / len : Vec3(0.f, 1.f, 0.f);
+          const float len0 = glm::length(rn);
+          const Vec3 b = len0 > 1e-20f ? rn / len0 : Vec3(0.f, 1.f, 0.f);
           d[v] = finite3(a - b) ? a - b : Vec3(0.f);
         }
         t["NORMAL"] = vec3_accessor(d, kArrayBuffer, false);
@@ -416,12 +433,14 @@ void put_trs(Json& j, const Trs& t) {
 Json Builder::node_json(std::int32_t i) {
   const Node& n = scene_.nodes[static_cast<std::size_t>(i)];
   Json j = {{"name", n.name}};
-  const Trs trs = decompose_trs(n.local);
-  // glTF nodes hold only TRS-decomposable transforms (the validator rejects a
-  // sheared `matrix` too): shear is dropped, with a warning.
-  if (trs.residual > kTrsResidual * std::max(1.f, glm::length(Vec3(n.local[0])) + glm::length(Vec3(n.local[1])) +
-                                                   glm::length(Vec3(n.local[2]))))
-    warn("node \"" + printable(n.name) + "\": sheared transform written as its nearest TRS");
+  // glTF nodes hold only TRS-decomposable transforms (a sheared `matrix` is
+  // invalid too): a sheared static node keeps its nearest TRS, and the rest of
+  // its local (shear_, computed in run()) is baked into its own copy of the
+  // mesh and into its children's locals, so the geometry stays exact.
+  const Trs trs = decompose_trs(effective_local(static_cast<std::size_t>(i), n.local));
+  const bool baked = baked_[static_cast<std::size_t>(i)];
+  const Mat4& bake = shear_[static_cast<std::size_t>(i)];
+  if (baked) j["extras"] = {{"asekit", {{"baked_shear", true}}}};
   put_trs(j, trs);
   if (n.mesh >= 0 && static_cast<std::size_t>(n.mesh) < scene_.meshes.size()) {
     const Mesh& m = scene_.meshes[static_cast<std::size_t>(n.mesh)];
@@ -430,7 +449,7 @@ Json Builder::node_json(std::int32_t i) {
       // asekit keeps mirrored nodes' triangles facing outward in WORLD space;
       // glTF reverses the front face of negative-determinant nodes itself, so
       // the local order must be counter-clockwise: rewind once here.
-      const int k = mesh(n.mesh, det3(n.world) < 0.f, false);
+      const int k = baked ? mesh(n.mesh, det3(n.world) < 0.f, false, &bake, i) : mesh(n.mesh, det3(n.world) < 0.f, false);
       if (k >= 0) {
         j["mesh"] = k;
         if (morph_targets_[static_cast<std::size_t>(n.mesh)] > 0 && morph_node_[static_cast<std::size_t>(n.mesh)] < 0)
@@ -523,13 +542,17 @@ void Builder::skins() {
     for (std::size_t k = 0; k < sk.joints.size(); ++k) {
       if (sk.joints[k] != kNone) {
         joints.push_back(sk.joints[k]);
+        // glTF's joint world lacks the joint's baked shear: put it back here.
+        if (sk.joints[k] >= 0 && static_cast<std::size_t>(sk.joints[k]) < shear_.size())
+          ibm[k] = shear_[static_cast<std::size_t>(sk.joints[k])] * ibm[k];
         continue;
       }
       // The rest joint: a node whose world is the identity at rest, under the
       // joints' root so that the skin keeps one common root.
       Json rest = {{"name", "asekit.rest_joint"}, {"extras", {{"asekit", {{"role", "rest_joint"}}}}}};
       if (root != kNone) {
-        put_trs(rest, decompose_trs(glm::inverse(scene_.nodes[static_cast<std::size_t>(root)].world)));
+        put_trs(rest, decompose_trs(shear_[static_cast<std::size_t>(root)] *
+                                    glm::inverse(scene_.nodes[static_cast<std::size_t>(root)].world)));
         nodes_.push_back(std::move(rest));
         nodes_[static_cast<std::size_t>(root)]["children"].push_back(nodes_.size() - 1);
       } else {
@@ -609,7 +632,8 @@ void Builder::animations() {
       anim::PoseJob job{&scene_, &clip, &bindings, times[k], cache, locals, worlds};
       if (!job.Run()) break;
       for (std::size_t a = 0; a < animated.size(); ++a) {
-        const Trs trs = decompose_trs(locals[static_cast<std::size_t>(animated[a])]);
+        const std::size_t ni = static_cast<std::size_t>(animated[a]);
+        const Trs trs = decompose_trs(effective_local(ni, locals[ni]));
         tv[a * nt + k] = trs.t;
         sv[a * nt + k] = trs.s;
         Quat q = trs.r;
@@ -638,7 +662,8 @@ void Builder::animations() {
     };
     for (std::size_t a = 0; a < animated.size(); ++a) {
       const int node = animated[a];
-      const Trs rest = decompose_trs(scene_.nodes[static_cast<std::size_t>(node)].local);
+      const Trs rest = decompose_trs(
+          effective_local(static_cast<std::size_t>(node), scene_.nodes[static_cast<std::size_t>(node)].local));
       const auto constant3 = [&](const std::vector<Vec3>& v, const Vec3& r) {
         for (std::size_t k = 0; k < nt; ++k)
           if (glm::any(glm::greaterThan(glm::abs(v[a * nt + k] - r), Vec3(1e-6f * std::max(1.f, glm::length(r))))))
@@ -708,6 +733,33 @@ ExportResult Builder::run() {
   for (std::size_t c = 0; c < scene_.nodes.size(); ++c) {
     const std::int32_t p = scene_.nodes[c].parent;
     if (p >= 0 && static_cast<std::size_t>(p) < scene_.nodes.size()) children_[static_cast<std::size_t>(p)].push_back(static_cast<int>(c));
+  }
+  shear_.assign(scene_.nodes.size(), Mat4(1.f));
+  baked_.assign(scene_.nodes.size(), false);
+  std::vector<bool> animated(scene_.nodes.size(), false);
+  for (const Clip& c : scene_.animation.clips)
+    for (const NodeTracks& t : c.tracks)
+      if (t.node >= 0 && static_cast<std::size_t>(t.node) < animated.size()) animated[static_cast<std::size_t>(t.node)] = true;
+  std::vector<std::int32_t> order = scene_.order;
+  if (order.size() != scene_.nodes.size()) {
+    order.resize(scene_.nodes.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::int32_t>(i);
+  }
+  for (std::int32_t oi : order) {
+    if (oi < 0 || static_cast<std::size_t>(oi) >= scene_.nodes.size()) continue;
+    const std::size_t i = static_cast<std::size_t>(oi);
+    const Mat4 eff = effective_local(i, scene_.nodes[i].local);
+    const Trs trs = decompose_trs(eff);
+    const glm::mat3 e3(eff);
+    const float scale_sum = glm::length(e3[0]) + glm::length(e3[1]) + glm::length(e3[2]);
+    if (!(trs.residual > kTrsResidual * std::max(1.f, scale_sum))) continue;
+    const Mat4 approx = glm::translate(Mat4(1.f), trs.t) * glm::mat4_cast(trs.r) * glm::scale(Mat4(1.f), trs.s);
+    if (animated[i] || !(std::abs(glm::determinant(glm::mat3(approx))) > 1e-20f)) {
+      warn("node \"" + printable(scene_.nodes[i].name) + "\": sheared transform written as its nearest TRS");
+      continue;
+    }
+    shear_[i] = glm::inverse(approx) * eff;
+    baked_[i] = true;
   }
   for (std::size_t i = 0; i < scene_.nodes.size(); ++i) nodes_.push_back(node_json(static_cast<std::int32_t>(i)));
   for (std::int32_t r : scene_.roots)

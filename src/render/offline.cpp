@@ -39,7 +39,7 @@ std::unique_ptr<HeadlessRenderer> HeadlessRenderer::create(std::shared_ptr<const
   if (!r->context_) return nullptr;
   r->renderer_ = Renderer::create(error);
   if (!r->renderer_) return nullptr;
-  r->gpu_ = SceneGpu::create(sc, diags, options.warn_unresolved_textures);
+  r->gpu_ = SceneGpu::create(sc, diags, options.warn_unresolved_textures, options.palette_size);
   r->instance_ = InstanceGpu::create(*r->gpu_);
   if (options.clip_index < sc.animation.clips.size()) r->clip_ = &sc.animation.clips[options.clip_index];
   r->bindings_ = std::make_unique<anim::PoseBindings>(anim::PoseBindings::build(sc, r->clip_));
@@ -94,6 +94,7 @@ Image HeadlessRenderer::render(double time_s) {
   if (options_.background) fs.background = *options_.background;
   fs.shaded = options_.shaded;
   fs.overlays = options_.overlays;
+  fs.weight_joint = options_.weight_joint;
   fs.scene_box = bounds_;
   DrawInstance di;
   di.model = gpu_.get();

@@ -3,6 +3,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "asekit/anim/pose.h"
+#include "asekit/anim/skinning.h"
 #include "asekit/anim/vertex_anim.h"
 #include "gl_internal.h"
 
@@ -12,11 +13,23 @@ namespace {
 
 constexpr int kMaxLights = 8;
 
+// Skinned meshes: Σ w_k · palette[j_k] · (v, 1) and Σ w_k · normal_palette[j_k] · n
+// (asekit/anim/skinning.h), the palette holding the batch's joints; u_model is
+// then the instance placement only. The same shader feeds transform feedback
+// (Renderer::skin_on_gpu), so the tests compare exactly what is drawn.
 const char* kMeshVs = R"(#version 330 core
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_nrm;
 layout(location = 2) in vec2 a_uv;
 layout(location = 3) in vec4 a_col;
+layout(location = 4) in uvec4 a_joints;
+layout(location = 5) in vec4 a_weights;
+layout(std140) uniform Palette {
+  mat4 u_bones[PALETTE];
+  mat3 u_bone_normals[PALETTE];
+};
+uniform int u_skinned;
+uniform int u_weight_slot;  // batch-local joint whose weight is shown, or -1
 uniform mat4 u_model;
 uniform mat3 u_normal_matrix;
 uniform mat4 u_view_proj;
@@ -24,12 +37,29 @@ out vec3 v_pos;
 out vec3 v_nrm;
 out vec2 v_uv;
 out vec4 v_col;
+out float v_weight;
 void main() {
-  vec4 w = u_model * vec4(a_pos, 1.0);
+  vec4 p = vec4(a_pos, 1.0);
+  vec3 n = a_nrm;
+  float ws = 0.0;
+  if (u_skinned != 0) {
+    vec3 sp = vec3(0.0), sn = vec3(0.0);
+    for (int k = 0; k < 4; ++k) {
+      uint j = min(a_joints[k], uint(PALETTE - 1));
+      float wk = a_weights[k];
+      sp += wk * (u_bones[j] * p).xyz;
+      sn += wk * (u_bone_normals[j] * a_nrm);
+      if (int(j) == u_weight_slot) ws += wk;
+    }
+    p = vec4(sp, 1.0);
+    n = sn;
+  }
+  vec4 w = u_model * p;
   v_pos = w.xyz;
-  v_nrm = u_normal_matrix * a_nrm;
+  v_nrm = u_normal_matrix * n;
   v_uv = a_uv;
   v_col = a_col;
+  v_weight = ws;
   gl_Position = u_view_proj * w;
 }
 )";
@@ -41,6 +71,8 @@ in vec3 v_pos;
 in vec3 v_nrm;
 in vec2 v_uv;
 in vec4 v_col;
+in float v_weight;
+uniform int u_weight_mode;        // != 0: colour by v_weight (bone weight view)
 uniform vec3 u_ambient, u_diffuse, u_specular;
 uniform float u_shine_exp, u_shine_strength, u_self_illum, u_opacity;
 uniform int u_use_vertex_color;
@@ -80,6 +112,13 @@ void main() {
     ka *= to_linear(v_col.rgb);
   }
   vec3 ks = to_linear(u_specular) * u_shine_strength;
+  if (u_weight_mode != 0) {
+    float x = clamp(v_weight, 0.0, 1.0);
+    vec3 heat = vec3(clamp(2.0 * x - 1.0, 0.0, 1.0), 1.0 - abs(2.0 * x - 1.0), clamp(1.0 - 2.0 * x, 0.0, 1.0));
+    kd = to_linear(heat);
+    ka = kd * 2.0;
+    ks = vec3(0.0);
+  }
   vec3 v = normalize(u_eye - v_pos);
   vec3 c = ka * u_ambient_light;
   for (int i = 0; i < u_light_count; ++i) {
@@ -99,7 +138,7 @@ void main() {
     float spec = ndl > 0.0 ? pow(max(dot(n, h), 0.0), u_shine_exp) : 0.0;
     c += atten * u_light_color[i] * (kd * ndl + ks * spec);
   }
-  c += kd * u_self_illum;
+  if (u_weight_mode == 0) c += kd * u_self_illum;
   o_color = vec4(u_encode_srgb != 0 ? to_srgb(c) : c, u_opacity);
 }
 )";
@@ -143,17 +182,21 @@ GLuint compile(GLenum type, const char* src, std::string* log) {
   return s;
 }
 
-GLuint link(const char* vs, const char* fs, std::string* log) {
+// `fs` null: a vertex-only program capturing `feedback` (transform feedback).
+GLuint link(const char* vs, const char* fs, std::string* log, const std::vector<const char*>& feedback = {}) {
   const GLuint v = compile(GL_VERTEX_SHADER, vs, log);
   if (!v) return 0;
-  const GLuint f = compile(GL_FRAGMENT_SHADER, fs, log);
-  if (!f) {
+  const GLuint f = fs ? compile(GL_FRAGMENT_SHADER, fs, log) : 0;
+  if (fs && !f) {
     glDeleteShader(v);
     return 0;
   }
   const GLuint p = glCreateProgram();
   glAttachShader(p, v);
-  glAttachShader(p, f);
+  if (f) glAttachShader(p, f);
+  if (!feedback.empty()) {
+    glTransformFeedbackVaryings(p, static_cast<GLsizei>(feedback.size()), feedback.data(), GL_INTERLEAVED_ATTRIBS);
+  }
   glLinkProgram(p);
   glDeleteShader(v);
   glDeleteShader(f);
@@ -188,7 +231,39 @@ struct DrawCmd {
   std::size_t mesh;
   const Submesh* sub;
   float depth;  // distance along the view axis (for back-to-front sorting)
+  // Skinned: the palette block of the mesh's batch 0 (per frame), and the
+  // block step between batches (0: every batch uses one block, the bind pose).
+  std::int32_t palette_block = -1;
+  std::uint32_t block_step = 1;
 };
+
+// The mesh vertex shader with the palette size filled in.
+std::string mesh_vs_source() {
+  std::string src = kMeshVs;
+  const std::size_t eol = src.find('\n');
+  src.insert(eol + 1, "#define PALETTE " + std::to_string(kPaletteCapacity) + "\n");
+  return src;
+}
+
+constexpr std::size_t kNormalsOffset = kPaletteCapacity * 16;  // floats: where the mat3 array starts
+
+// Writes a batch's palette block (std140: mat4 array, then mat3 columns padded to vec4).
+void fill_block(float* block, const SkinBatch& b, std::span<const Mat4> palette,
+                std::span<const glm::mat3> normals) {
+  for (std::size_t i = 0; i < b.joints.size() && i < kPaletteCapacity; ++i) {
+    const std::uint32_t j = b.joints[i];
+    const Mat4& m = j < palette.size() ? palette[j] : Mat4(1.f);
+    std::copy(glm::value_ptr(m), glm::value_ptr(m) + 16, block + i * 16);
+    const glm::mat3 nm = j < normals.size() ? normals[j] : glm::mat3(1.f);
+    float* dst = block + kNormalsOffset + i * 12;
+    for (int c = 0; c < 3; ++c) {
+      dst[c * 4 + 0] = nm[c][0];
+      dst[c * 4 + 1] = nm[c][1];
+      dst[c * 4 + 2] = nm[c][2];
+      dst[c * 4 + 3] = 0.f;
+    }
+  }
+}
 
 }  // namespace
 
@@ -205,8 +280,67 @@ struct Renderer::Impl {
         light_count, light_pos, light_color, light_spot, light_hot, flat_color, encode_srgb;
   } u{};
   GLint line_view_proj = -1, line_encode = -1;
+  GLint u_skinned = -1, u_weight_slot = -1, u_weight_mode = -1;
+  // Bone palettes: one block per skinned batch per frame, in one uniform
+  // buffer that only grows (no reallocation once large enough).
+  GLuint palette_ubo = 0;
+  std::size_t palette_capacity = 0;  // bytes
+  std::size_t block_stride = kPaletteBlockBytes;
+  std::vector<float> palette_staging;
+  std::vector<Mat4> palette;
+  std::vector<glm::mat3> normal_palette;
+  std::size_t blocks = 0;
+  // Transform feedback program: the mesh vertex shader alone.
+  GLuint tf_prog = 0;
+  GLint tf_model = -1, tf_normal_matrix = -1, tf_view_proj = -1, tf_skinned = -1, tf_weight_slot = -1;
+
+  // Appends one block per batch of `mb` skinned with `worlds` (identity when
+  // `bind`) to the staging copy; returns the first block's index.
+  std::int32_t add_palette(const Scene& sc, const SceneGpu::MeshBuffers& mb, std::span<const Mat4> worlds, bool bind) {
+    const Skin& skin = sc.skins[static_cast<std::size_t>(mb.skin)];
+    const std::size_t nj = skin.joints.size();
+    if (palette.size() < nj) {
+      palette.resize(nj);
+      normal_palette.resize(nj);
+    }
+    const std::span<Mat4> pal(palette.data(), nj);
+    const std::span<glm::mat3> npal(normal_palette.data(), nj);
+    const anim::SkinPaletteJob job{&skin, worlds, pal, npal};
+    if (bind || !job.Run()) {
+      std::fill(pal.begin(), pal.end(), Mat4(1.f));
+      std::fill(npal.begin(), npal.end(), glm::mat3(1.f));
+    }
+    const std::size_t count = bind ? 1 : mb.batches.size();
+    const std::size_t floats = block_stride / sizeof(float);
+    const auto first = static_cast<std::int32_t>(blocks);
+    if (palette_staging.size() < (blocks + count) * floats) palette_staging.resize((blocks + count) * floats * 2);
+    for (std::size_t b = 0; b < count; ++b) {
+      fill_block(palette_staging.data() + (blocks + b) * floats, mb.batches[b], pal, npal);
+    }
+    blocks += count;
+    return first;
+  }
+
+  void upload_palettes() {
+    if (blocks == 0) return;
+    const std::size_t bytes = blocks * block_stride;
+    glBindBuffer(GL_UNIFORM_BUFFER, palette_ubo);
+    if (bytes > palette_capacity) {
+      palette_capacity = std::max(bytes, palette_capacity * 2);
+      glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(palette_capacity), nullptr, GL_DYNAMIC_DRAW);
+    }
+    glBufferSubData(GL_UNIFORM_BUFFER, 0, static_cast<GLsizeiptr>(bytes), palette_staging.data());
+    glBindBuffer(GL_UNIFORM_BUFFER, 0);
+  }
+
+  void bind_block(std::size_t block) const {
+    glBindBufferRange(GL_UNIFORM_BUFFER, kPaletteBinding, palette_ubo, static_cast<GLintptr>(block * block_stride),
+                      static_cast<GLsizeiptr>(kPaletteBlockBytes));
+  }
 
   ~Impl() {
+    if (palette_ubo) glDeleteBuffers(1, &palette_ubo);
+    if (tf_prog) glDeleteProgram(tf_prog);
     if (mesh_prog) glDeleteProgram(mesh_prog);
     if (line_prog) glDeleteProgram(line_prog);
     if (line_vbo) glDeleteBuffers(1, &line_vbo);
@@ -231,9 +365,34 @@ std::unique_ptr<Renderer> Renderer::create(std::string* error) {
   std::unique_ptr<Renderer> r(new Renderer());
   r->impl_ = std::make_unique<Impl>();
   Impl& m = *r->impl_;
-  m.mesh_prog = link(kMeshVs, kMeshFs, error);
+  const std::string vs = mesh_vs_source();
+  m.mesh_prog = link(vs.c_str(), kMeshFs, error);
   m.line_prog = link(kLineVs, kLineFs, error);
-  if (!m.mesh_prog || !m.line_prog) return nullptr;
+  m.tf_prog = link(vs.c_str(), nullptr, error, {"v_pos", "v_nrm"});
+  if (!m.mesh_prog || !m.line_prog || !m.tf_prog) return nullptr;
+  for (GLuint prog : {m.mesh_prog, m.tf_prog}) {
+    const GLuint block = glGetUniformBlockIndex(prog, "Palette");
+    if (block != GL_INVALID_INDEX) glUniformBlockBinding(prog, block, kPaletteBinding);
+  }
+  m.u_skinned = glGetUniformLocation(m.mesh_prog, "u_skinned");
+  m.u_weight_slot = glGetUniformLocation(m.mesh_prog, "u_weight_slot");
+  m.u_weight_mode = glGetUniformLocation(m.mesh_prog, "u_weight_mode");
+  m.tf_model = glGetUniformLocation(m.tf_prog, "u_model");
+  m.tf_normal_matrix = glGetUniformLocation(m.tf_prog, "u_normal_matrix");
+  m.tf_view_proj = glGetUniformLocation(m.tf_prog, "u_view_proj");
+  m.tf_skinned = glGetUniformLocation(m.tf_prog, "u_skinned");
+  m.tf_weight_slot = glGetUniformLocation(m.tf_prog, "u_weight_slot");
+  GLint align = 16;
+  glGetIntegerv(GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT, &align);
+  const auto a = static_cast<std::size_t>(std::max(16, align));
+  m.block_stride = (kPaletteBlockBytes + a - 1) / a * a;
+  // Always something bound at the palette binding (a block of identities is
+  // written on first use); sized for a few blocks up front.
+  glGenBuffers(1, &m.palette_ubo);
+  glBindBuffer(GL_UNIFORM_BUFFER, m.palette_ubo);
+  m.palette_capacity = 4 * m.block_stride;
+  glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(m.palette_capacity), nullptr, GL_DYNAMIC_DRAW);
+  glBindBuffer(GL_UNIFORM_BUFFER, 0);
   const GLuint p = m.mesh_prog;
   auto loc = [p](const char* name) { return glGetUniformLocation(p, name); };
   m.u = {loc("u_model"), loc("u_normal_matrix"), loc("u_view_proj"), loc("u_ambient"), loc("u_diffuse"),
@@ -371,7 +530,8 @@ void Renderer::render(Context& ctx, const FrameSettings& s, std::span<const Draw
     ambient_light = Vec3(0.12f);
   }
 
-  // Collect submesh draws.
+  // Collect submesh draws (and the skinned ones' palettes).
+  m.blocks = 0;
   m.opaque.clear();
   m.transparent.clear();
   for (const DrawInstance& di : instances) {
@@ -384,20 +544,32 @@ void Renderer::render(Context& ctx, const FrameSettings& s, std::span<const Draw
       const auto mi = static_cast<std::size_t>(n.mesh);
       const Mesh& mesh = sc.meshes[mi];
       const Mat4 wm = di.placement * di.worlds[i];
-      const Vec3 center = transform_point(wm, mesh.bounds.empty() ? Vec3(0.f) : (mesh.bounds.min + mesh.bounds.max) * 0.5f);
+      const SceneGpu::MeshBuffers& mb = di.model->meshes_[mi];
+      const bool skinned = mb.skin >= 0 && !mb.batches.empty();
+      // A skinned mesh is in world space already (its node matrix is not applied).
+      const Vec3 center = transform_point(skinned ? di.placement : wm,
+                                          mesh.bounds.empty() ? Vec3(0.f) : (mesh.bounds.min + mesh.bounds.max) * 0.5f);
       const float depth = glm::dot(center - eye, view_axis);
+      std::int32_t block = -1;
+      if (skinned) block = m.add_palette(sc, mb, di.worlds, !di.skinning);
       for (const Submesh& sub : mesh.submeshes) {
         if (sub.index_count == 0) continue;
         const bool transparent = sub.material != kNone &&
                                  sc.materials[static_cast<std::size_t>(sub.material)].opacity < 0.999f;
-        (transparent ? m.transparent : m.opaque).push_back({&di, i, mi, &sub, depth});
+        (transparent ? m.transparent : m.opaque)
+            .push_back({&di, i, mi, &sub, depth, block, di.skinning ? 1u : 0u});
       }
     }
   }
   std::stable_sort(m.transparent.begin(), m.transparent.end(),
                    [](const DrawCmd& a, const DrawCmd& b) { return a.depth > b.depth; });
 
+  m.upload_palettes();
+  m.bind_block(0);
+
   glUseProgram(m.mesh_prog);
+  glUniform1i(m.u_weight_mode, s.weight_joint != kNone ? 1 : 0);
+  glUniform1i(m.u_weight_slot, -1);
   glUniformMatrix4fv(m.u.view_proj, 1, GL_FALSE, glm::value_ptr(view_proj));
   glUniform3fv(m.u.eye, 1, glm::value_ptr(eye));
   glUniform3fv(m.u.ambient_light, 1, glm::value_ptr(ambient_light));
@@ -420,7 +592,9 @@ void Renderer::render(Context& ctx, const FrameSettings& s, std::span<const Draw
     const SceneGpu& g = *di.model;
     const Scene& sc = g.scene();
     const Node& n = sc.nodes[c.node];
-    const Mat4 wm = di.placement * di.worlds[c.node];
+    const SceneGpu::MeshBuffers& mb = g.meshes_[c.mesh];
+    const bool skinned = c.palette_block >= 0;
+    const Mat4 wm = skinned ? di.placement : di.placement * di.worlds[c.node];
     const glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(wm)));
     glUniformMatrix4fv(m.u.model, 1, GL_FALSE, glm::value_ptr(wm));
     glUniformMatrix3fv(m.u.normal_matrix, 1, GL_FALSE, glm::value_ptr(nm));
@@ -470,7 +644,6 @@ void Renderer::render(Context& ctx, const FrameSettings& s, std::span<const Draw
       glEnable(GL_CULL_FACE);
       glCullFace(GL_BACK);
     }
-    const SceneGpu::MeshBuffers& mb = g.meshes_[c.mesh];
     GLuint vao = mb.vao;
     if (mb.animated && di.dynamic && di.dynamic->model_ == &g && c.mesh < di.dynamic->meshes_.size() &&
         di.dynamic->meshes_[c.mesh].vao) {
@@ -479,10 +652,33 @@ void Renderer::render(Context& ctx, const FrameSettings& s, std::span<const Draw
     glBindVertexArray(vao);
     if (!mb.has_uv) glVertexAttrib2f(kAttrUv, 0.f, 0.f);
     if (!mb.has_color) glVertexAttrib4f(kAttrColor, 1.f, 1.f, 1.f, 1.f);
-    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(c.sub->index_count), GL_UNSIGNED_INT,
-                   reinterpret_cast<const void*>(static_cast<std::size_t>(c.sub->first_index) * sizeof(std::uint32_t)));
-    ++stats_.draw_calls;
-    stats_.triangles += c.sub->index_count / 3;
+    glUniform1i(m.u_skinned, skinned ? 1 : 0);
+    if (!skinned) {
+      glUniform1i(m.u_weight_slot, -1);
+      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(c.sub->index_count), GL_UNSIGNED_INT,
+                     reinterpret_cast<const void*>(static_cast<std::size_t>(c.sub->first_index) * sizeof(std::uint32_t)));
+      ++stats_.draw_calls;
+      stats_.triangles += c.sub->index_count / 3;
+      return;
+    }
+    const auto si = static_cast<std::size_t>(c.sub - sc.meshes[c.mesh].submeshes.data());
+    if (si + 1 >= mb.sub_batches.size()) return;
+    const Skin& skin = sc.skins[static_cast<std::size_t>(mb.skin)];
+    for (std::uint32_t b = mb.sub_batches[si]; b < mb.sub_batches[si + 1]; ++b) {
+      const SkinBatch& batch = mb.batches[b];
+      m.bind_block(static_cast<std::size_t>(c.palette_block) + b * c.block_step);
+      std::int32_t slot = -1;
+      if (s.weight_joint != kNone) {
+        for (std::size_t k = 0; k < batch.joints.size(); ++k) {
+          if (skin.joints[batch.joints[k]] == s.weight_joint) slot = static_cast<std::int32_t>(k);
+        }
+      }
+      glUniform1i(m.u_weight_slot, slot);
+      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(batch.index_count), GL_UNSIGNED_INT,
+                     reinterpret_cast<const void*>(static_cast<std::size_t>(batch.first_index) * sizeof(std::uint32_t)));
+      ++stats_.draw_calls;
+      stats_.triangles += batch.index_count / 3;
+    }
   };
 
   if (s.shaded) {
@@ -554,6 +750,78 @@ void Renderer::render(Context& ctx, const FrameSettings& s, std::span<const Draw
   glBindVertexArray(0);
   glUseProgram(0);
   if (!encode) glDisable(GL_FRAMEBUFFER_SRGB);
+}
+
+bool Renderer::skin_on_gpu(Context& ctx, const SceneGpu& model, std::size_t mesh, std::span<const Mat4> worlds,
+                           std::span<Vec3> out_positions, std::span<Vec3> out_normals, float* copies_max_diff) {
+  Impl& m = *impl_;
+  const Scene& sc = model.scene();
+  if (mesh >= model.meshes_.size() || mesh >= sc.meshes.size()) return false;
+  const SceneGpu::MeshBuffers& mb = model.meshes_[mesh];
+  const std::size_t n = sc.meshes[mesh].positions.size();
+  if (mb.skin < 0 || mb.batches.empty() || out_positions.size() != n || (!out_normals.empty() && out_normals.size() != n) ||
+      worlds.size() < sc.nodes.size()) {
+    return false;
+  }
+  // Draws need a complete framebuffer even with rasterisation off.
+  glBindFramebuffer(GL_FRAMEBUFFER, ctx.framebuffer());
+  m.blocks = 0;
+  m.add_palette(sc, mb, worlds, false);
+  m.upload_palettes();
+  const auto uploaded = static_cast<std::size_t>(mb.vertex_count);
+  GLuint tf = 0;
+  glGenBuffers(1, &tf);
+  glBindBuffer(GL_TRANSFORM_FEEDBACK_BUFFER, tf);
+  glBufferData(GL_TRANSFORM_FEEDBACK_BUFFER, static_cast<GLsizeiptr>(uploaded * 6 * sizeof(float)), nullptr,
+               GL_STATIC_READ);
+  glUseProgram(m.tf_prog);
+  const Mat4 id(1.f);
+  const glm::mat3 id3(1.f);
+  glUniformMatrix4fv(m.tf_model, 1, GL_FALSE, glm::value_ptr(id));
+  glUniformMatrix4fv(m.tf_view_proj, 1, GL_FALSE, glm::value_ptr(id));
+  glUniformMatrix3fv(m.tf_normal_matrix, 1, GL_FALSE, glm::value_ptr(id3));
+  glUniform1i(m.tf_skinned, 1);
+  glUniform1i(m.tf_weight_slot, -1);
+  glEnable(GL_RASTERIZER_DISCARD);
+  glBindVertexArray(mb.vao);
+  // Unsplit: every batch covers all vertices with the same joints, one pass.
+  const std::size_t passes = mb.source_vertex.empty() ? 1 : mb.batches.size();
+  for (std::size_t b = 0; b < passes; ++b) {
+    const SkinBatch& batch = mb.batches[b];
+    if (batch.vertex_count == 0) continue;
+    m.bind_block(b);
+    glBindBufferRange(GL_TRANSFORM_FEEDBACK_BUFFER, 0, tf,
+                      static_cast<GLintptr>(std::size_t{batch.first_vertex} * 6 * sizeof(float)),
+                      static_cast<GLsizeiptr>(std::size_t{batch.vertex_count} * 6 * sizeof(float)));
+    glBeginTransformFeedback(GL_POINTS);
+    glDrawArrays(GL_POINTS, static_cast<GLint>(batch.first_vertex), static_cast<GLsizei>(batch.vertex_count));
+    glEndTransformFeedback();
+  }
+  glDisable(GL_RASTERIZER_DISCARD);
+  glBindVertexArray(0);
+  glUseProgram(0);
+  std::vector<float> back(uploaded * 6);
+  glBindBuffer(GL_TRANSFORM_FEEDBACK_BUFFER, tf);
+  glGetBufferSubData(GL_TRANSFORM_FEEDBACK_BUFFER, 0, static_cast<GLsizeiptr>(back.size() * sizeof(float)),
+                     back.data());
+  glBindBuffer(GL_TRANSFORM_FEEDBACK_BUFFER, 0);
+  glDeleteBuffers(1, &tf);
+  std::vector<char> seen(n, 0);
+  float worst = 0.f;
+  for (std::size_t v = 0; v < uploaded; ++v) {
+    const std::size_t src = mb.source_vertex.empty() ? v : mb.source_vertex[v];
+    if (src >= n) continue;
+    const Vec3 p(back[v * 6], back[v * 6 + 1], back[v * 6 + 2]);
+    Vec3 nr(back[v * 6 + 3], back[v * 6 + 4], back[v * 6 + 5]);
+    const float l = glm::length(nr);
+    if (l > 1e-15f) nr /= l;
+    if (seen[src]) worst = std::max(worst, glm::length(p - out_positions[src]));
+    seen[src] = 1;
+    out_positions[src] = p;
+    if (!out_normals.empty()) out_normals[src] = nr;
+  }
+  if (copies_max_diff) *copies_max_diff = worst;
+  return true;
 }
 
 }  // namespace asekit::render

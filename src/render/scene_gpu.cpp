@@ -1,4 +1,6 @@
 #include <algorithm>
+#include <array>
+#include <span>
 #include <cmath>
 #include <map>
 
@@ -132,24 +134,178 @@ void setup_mesh_vao(const SceneGpu::MeshBuffers& mb, GLuint pos_nrm, bool planar
   } else {
     glDisableVertexAttribArray(kAttrColor);
   }
+  if (mb.skin >= 0) {
+    glBindBuffer(GL_ARRAY_BUFFER, mb.joints);
+    glEnableVertexAttribArray(kAttrJoints);
+    glVertexAttribIPointer(kAttrJoints, 4, GL_UNSIGNED_SHORT, 4 * sizeof(std::uint16_t), nullptr);
+    glBindBuffer(GL_ARRAY_BUFFER, mb.weights);
+    glEnableVertexAttribArray(kAttrWeights);
+    glVertexAttribPointer(kAttrWeights, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+  } else {
+    glDisableVertexAttribArray(kAttrJoints);
+    glDisableVertexAttribArray(kAttrWeights);
+  }
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mb.ibo);
 }
 
-std::unique_ptr<SceneGpu> SceneGpu::create(const Scene& scene, Diagnostics& diags, bool warn_unresolved) {
+namespace {
+
+using JointQuad = std::array<std::uint16_t, 4>;
+
+// The skinning batches of one mesh and, when the skin has more joints than
+// `palette`, the vertex copies they use (`src`: Scene mesh vertex per uploaded
+// vertex, `joints`: batch-local joint numbers per uploaded vertex, `indices`:
+// the new index buffer). Without a split the uploaded vertices are the mesh's
+// own and only `joints` (sanitised) is filled.
+struct SkinSplit {
+  std::vector<SkinBatch> batches;
+  std::vector<std::uint32_t> sub_batches;
+  std::vector<std::uint32_t> src, indices;
+  std::vector<JointQuad> joints;
+  bool split = false;
+};
+
+SkinSplit split_skin(const Mesh& m, const Skin& skin, std::uint32_t palette) {
+  SkinSplit out;
+  const std::size_t n = m.positions.size();
+  const auto nj = static_cast<std::uint32_t>(skin.joints.size());
+  auto joint_of = [&](std::size_t v, int k) -> std::uint32_t {
+    const std::uint32_t j = skin.joint_indices[v][static_cast<std::size_t>(k)];
+    return j < nj ? j : 0u;  // as SkinningJob clamps
+  };
+  auto used = [&](std::size_t v, int k) { return skin.joint_weights[v][k] != 0.f; };
+  out.sub_batches.push_back(0);
+  if (nj <= palette) {
+    out.joints.resize(n);
+    for (std::size_t v = 0; v < n; ++v) {
+      for (int k = 0; k < 4; ++k) out.joints[v][static_cast<std::size_t>(k)] = static_cast<std::uint16_t>(joint_of(v, k));
+    }
+    SkinBatch all;
+    for (std::uint32_t j = 0; j < nj; ++j) all.joints.push_back(j);
+    all.vertex_count = static_cast<std::uint32_t>(n);
+    for (const Submesh& sub : m.submeshes) {
+      SkinBatch b = all;
+      b.first_index = sub.first_index;
+      b.index_count = sub.index_count;
+      out.batches.push_back(std::move(b));
+      out.sub_batches.push_back(static_cast<std::uint32_t>(out.batches.size()));
+    }
+    return out;
+  }
+  out.split = true;
+  std::vector<std::int32_t> local(nj, -1);          // batch-local number of a skin joint
+  std::vector<std::uint32_t> copy(n, 0), stamp(n, 0);  // uploaded copy of a vertex in the current batch
+  std::uint32_t batch_id = 0;
+  SkinBatch cur;
+  auto open = [&] {
+    for (std::uint32_t j : cur.joints) local[j] = -1;
+    cur = SkinBatch{};
+    cur.first_index = static_cast<std::uint32_t>(out.indices.size());
+    cur.first_vertex = static_cast<std::uint32_t>(out.src.size());
+    ++batch_id;
+  };
+  auto close = [&] {
+    cur.index_count = static_cast<std::uint32_t>(out.indices.size()) - cur.first_index;
+    cur.vertex_count = static_cast<std::uint32_t>(out.src.size()) - cur.first_vertex;
+    if (cur.index_count > 0) out.batches.push_back(cur);
+  };
+  for (const Submesh& sub : m.submeshes) {
+    open();
+    const std::size_t end = std::min<std::size_t>(m.indices.size(), std::size_t{sub.first_index} + sub.index_count);
+    for (std::size_t t = sub.first_index; t + 3 <= end; t += 3) {
+      // The triangle's joints not yet in the batch (≤ 12); a new batch when they do not fit.
+      std::uint32_t need[12];
+      std::uint32_t fresh = 0;
+      auto collect = [&] {
+        fresh = 0;
+        for (std::size_t c = 0; c < 3; ++c) {
+          const std::size_t v = m.indices[t + c];
+          if (v >= n) continue;
+          for (int k = 0; k < 4; ++k) {
+            if (!used(v, k)) continue;
+            const std::uint32_t j = joint_of(v, k);
+            if (local[j] >= 0 || std::find(need, need + fresh, j) != need + fresh) continue;
+            need[fresh++] = j;
+          }
+        }
+      };
+      collect();
+      if (cur.joints.size() + fresh > palette) {
+        close();
+        open();
+        collect();
+      }
+      for (std::uint32_t i = 0; i < fresh; ++i) {
+        if (local[need[i]] >= 0) continue;
+        local[need[i]] = static_cast<std::int32_t>(cur.joints.size());
+        cur.joints.push_back(need[i]);
+      }
+      if (cur.joints.empty()) {
+        local[0] = 0;
+        cur.joints.push_back(0);
+      }
+      for (std::size_t c = 0; c < 3; ++c) {
+        std::size_t v = m.indices[t + c];
+        if (v >= n) v = 0;  // out-of-range index: draw vertex 0 as the static path would read garbage
+        if (stamp[v] != batch_id) {
+          stamp[v] = batch_id;
+          copy[v] = static_cast<std::uint32_t>(out.src.size());
+          out.src.push_back(static_cast<std::uint32_t>(v));
+          JointQuad q{0, 0, 0, 0};
+          for (int k = 0; k < 4; ++k) {
+            if (used(v, k)) q[static_cast<std::size_t>(k)] = static_cast<std::uint16_t>(local[joint_of(v, k)]);
+          }
+          out.joints.push_back(q);
+        }
+        out.indices.push_back(copy[v]);
+      }
+    }
+    close();
+    out.sub_batches.push_back(static_cast<std::uint32_t>(out.batches.size()));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::unique_ptr<SceneGpu> SceneGpu::create(const Scene& scene, Diagnostics& diags, bool warn_unresolved,
+                                           std::uint32_t palette_size) {
   std::unique_ptr<SceneGpu> g(new SceneGpu());
   g->scene_ = &scene;
   g->meshes_.resize(scene.meshes.size());
+  palette_size = std::clamp(palette_size, kMinPaletteSize, kPaletteCapacity);
   std::vector<float> interleaved;
+  std::vector<Vec2> uvs;
+  std::vector<Vec4> colors, weights;
   for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
     const Mesh& m = scene.meshes[i];
     MeshBuffers& mb = g->meshes_[i];
-    const std::size_t n = m.positions.size();
-    mb.vertex_count = static_cast<GLsizei>(n);
+    std::size_t n = m.positions.size();
     mb.animated = !m.snapshots.empty();
+    // Skinned (and not vertex-animated): batches, and vertex copies when split.
+    SkinSplit split;
+    const Skin* skin = nullptr;
+    if (!mb.animated && m.skin >= 0 && static_cast<std::size_t>(m.skin) < scene.skins.size()) {
+      const Skin& sk = scene.skins[static_cast<std::size_t>(m.skin)];
+      if (!sk.joints.empty() && sk.joint_indices.size() == n && sk.joint_weights.size() == n) skin = &sk;
+    }
+    if (skin) {
+      split = split_skin(m, *skin, palette_size);
+      mb.skin = m.skin;
+      mb.batches = std::move(split.batches);
+      mb.sub_batches = std::move(split.sub_batches);
+      if (split.split) mb.source_vertex = split.src;
+    }
+    const std::span<const std::uint32_t> src_of = split.split ? std::span<const std::uint32_t>(split.src)
+                                                              : std::span<const std::uint32_t>();
+    auto source = [&](std::size_t v) { return src_of.empty() ? v : std::size_t{src_of[v]}; };
+    if (split.split) n = src_of.size();
+    mb.vertex_count = static_cast<GLsizei>(n);
     interleaved.assign(n * 6, 0.f);
     for (std::size_t v = 0; v < n; ++v) {
-      const Vec3 nr = v < m.normals.size() ? m.normals[v] : Vec3(0.f, 1.f, 0.f);
-      const float src[6] = {m.positions[v].x, m.positions[v].y, m.positions[v].z, nr.x, nr.y, nr.z};
+      const std::size_t sv = source(v);
+      const Vec3 nr = sv < m.normals.size() ? m.normals[sv] : Vec3(0.f, 1.f, 0.f);
+      const float src[6] = {m.positions[sv].x, m.positions[sv].y, m.positions[sv].z, nr.x, nr.y, nr.z};
       std::copy(src, src + 6, &interleaved[v * 6]);
     }
     glGenVertexArrays(1, &mb.vao);
@@ -158,22 +314,39 @@ std::unique_ptr<SceneGpu> SceneGpu::create(const Scene& scene, Diagnostics& diag
     glBindBuffer(GL_ARRAY_BUFFER, mb.pos_nrm);
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)), interleaved.data(),
                  GL_STATIC_DRAW);
-    if (!m.uvs.empty() && m.uvs[0].size() == n) {
+    const std::size_t mn = m.positions.size();
+    if (!m.uvs.empty() && m.uvs[0].size() == mn) {
       mb.has_uv = true;
+      uvs.resize(n);
+      for (std::size_t v = 0; v < n; ++v) uvs[v] = m.uvs[0][source(v)];
       glGenBuffers(1, &mb.uv);
       glBindBuffer(GL_ARRAY_BUFFER, mb.uv);
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(n * sizeof(Vec2)), m.uvs[0].data(), GL_STATIC_DRAW);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(n * sizeof(Vec2)), uvs.data(), GL_STATIC_DRAW);
     }
-    if (m.colors.size() == n && n > 0) {
+    if (m.colors.size() == mn && n > 0) {
       mb.has_color = true;
+      colors.resize(n);
+      for (std::size_t v = 0; v < n; ++v) colors[v] = m.colors[source(v)];
       glGenBuffers(1, &mb.color);
       glBindBuffer(GL_ARRAY_BUFFER, mb.color);
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(n * sizeof(Vec4)), m.colors.data(), GL_STATIC_DRAW);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(n * sizeof(Vec4)), colors.data(), GL_STATIC_DRAW);
     }
+    if (skin) {
+      weights.resize(n);
+      for (std::size_t v = 0; v < n; ++v) weights[v] = skin->joint_weights[source(v)];
+      glGenBuffers(1, &mb.joints);
+      glBindBuffer(GL_ARRAY_BUFFER, mb.joints);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(n * sizeof(JointQuad)), split.joints.data(),
+                   GL_STATIC_DRAW);
+      glGenBuffers(1, &mb.weights);
+      glBindBuffer(GL_ARRAY_BUFFER, mb.weights);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(n * sizeof(Vec4)), weights.data(), GL_STATIC_DRAW);
+    }
+    const std::vector<std::uint32_t>& indices = split.split ? split.indices : m.indices;
     glGenBuffers(1, &mb.ibo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mb.ibo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.indices.size() * sizeof(std::uint32_t)),
-                 m.indices.data(), GL_STATIC_DRAW);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)),
+                 indices.data(), GL_STATIC_DRAW);
     setup_mesh_vao(mb, mb.pos_nrm, false);
     glBindVertexArray(0);
   }
@@ -215,7 +388,7 @@ std::unique_ptr<SceneGpu> SceneGpu::create(const Scene& scene, Diagnostics& diag
 
 SceneGpu::~SceneGpu() {
   for (MeshBuffers& mb : meshes_) {
-    const GLuint bufs[] = {mb.pos_nrm, mb.uv, mb.color, mb.ibo};
+    const GLuint bufs[] = {mb.pos_nrm, mb.uv, mb.color, mb.ibo, mb.joints, mb.weights};
     for (GLuint b : bufs) {
       if (b) glDeleteBuffers(1, &b);
     }
@@ -229,6 +402,14 @@ SceneGpu::~SceneGpu() {
     }
   }
   if (checker_) glDeleteTextures(1, &checker_);
+}
+
+std::size_t SceneGpu::skin_batch_count(std::size_t mesh) const {
+  return mesh < meshes_.size() ? meshes_[mesh].batches.size() : 0;
+}
+
+std::size_t SceneGpu::uploaded_vertex_count(std::size_t mesh) const {
+  return mesh < meshes_.size() ? static_cast<std::size_t>(meshes_[mesh].vertex_count) : 0;
 }
 
 bool SceneGpu::has_vertex_animation() const {

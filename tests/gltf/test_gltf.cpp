@@ -20,6 +20,7 @@
 
 #include "asekit/anim/pose.h"
 #include "asekit/anim/skinning.h"
+#include "asekit/anim/vertex_anim.h"
 #include "asekit/ase/parser.h"
 #include "asekit/core/file.h"
 #include "asekit/gltf/export.h"
@@ -54,6 +55,7 @@ std::vector<std::string> corpus_models() {
   }
   std::sort(out.begin(), out.end());
   out.push_back(asekit::test::source("samples/desk_lamp.ase"));
+  out.push_back(asekit::test::fixture("anim/mesh_anim.ase"));  // MESH_ANIMATION → morph targets
   return out;
 }
 
@@ -257,6 +259,7 @@ Json validate(const std::vector<std::string>& files) {
 
 struct Stats {
   float worst_matrix = 0.f, worst_skin = 0.f;
+  int morph_checks = 0;
 };
 
 void check_round_trip(const asekit::Scene& s, const std::string& file, Stats& stats) {
@@ -322,11 +325,60 @@ void check_round_trip(const asekit::Scene& s, const std::string& file, Stats& st
       if (clip) apply_animation(g, static_cast<int>(c), static_cast<float>(t - t0), trs);
       const std::vector<Mat4> gw = worlds_of(g, trs);
       for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+        const Json& gn = g.doc["nodes"][i];
+        if (gn.contains("extras") && gn["extras"]["asekit"].value("baked_shear", false)) {
+          // The node's shear lives in its mesh: compare the placed vertices.
+          if (s.nodes[i].mesh < 0) continue;
+          const asekit::Mesh& m = s.meshes[static_cast<std::size_t>(s.nodes[i].mesh)];
+          const Json& attrs = g.doc["meshes"][gn["mesh"].get<int>()]["primitives"][0]["attributes"];
+          const std::vector<float> pos = g.read(attrs["POSITION"]);
+          for (std::size_t v = 0; v < m.positions.size(); v += 5) {
+            const Vec3 a = asekit::transform_point(worlds[i], m.positions[v]);
+            const Vec3 b = asekit::transform_point(gw[i], Vec3(pos[v * 3], pos[v * 3 + 1], pos[v * 3 + 2]));
+            const float d = glm::length(a - b) / extent;
+            stats.worst_matrix = std::max(stats.worst_matrix, d);
+            EXPECT_LE(d, kMatrixTol) << file << " baked node " << s.nodes[i].name;
+          }
+          continue;
+        }
         Mat4 a = worlds[i], b = gw[i];
         a[3] /= extent, b[3] /= extent;  // translation relative to the scene's size
         const float d = max_diff(a, b);
         stats.worst_matrix = std::max(stats.worst_matrix, d);
         EXPECT_LE(d, kMatrixTol) << file << " clip " << c << " t=" << t << " node " << s.nodes[i].name;
+      }
+      // Morph targets (MESH_ANIMATION): weights from the glTF curve against
+      // asekit's snapshot blend, in the node's local space.
+      if (clip && c == 0) {
+        const Json& a = g.doc["animations"][0];
+        for (const Json& ch : a["channels"]) {
+          if (ch["target"]["path"] != "weights") continue;
+          const std::size_t ni = ch["target"]["node"];
+          const asekit::Mesh& m = s.meshes[static_cast<std::size_t>(s.nodes[ni].mesh)];
+          const Json& prim = g.doc["meshes"][g.doc["nodes"][ni]["mesh"].get<int>()]["primitives"][0];
+          const Json& sm = a["samplers"][ch["sampler"].get<int>()];
+          const std::vector<float> in = g.read(sm["input"]), w = g.read(sm["output"]);
+          const std::size_t nt = prim["targets"].size();
+          const float tt = static_cast<float>(t - t0);
+          std::size_t k = 0;
+          while (k + 1 < in.size() && in[k + 1] <= tt) ++k;
+          const std::size_t k1 = std::min(k + 1, in.size() - 1);
+          const float u = (k1 == k || tt <= in[k]) ? 0.f : std::clamp((tt - in[k]) / (in[k1] - in[k]), 0.f, 1.f);
+          std::vector<Vec3> ref(m.positions.size());
+          ASSERT_TRUE(asekit::anim::blend_snapshots(m, t, ref, {}));
+          std::vector<float> pos = g.read(prim["attributes"]["POSITION"]);
+          for (std::size_t q = 0; q < nt; ++q) {
+            const float wq = (1.f - u) * w[k * nt + q] + u * w[k1 * nt + q];
+            if (wq == 0.f) continue;
+            const std::vector<float> d = g.read(prim["targets"][q]["POSITION"]);
+            for (std::size_t e = 0; e < pos.size(); ++e) pos[e] += wq * d[e];
+          }
+          for (std::size_t v = 0; v < ref.size(); ++v) {
+            const float dv = glm::length(Vec3(pos[v * 3], pos[v * 3 + 1], pos[v * 3 + 2]) - ref[v]) / extent;
+            ASSERT_LE(dv, kSkinTol) << file << " morphed vertex " << v << " t=" << t;
+          }
+          ++stats.morph_checks;
+        }
       }
       // Skinned vertices: glTF's joint matrices against asekit's CPU skinning.
       for (const Json& e : g.doc["nodes"]) {
@@ -381,8 +433,8 @@ TEST(GltfCorpus, EveryModelConvertsValidatesAndRoundTrips) {
       Stats stats;
       check_round_trip(scene, out, stats);
       if (binary)
-        std::printf("%-60s max world-matrix error %.2g, skin %.2g (relative to extent)\n", opt.stem.c_str(),
-                    stats.worst_matrix, stats.worst_skin);
+        std::printf("%-60s max world-matrix error %.2g, skin %.2g (relative to extent), %d morph checks\n",
+                    opt.stem.c_str(), stats.worst_matrix, stats.worst_skin, stats.morph_checks);
     }
   }
   EXPECT_GE(loaded, 30u);

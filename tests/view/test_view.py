@@ -172,7 +172,28 @@ check(png7 is not None and st7 is not None and not st7["loaded"], "missing file:
 r8, png8, _ = view("empty", [])
 check(r8 is not None and r8.returncode == 0 and png8 is not None, "no file: empty viewer, exit 0")
 
-# 6. Without a display the viewer fails fast with exit 1 (run-sample.sh relies on it).
+# 6. Automatic reload: the file turns bad while the viewer runs; it must notice
+# (mtime poll) and show the error instead of the model, without exiting.
+import threading
+live = os.path.join(out, "live.ase")
+shutil.copyfile(sample, live)
+
+
+def spoil():
+    import time
+    time.sleep(2.5)
+    with open(live, "wb") as f:
+        f.write(b"garbage\n")
+
+
+t = threading.Thread(target=spoil)
+t.start()
+r10, _, st10 = view("reload", [live], frames=600)
+t.join()
+check(r10 is not None and r10.returncode == 0 and st10 is not None and not st10["loaded"] and st10["errors"] >= 1,
+      "reload: a change on disk was picked up (now showing the error)")
+
+# 7. Without a display the viewer fails fast with exit 1 (run-sample.sh relies on it).
 env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
 try:
     r9 = subprocess.run([asekit, "view", sample, "--exit-after-frames", "1"], env=env, capture_output=True,

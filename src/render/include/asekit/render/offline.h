@@ -36,6 +36,10 @@ struct RenderOptions {
   // Also warn for maps the importer could not resolve (it has warned already
   // when it resolved textures; the CLI turns this off to warn once).
   bool warn_unresolved_textures = true;
+  // Bone weight colours for one joint (a Scene node index; FrameSettings::weight_joint), or kNone.
+  std::int32_t weight_joint = kNone;
+  // GPU skinning palette size (SceneGpu::create); smaller skins are split.
+  std::uint32_t palette_size = kPaletteCapacity;
 };
 
 class HeadlessRenderer {
@@ -55,6 +59,12 @@ class HeadlessRenderer {
   const Bounds& bounds() const { return bounds_; }  // animated bounds
   const FrameStats& stats() const;
   const SceneGpu& gpu() const { return *gpu_; }
+  Renderer& renderer() { return *renderer_; }
+  // The context, made current (for direct Renderer / SceneGpu calls).
+  Context& context() {
+    context_->make_current();
+    return *context_;
+  }
 
  private:
   HeadlessRenderer() = default;

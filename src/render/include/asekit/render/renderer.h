@@ -50,6 +50,10 @@ struct FrameSettings {
   bool file_lights = true;               // use the scene's lights when it has any
   bool backface_culling = true;          // cull back faces of single-sided materials
   Overlays overlays;
+  // Bone weight colours: a node index (a skin joint) colours skinned meshes by
+  // each vertex's weight for that joint (blue 0 → green → red 1, lightly
+  // shaded); meshes it does not influence show weight 0. kNone: normal shading.
+  std::int32_t weight_joint = kNone;
   // Box the grid and gizmo sizes scale to (e.g. animated_bounds). Empty: the
   // instances' current posed bounds.
   Bounds scene_box;
@@ -63,7 +67,20 @@ struct DrawInstance {
   Mat4 placement{1.f};
   double time_s = 0.0;            // for vertex animation
   InstanceGpu* dynamic = nullptr; // needed only when the model has vertex animation
+  // Skinned meshes (Scene::skins) are skinned on the GPU with the palette
+  // worlds[joint] · offset; their own node matrix is not applied (D3DX), only
+  // `placement`. false: they are drawn at their bind pose (the rest mesh).
+  bool skinning = true;
 };
+
+// GPU skinning: the bone palette is a uniform block of kPaletteCapacity
+// matrices (plus their normal matrices: 112 bytes a joint, 14 KiB in all, under
+// GL 3.3's guaranteed 16 KiB block). A skin with more joints than the palette
+// size SceneGpu::create was given is split at upload into batches of at most
+// that many joints (per submesh, triangles taken in order; the corners of a
+// batch's triangles are copied into the batch with its own joint numbering).
+inline constexpr std::uint32_t kPaletteCapacity = 128;
+inline constexpr std::uint32_t kMinPaletteSize = 12;  // 3 corners × 4 influences: one triangle always fits
 
 struct FrameStats {
   std::uint32_t draw_calls = 0;
@@ -76,7 +93,11 @@ class SceneGpu {
   // that cannot be loaded uses a checker texture and reports one warning
   // "render.texture" naming the path tried into `diags` (per distinct path);
   // maps without a resolved path are reported only when `warn_unresolved`.
-  static std::unique_ptr<SceneGpu> create(const Scene& scene, Diagnostics& diags, bool warn_unresolved = true);
+  // `palette_size` (clamped to kMinPaletteSize..kPaletteCapacity): the most
+  // joints one skinned draw may reference; larger skins are split (tests pass
+  // a small size to exercise the split).
+  static std::unique_ptr<SceneGpu> create(const Scene& scene, Diagnostics& diags, bool warn_unresolved = true,
+                                          std::uint32_t palette_size = kPaletteCapacity);
   ~SceneGpu();
   SceneGpu(const SceneGpu&) = delete;
   SceneGpu& operator=(const SceneGpu&) = delete;
@@ -85,6 +106,11 @@ class SceneGpu {
   bool has_vertex_animation() const;
   // Textures that fell back to the checker (paths as tried, or as written when unresolved).
   const std::vector<std::string>& missing_textures() const { return missing_; }
+  // Skinning batches of Scene mesh `mesh` (0 when not skinned), and the number
+  // of vertices uploaded for it (more than the mesh's when a split copied
+  // corners into several batches).
+  std::size_t skin_batch_count(std::size_t mesh) const;
+  std::size_t uploaded_vertex_count(std::size_t mesh) const;
 
   struct MeshBuffers;
   struct Texture;
@@ -131,6 +157,18 @@ class Renderer {
   // Does not swap. Instances with a null model are skipped.
   void render(Context& ctx, const FrameSettings& settings, std::span<const DrawInstance> instances);
   const FrameStats& stats() const { return stats_; }
+
+  // Runs the mesh program's vertex shader (the same skinning code the draws
+  // use) on skinned mesh `mesh` of `model` with transform feedback and reads
+  // back the skinned positions and normals, world space before any placement,
+  // one per render vertex of Scene::meshes[mesh] (a vertex copied into several
+  // batches is written from each; all copies must agree). `worlds`: one per
+  // Scene node. out_normals may be empty. False when the mesh is not skinned
+  // or the spans do not fit. `ctx`: current, the context `model` lives in.
+  // For tests and tools; allocates.
+  bool skin_on_gpu(Context& ctx, const SceneGpu& model, std::size_t mesh, std::span<const Mat4> worlds,
+                   std::span<Vec3> out_positions, std::span<Vec3> out_normals = {},
+                   float* copies_max_diff = nullptr);
 
   struct Impl;
 

@@ -1,0 +1,107 @@
+// Frame time on the headless context (llvmpipe without a GPU) at 1280x720 for
+// 1, 10 and 100 animated instances of a model sharing one set of GPU buffers
+// (the lecture's clones): each instance at its own time, its pose evaluated
+// and uploaded every frame, the frame read back (glReadPixels ends the frame,
+// so the time is what the GPU took, not just command submission).
+#include <benchmark/benchmark.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "asekit/anim/pose.h"
+#include "asekit/render/camera.h"
+#include "asekit/render/offline.h"
+#include "asekit/scene/load.h"
+
+namespace {
+
+using namespace asekit;
+
+std::shared_ptr<const Scene> load(const std::string& path) {
+  auto scene = std::make_shared<Scene>();
+  Diagnostics diags(path);
+  ImportOptions opt;
+  opt.axes = Axes::kGL;
+  if (!load_model_file(path, opt, *scene, diags)) return nullptr;
+  return scene;
+}
+
+void frame_time(benchmark::State& state, const std::string& path) {
+  const auto scene = load(path);
+  if (!scene) {
+    state.SkipWithError(("cannot load " + path).c_str());
+    return;
+  }
+  render::RenderOptions ro;
+  ro.width = 1280;
+  ro.height = 720;
+  Diagnostics diags(path);
+  std::string error;
+  auto hr = render::HeadlessRenderer::create(scene, ro, diags, &error);
+  if (!hr) {
+    state.SkipWithError(("no GL context: " + error).c_str());
+    return;
+  }
+  const auto count = static_cast<std::size_t>(state.range(0));
+  const Clip* clip = hr->clip();
+  const anim::PoseBindings bindings = anim::PoseBindings::build(*scene, clip);
+  const std::size_t n = scene->nodes.size();
+  // Instances on a square grid, spaced by the model's animated size.
+  const Bounds b = hr->bounds();
+  const Vec3 size = b.empty() ? Vec3(1.f) : b.max - b.min;
+  const float step = 1.2f * std::max(size.x, size.z);
+  const auto side = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(count))));
+  std::vector<Mat4> locals(n * count), worlds(n * count);
+  std::vector<std::uint32_t> cache(bindings.cache_size() * count);
+  std::vector<std::unique_ptr<render::InstanceGpu>> dynamic;
+  std::vector<render::DrawInstance> draws(count);
+  Bounds all;
+  for (std::size_t i = 0; i < count; ++i) {
+    const Vec3 offset(step * static_cast<float>(i % side), 0.f, step * static_cast<float>(i / side));
+    draws[i].model = &hr->gpu();
+    draws[i].placement = glm::translate(Mat4(1.f), offset);
+    draws[i].worlds = std::span<const Mat4>(worlds.data() + i * n, n);
+    hr->context();
+    dynamic.push_back(render::InstanceGpu::create(hr->gpu()));
+    draws[i].dynamic = dynamic.back().get();
+    all.add(b.min + offset);
+    all.add(b.max + offset);
+  }
+  render::OrbitCamera cam;
+  cam.frame(all, 1280.f / 720.f);
+  render::FrameSettings fs;
+  fs.camera = cam.view_camera(all);
+  fs.scene_box = all;
+  const double start = hr->start_s(), length = std::max(1e-6, hr->end_s() - hr->start_s());
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 1.0 / 60.0;
+    for (std::size_t i = 0; i < count; ++i) {
+      const double ti = start + std::fmod(t + 0.37 * static_cast<double>(i), length);
+      anim::PoseJob job{scene.get(), clip, &bindings, ti,
+                        std::span<std::uint32_t>(cache.data() + i * bindings.cache_size(), bindings.cache_size()),
+                        std::span<Mat4>(locals.data() + i * n, n), std::span<Mat4>(worlds.data() + i * n, n)};
+      job.Run();
+      draws[i].time_s = ti;
+    }
+    render::Context& ctx = hr->context();
+    hr->renderer().render(ctx, fs, draws);
+    benchmark::DoNotOptimize(ctx.read_pixels());
+  }
+  state.counters["instances"] = static_cast<double>(count);
+  state.counters["triangles"] = static_cast<double>(hr->renderer().stats().triangles);
+  state.counters["draw_calls"] = static_cast<double>(hr->renderer().stats().draw_calls);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(frame_time, MotionCaptureROM, std::string(ASEKIT_CORPUS_DIR) + "/assimp/models/ASE/MotionCaptureROM.ase")
+    ->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(frame_time, desk_lamp, std::string(ASEKIT_SOURCE_DIR) + "/samples/desk_lamp.ase")
+    ->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_MAIN();

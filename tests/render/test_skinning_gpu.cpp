@@ -1,0 +1,259 @@
+// GPU skinning (renderer.h) against CPU skinning (asekit/anim/skinning.h): the
+// mesh program's own vertex shader is run with transform feedback
+// (Renderer::skin_on_gpu) and its positions compared with skin_mesh's at
+// several times of every clip. Tolerance: 1e-4 of the skinned mesh's bounding
+// box diagonal per vertex (float rounding of two summation orders), normals
+// within 1e-3 (|gpu − cpu| of unit vectors). The split path (a skin with more
+// joints than the palette, batches with copied vertices) is forced with the
+// smallest palette (kMinPaletteSize) and must agree the same way, copies of
+// one vertex included. Golden images of skinned X files and the bone weight
+// view are checked too.
+#include <algorithm>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+
+#include "asekit/anim/pose.h"
+#include "asekit/anim/skinning.h"
+#include "asekit/render/offline.h"
+#include "asekit/scene/import_x.h"
+#include "test_paths.h"
+
+using namespace asekit;
+using namespace asekit::render;
+
+namespace {
+
+const char* const kTiny = "directx-sdk/Media/Tiny/tiny.x";
+const char* const kTiny4 = "directx-sdk/Direct3D/MultiAnimation/tiny_4anim.x";
+const char* const kCube = "assimp/models/X/test_cube_text.x";
+const char* const kPistol = "blitz3d/zenith/scare/models/pistol/pistol.x";
+
+std::shared_ptr<const Scene> load_x(const std::string& rel) {
+  const std::string path = test::corpus(rel);
+  Scene s;
+  Diagnostics d(path);
+  ImportOptions o;
+  o.axes = Axes::kGL;
+  o.model_path = path;
+  // tiny_4anim.x names "tiny\\Tiny_skin.dds", which the SDK keeps under Media.
+  o.search_paths = {test::corpus("directx-sdk/Media")};
+  if (!load_x_file(path, o, s, d)) return nullptr;
+  return std::make_shared<const Scene>(std::move(s));
+}
+
+std::unique_ptr<HeadlessRenderer> make(std::shared_ptr<const Scene> scene, RenderOptions o) {
+  Diagnostics diags;
+  std::string err;
+  auto r = HeadlessRenderer::create(std::move(scene), o, diags, &err);
+  EXPECT_TRUE(r) << err;
+  return r;
+}
+
+RenderOptions small(std::size_t clip = 0) {
+  RenderOptions o;
+  o.width = 256;
+  o.height = 192;
+  o.clip_index = clip;
+  return o;
+}
+
+std::vector<Mat4> pose(const Scene& s, const Clip* clip, double t) {
+  const anim::PoseBindings b = anim::PoseBindings::build(s, clip);
+  std::vector<Mat4> locals(s.nodes.size()), worlds(s.nodes.size());
+  const anim::PoseJob job{&s, clip, &b, t, {}, locals, worlds};
+  EXPECT_TRUE(job.Run());
+  return worlds;
+}
+
+// Compares GPU and CPU skinning of every skin at `worlds`; returns the vertices compared.
+std::size_t compare_at(HeadlessRenderer& r, const std::vector<Mat4>& worlds, const std::string& what) {
+  const Scene& s = r.scene();
+  std::size_t compared = 0;
+  Context& ctx = r.context();
+  for (const Skin& skin : s.skins) {
+    const auto mi = static_cast<std::size_t>(skin.mesh);
+    const Mesh& mesh = s.meshes[mi];
+    const std::size_t n = mesh.positions.size();
+    const bool normals = mesh.normals.size() == n;
+    std::vector<Vec3> cp(n), cn(normals ? n : 0), gp(n), gn(normals ? n : 0);
+    EXPECT_TRUE(anim::skin_mesh(s, skin, worlds, cp, cn));
+    float copies = -1.f;
+    EXPECT_TRUE(r.renderer().skin_on_gpu(ctx, r.gpu(), mi, worlds, gp, gn, &copies)) << what;
+    Bounds box;
+    for (const Vec3& p : cp) box.add(p);
+    const float tol = 1e-4f * std::max(1e-6f, glm::length(box.max - box.min));
+    std::vector<char> used(n, 0);
+    for (std::uint32_t i : mesh.indices) {
+      if (i < n) used[i] = 1;
+    }
+    float worst = 0.f, worst_n = 0.f;
+    for (std::size_t v = 0; v < n; ++v) {
+      if (!used[v]) continue;
+      worst = std::max(worst, glm::length(gp[v] - cp[v]));
+      if (normals && glm::length(cn[v]) > 0.5f) worst_n = std::max(worst_n, glm::length(gn[v] - cn[v]));
+      ++compared;
+    }
+    EXPECT_LE(worst, tol) << what << " mesh " << mi << ": positions differ by " << worst << " (tol " << tol << ")";
+    EXPECT_LE(worst_n, 1e-3f) << what << " mesh " << mi << ": normals differ by " << worst_n;
+    EXPECT_LE(copies, tol) << what << " mesh " << mi << ": copies of one vertex disagree";
+  }
+  return compared;
+}
+
+void check_file(const char* rel, std::uint32_t palette, bool expect_split) {
+  auto scene = load_x(rel);
+  ASSERT_TRUE(scene) << rel;
+  ASSERT_FALSE(scene->skins.empty()) << rel;
+  const std::size_t clips = std::max<std::size_t>(1, scene->animation.clips.size());
+  for (std::size_t c = 0; c < clips; ++c) {
+    RenderOptions o = small(c);
+    o.palette_size = palette;
+    auto r = make(scene, o);
+    ASSERT_TRUE(r);
+    if (expect_split) {
+      bool split = false;
+      for (const Skin& skin : scene->skins) {
+        const auto mi = static_cast<std::size_t>(skin.mesh);
+        split |= r->gpu().skin_batch_count(mi) > scene->meshes[mi].submeshes.size();
+        if (skin.joints.size() > palette) {
+          EXPECT_GT(r->gpu().uploaded_vertex_count(mi), scene->meshes[mi].positions.size()) << rel;
+        }
+      }
+      EXPECT_TRUE(split) << rel << ": palette " << palette << " did not split";
+    }
+    const Clip* clip = r->clip();
+    for (double t : spread_times(r->start_s(), r->end_s(), 5)) {
+      const std::string what = std::string(rel) + " clip " + std::to_string(c) + " t=" + std::to_string(t) +
+                               " palette " + std::to_string(palette);
+      EXPECT_GT(compare_at(*r, pose(*scene, clip, t), what), 0u) << what;
+    }
+    // The rest pose (frames' own matrices) too.
+    std::vector<Mat4> rest;
+    for (const Node& n : scene->nodes) rest.push_back(n.world);
+    compare_at(*r, rest, std::string(rel) + " rest");
+  }
+}
+
+void expect_golden(const std::string& name, const Image& actual) {
+  const std::string golden = std::string(ASEKIT_GOLDEN_DIR) + "/" + name + ".png";
+  const bool update = std::getenv("ASEKIT_UPDATE_GOLDENS") != nullptr;
+  std::string err;
+  const Image expected = std::filesystem::exists(golden) ? load_image_file(golden, &err) : Image{};
+  const ImageDiff d = compare_images(actual, expected);
+  if (d.fraction < kGoldenMaxFraction) return;
+  if (update) {
+    ASSERT_TRUE(write_png_file(golden, actual, &err)) << err;
+    std::printf("updated golden %s (review it)\n", golden.c_str());
+    return;
+  }
+  const std::string dir = ASEKIT_RENDER_OUT_DIR;
+  std::filesystem::create_directories(dir);
+  const std::string a = dir + "/" + name + ".actual.png";
+  write_png_file(a, actual, &err);
+  if (!d.visual.empty()) write_png_file(dir + "/" + name + ".diff.png", d.visual, &err);
+  ADD_FAILURE() << name << ": " << d.fraction * 100 << "% of the pixels differ; golden " << golden << ", actual "
+                << a;
+}
+
+int count_where(const Image& img, bool (*pred)(const std::uint8_t*)) {
+  int n = 0;
+  for (std::size_t i = 0; i < img.rgba.size(); i += 4) n += pred(&img.rgba[i]);
+  return n;
+}
+
+}  // namespace
+
+TEST(SkinningGpu, TinyMatchesCpu) { check_file(kTiny, kPaletteCapacity, false); }
+TEST(SkinningGpu, Tiny4AnimMatchesCpu) { check_file(kTiny4, kPaletteCapacity, false); }
+TEST(SkinningGpu, CubeMatchesCpu) { check_file(kCube, kPaletteCapacity, false); }
+TEST(SkinningGpu, PistolMatchesCpu) { check_file(kPistol, kPaletteCapacity, false); }
+
+TEST(SkinningGpu, SplitPaletteMatchesCpu) {
+  check_file(kTiny, kMinPaletteSize, true);
+  check_file(kPistol, kMinPaletteSize, false);
+}
+
+TEST(SkinningGpu, SplitDrawsTheSameImage) {
+  auto scene = load_x(kTiny);
+  ASSERT_TRUE(scene);
+  auto whole = make(scene, small());
+  RenderOptions o = small();
+  o.palette_size = kMinPaletteSize;
+  auto split = make(scene, o);
+  ASSERT_TRUE(whole && split);
+  const double t = (whole->start_s() + whole->end_s()) * 0.5;
+  const Image a = whole->render(t), b = split->render(t);
+  EXPECT_GT(split->stats().draw_calls, whole->stats().draw_calls);
+  const ImageDiff d = compare_images(a, b);
+  EXPECT_LT(d.fraction, 0.001) << d.differing << " pixels differ";
+}
+
+TEST(SkinningGpu, GoldenTinyMidWalk) {
+  auto scene = load_x(kTiny);
+  ASSERT_TRUE(scene);
+  auto r = make(scene, small());
+  ASSERT_TRUE(r);
+  EXPECT_TRUE(r->gpu().missing_textures().empty()) << "Tiny_skin.dds not loaded";
+  expect_golden("x_tiny_midwalk", r->render((r->start_s() + r->end_s()) * 0.5));
+}
+
+// tiny_4anim.x stores Max's Z-up numbers as they are (Bip01 sits at z = 251 in
+// the file's own axes; the SDK's MultiAnimation sample turns the model upright
+// at draw time), so asekit shows it as the file says: ~500 units long along the
+// file's Z axis, lying on the ground in a Y-up view. The test pins that down
+// before the golden, so a real posing bug (a collapsed skeleton) cannot hide in it.
+TEST(SkinningGpu, GoldenTiny4AnimClip2) {
+  auto scene = load_x(kTiny4);
+  ASSERT_TRUE(scene);
+  ASSERT_GE(scene->animation.clips.size(), 3u);
+  auto r = make(scene, small(2));
+  ASSERT_TRUE(r);
+  const Vec3 extent = r->bounds().max - r->bounds().min;  // animated bounds over the clip
+  const float longest = std::max({extent.x, extent.y, extent.z});
+  EXPECT_GT(longest, 450.f);  // the figure keeps its ~500-unit height while it walks
+  EXPECT_LT(longest, 650.f);
+  expect_golden("x_tiny_4anim_clip2", r->render(r->start_s() + (r->end_s() - r->start_s()) * 0.3));
+}
+
+TEST(SkinningGpu, GoldenPistol) {
+  auto scene = load_x(kPistol);
+  ASSERT_TRUE(scene);
+  auto r = make(scene, small());
+  ASSERT_TRUE(r);
+  expect_golden("x_pistol", r->render((r->start_s() + r->end_s()) * 0.5));
+}
+
+TEST(SkinningGpu, BoneWeightColours) {
+  auto scene = load_x(kTiny);
+  ASSERT_TRUE(scene);
+  // The joint with the most fully bound vertices.
+  const Skin& skin = scene->skins[0];
+  std::vector<int> full(skin.joints.size(), 0);
+  for (std::size_t v = 0; v < skin.joint_weights.size(); ++v) {
+    if (skin.joint_weights[v][0] > 0.99f) ++full[skin.joint_indices[v][0]];
+  }
+  const auto best = static_cast<std::size_t>(std::max_element(full.begin(), full.end()) - full.begin());
+  ASSERT_NE(skin.joints[best], kNone);
+  auto red = [](const std::uint8_t* p) { return p[0] > 120 && p[1] < 70 && p[2] < 70; };
+  auto blue = [](const std::uint8_t* p) { return p[2] > 120 && p[0] < 70 && p[1] < 90; };
+  for (std::uint32_t palette : {kPaletteCapacity, kMinPaletteSize}) {
+    RenderOptions o = small();
+    o.palette_size = palette;
+    auto plain = make(scene, o);
+    o.weight_joint = skin.joints[best];
+    auto weights = make(scene, o);
+    ASSERT_TRUE(plain && weights);
+    const double t = (plain->start_s() + plain->end_s()) * 0.5;
+    const Image a = plain->render(t), b = weights->render(t);
+    EXPECT_GT(count_where(b, red), 100) << "palette " << palette;
+    EXPECT_GT(count_where(b, blue), 500) << "palette " << palette;
+    EXPECT_LT(count_where(a, red), count_where(b, red) / 4);
+    if (palette == kPaletteCapacity && std::getenv("ASEKIT_SKIN_DUMP")) {
+      std::string err;
+      write_png_file(std::string(ASEKIT_RENDER_OUT_DIR) + "/weights.png", b, &err);
+    }
+  }
+}
