@@ -297,6 +297,7 @@ void Viewer::draw_frame() {
     fs.camera = current_camera(static_cast<float>(w) / static_cast<float>(h));
     fs.overlays = overlays_;
     fs.shaded = shaded_;
+    if (show_weights_) fs.weight_joint = overlays_.selected;  // kNone when nothing is selected
     if (model_) {
       fs.scene_box = model_->bounds;
       render::DrawInstance di;

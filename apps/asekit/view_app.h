@@ -130,6 +130,7 @@ class Viewer {
 
   render::Overlays overlays_;
   bool shaded_ = true;
+  bool show_weights_ = false;  // colour skinned meshes by the selected joint's weights (K)
   CameraMode camera_mode_ = CameraMode::kOrbit;
   std::int32_t file_camera_ = kNone;   // node index in kFile mode
   render::OrbitCamera orbit_;

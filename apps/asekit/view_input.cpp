@@ -141,6 +141,7 @@ void Viewer::on_key(const KeyEvent& e) {
     case GLFW_KEY_B:
     case GLFW_KEY_4: overlays_.skeleton = !overlays_.skeleton; break;
     case GLFW_KEY_5: overlays_.bounds = !overlays_.bounds; break;
+    case GLFW_KEY_K: show_weights_ = !show_weights_; break;
     case GLFW_KEY_N:
     case GLFW_KEY_6: overlays_.normals = !overlays_.normals; break;
     case GLFW_KEY_7: overlays_.gizmos = !overlays_.gizmos; break;

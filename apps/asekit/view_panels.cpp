@@ -37,6 +37,7 @@ constexpr Binding kBindings[] = {
     {"W or 3", "wireframe over the shaded model"},
     {"Shift+W", "shading on / off (edges only)"},
     {"B or 4", "skeleton (node hierarchy)"},
+    {"K", "bone weights of the selected joint as colours (skinned meshes)"},
     {"5", "bounding boxes"},
     {"N or 6", "normals"},
     {"7", "helper / camera / light gizmos"},
@@ -129,6 +130,7 @@ void Viewer::ui_menu() {
     ImGui::MenuItem("Wireframe", "W", &overlays_.wireframe);
     ImGui::MenuItem("Shaded", "Shift+W", &shaded_);
     ImGui::MenuItem("Skeleton", "B", &overlays_.skeleton);
+    ImGui::MenuItem("Bone weights (selected joint)", "K", &show_weights_);
     ImGui::MenuItem("Bounds", "5", &overlays_.bounds);
     ImGui::MenuItem("Normals", "N", &overlays_.normals);
     ImGui::MenuItem("Gizmos", "7", &overlays_.gizmos);
@@ -263,6 +265,9 @@ void Viewer::ui_node_details() {
     const Mesh& m = sc.meshes[static_cast<std::size_t>(n.mesh)];
     ImGui::Text("mesh: %zu vertices, %zu triangles%s", m.positions.size(), m.indices.size() / 3,
                 m.snapshots.empty() ? "" : ", vertex animation");
+  }
+  if (!sc.skins.empty()) {
+    ImGui::Checkbox("show this joint's bone weights (K)", &show_weights_);
   }
   ImGui::TextUnformatted("local (now):");
   matrix_table("local", model_->instance->locals()[i]);

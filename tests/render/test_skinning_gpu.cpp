@@ -205,17 +205,23 @@ TEST(SkinningGpu, GoldenTinyMidWalk) {
 // at draw time), so asekit shows it as the file says: ~500 units long along the
 // file's Z axis, lying on the ground in a Y-up view. The test pins that down
 // before the golden, so a real posing bug (a collapsed skeleton) cannot hide in it.
-TEST(SkinningGpu, GoldenTiny4AnimClip2) {
+TEST(SkinningGpu, GoldenTiny4AnimEveryClip) {
   auto scene = load_x(kTiny4);
   ASSERT_TRUE(scene);
-  ASSERT_GE(scene->animation.clips.size(), 3u);
-  auto r = make(scene, small(2));
-  ASSERT_TRUE(r);
-  const Vec3 extent = r->bounds().max - r->bounds().min;  // animated bounds over the clip
-  const float longest = std::max({extent.x, extent.y, extent.z});
-  EXPECT_GT(longest, 450.f);  // the figure keeps its ~500-unit height while it walks
-  EXPECT_LT(longest, 650.f);
-  expect_golden("x_tiny_4anim_clip2", r->render(r->start_s() + (r->end_s() - r->start_s()) * 0.3));
+  ASSERT_EQ(scene->animation.clips.size(), 4u);  // Loiter, Walk, Jog, Wave
+  for (std::size_t c = 0; c < scene->animation.clips.size(); ++c) {
+    auto r = make(scene, small(c));
+    ASSERT_TRUE(r);
+    const Vec3 extent = r->bounds().max - r->bounds().min;  // animated bounds over the clip
+    const float longest = std::max({extent.x, extent.y, extent.z});
+    EXPECT_GT(longest, 450.f) << scene->animation.clips[c].name;  // keeps its ~500-unit height
+    EXPECT_LT(longest, 650.f) << scene->animation.clips[c].name;
+    for (const double at : {0.25, 0.75}) {
+      const std::string name = "x_tiny_4anim_" + scene->animation.clips[c].name + "_" +
+                               std::to_string(static_cast<int>(at * 100));
+      expect_golden(name, r->render(r->start_s() + (r->end_s() - r->start_s()) * at));
+    }
+  }
 }
 
 TEST(SkinningGpu, GoldenPistol) {

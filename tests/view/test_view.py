@@ -193,6 +193,20 @@ t.join()
 check(r10 is not None and r10.returncode == 0 and st10 is not None and not st10["loaded"] and st10["errors"] >= 1,
       "reload: a change on disk was picked up (now showing the error)")
 
+# 6b. A corpus file (tiny.x, skinned): starts and renders; K with a selected
+# joint colours the skin by that joint's weights, so the picture changes.
+corpus = os.environ.get("ASEKIT_CORPUS_DIR", os.path.join(source, "..", "shared", "corpus"))
+tiny = os.path.join(corpus, "directx-sdk", "Media", "Tiny", "tiny.x")
+if os.path.exists(tiny):
+    ra, pa, sa = view("tiny", [tiny, "--frame", "10", "--select", "Bip01_Spine"])
+    rb, pb, sb = view("tiny_weights", [tiny, "--frame", "10", "--select", "Bip01_Spine", "--script", "K"])
+    check(ra is not None and ra.returncode == 0 and sa is not None and sa["loaded"] and sa["triangles"] > 0,
+          "tiny.x: loaded and drawn")
+    check(pa is not None and pb is not None and differing_pixels(pa, pb) > 500,
+          "tiny.x: K shows the selected joint's bone weights")
+else:
+    check(False, "tiny.x not found at " + tiny)
+
 # 7. Without a display the viewer fails fast with exit 1 (run-sample.sh relies on it).
 env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
 try:
