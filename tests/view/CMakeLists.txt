@@ -4,5 +4,10 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME view COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_view.py
          $<TARGET_FILE:asekit_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/view-out)
 # 77: xvfb-run is not installed (scripts/install-deps.sh installs it).
+# Under ASan, leak checking is off for this test only: Mesa's GLX driver, which
+# GLFW loads with dlopen, keeps two 56-byte blocks and is unloaded before exit,
+# so LeakSanitizer sees them from an "<unknown module>" no suppression can name.
+# Memory errors are still checked; the renderer's own leaks are checked by
+# test_render, which runs headless.
 set_tests_properties(view PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
-  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/render/lsan.supp:print_suppressions=0;ASEKIT_CORPUS_DIR=${ASEKIT_CORPUS_DIR}")
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/render/lsan.supp:print_suppressions=0;ASAN_OPTIONS=detect_leaks=0;ASEKIT_CORPUS_DIR=${ASEKIT_CORPUS_DIR}")
