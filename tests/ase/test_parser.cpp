@@ -13,8 +13,6 @@ using namespace asekit::ase;
 using asekit::test::dump;
 using asekit::test::find_diag;
 
-constexpr float kEps = 1e-6f;
-
 Document parse_ok(std::string_view text, Diagnostics* out = nullptr) {
   Diagnostics d("mem.ase");
   Document doc = parse(text, d);
