@@ -14,10 +14,12 @@
 #include "asekit/core/file.h"
 #include "asekit/render/offline.h"
 #include "asekit/scene/import_ase.h"
+#include "golden.h"
 #include "test_paths.h"
 
 using namespace asekit;
 using namespace asekit::render;
+using asekit::test::expect_golden;
 
 namespace {
 
@@ -50,33 +52,6 @@ RenderOptions small() {
 
 double frame_s(const Scene& s, double frame) { return frame / s.time.frames_per_second; }
 
-void expect_golden(const std::string& name, const Image& actual) {
-  const std::string golden = std::string(ASEKIT_GOLDEN_DIR) + "/" + name + ".png";
-  const bool update = std::getenv("ASEKIT_UPDATE_GOLDENS") != nullptr;
-  std::string err;
-  const Image expected = std::filesystem::exists(golden) ? load_image_file(golden, &err) : Image{};
-  const ImageDiff d = compare_images(actual, expected);
-  if (d.fraction < kGoldenMaxFraction) return;
-  if (update) {
-    ASSERT_TRUE(write_png_file(golden, actual, &err)) << err;
-    std::printf("updated golden %s (review it)\n", golden.c_str());
-    return;
-  }
-  const std::string dir = ASEKIT_RENDER_OUT_DIR;
-  std::filesystem::create_directories(dir);
-  const std::string a = dir + "/" + name + ".actual.png", df = dir + "/" + name + ".diff.png";
-  write_png_file(a, actual, &err);
-  if (!d.visual.empty()) write_png_file(df, d.visual, &err);
-  if (expected.empty()) {
-    ADD_FAILURE() << name << ": no golden image " << golden << " (" << err << "); actual written to " << a
-                  << "; see docs/rendering.md to add one";
-    return;
-  }
-  ADD_FAILURE() << name << ": " << d.differing << " pixels (" << d.fraction * 100 << "%) differ by more than "
-                << kGoldenChannelTolerance << " (max " << d.max_channel_diff << "); limit "
-                << kGoldenMaxFraction * 100 << "%\n  golden: " << golden << "\n  actual: " << a
-                << "\n  diff:   " << df;
-}
 
 bool near(const std::uint8_t* p, int r, int g, int b, int tol = 1) {
   return std::abs(p[0] - r) <= tol && std::abs(p[1] - g) <= tol && std::abs(p[2] - b) <= tol;

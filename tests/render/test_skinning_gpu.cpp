@@ -19,10 +19,12 @@
 #include "asekit/anim/skinning.h"
 #include "asekit/render/offline.h"
 #include "asekit/scene/import_x.h"
+#include "golden.h"
 #include "test_paths.h"
 
 using namespace asekit;
 using namespace asekit::render;
+using asekit::test::expect_golden;
 
 namespace {
 
@@ -137,26 +139,6 @@ void check_file(const char* rel, std::uint32_t palette, bool expect_split) {
   }
 }
 
-void expect_golden(const std::string& name, const Image& actual) {
-  const std::string golden = std::string(ASEKIT_GOLDEN_DIR) + "/" + name + ".png";
-  const bool update = std::getenv("ASEKIT_UPDATE_GOLDENS") != nullptr;
-  std::string err;
-  const Image expected = std::filesystem::exists(golden) ? load_image_file(golden, &err) : Image{};
-  const ImageDiff d = compare_images(actual, expected);
-  if (d.fraction < kGoldenMaxFraction) return;
-  if (update) {
-    ASSERT_TRUE(write_png_file(golden, actual, &err)) << err;
-    std::printf("updated golden %s (review it)\n", golden.c_str());
-    return;
-  }
-  const std::string dir = ASEKIT_RENDER_OUT_DIR;
-  std::filesystem::create_directories(dir);
-  const std::string a = dir + "/" + name + ".actual.png";
-  write_png_file(a, actual, &err);
-  if (!d.visual.empty()) write_png_file(dir + "/" + name + ".diff.png", d.visual, &err);
-  ADD_FAILURE() << name << ": " << d.fraction * 100 << "% of the pixels differ; golden " << golden << ", actual "
-                << a;
-}
 
 int count_where(const Image& img, bool (*pred)(const std::uint8_t*)) {
   int n = 0;
