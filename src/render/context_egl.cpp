@@ -195,16 +195,7 @@ class HeadlessContext final : public Context {
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, img.rgba.data());
     glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-    // GL's rows are bottom-up; Image is top row first.
-    const std::size_t pitch = static_cast<std::size_t>(width_) * 4;
-    std::vector<std::uint8_t> tmp(pitch);
-    for (int y = 0; y < height_ / 2; ++y) {
-      std::uint8_t* a = img.pixel(0, y);
-      std::uint8_t* b = img.pixel(0, height_ - 1 - y);
-      std::memcpy(tmp.data(), a, pitch);
-      std::memcpy(a, b, pitch);
-      std::memcpy(b, tmp.data(), pitch);
-    }
+    flip_rows(img);
     return img;
   }
 

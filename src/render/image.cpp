@@ -11,6 +11,18 @@
 
 namespace asekit::render {
 
+void flip_rows(Image& img) {
+  const std::size_t pitch = static_cast<std::size_t>(img.width) * 4;
+  std::vector<std::uint8_t> tmp(pitch);
+  for (int y = 0; y < img.height / 2; ++y) {
+    std::uint8_t* a = img.pixel(0, y);
+    std::uint8_t* b = img.pixel(0, img.height - 1 - y);
+    std::memcpy(tmp.data(), a, pitch);
+    std::memcpy(a, b, pitch);
+    std::memcpy(b, tmp.data(), pitch);
+  }
+}
+
 Image make_image(int width, int height, std::uint32_t rgba) {
   Image img;
   img.width = std::max(0, width);

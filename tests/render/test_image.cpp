@@ -87,3 +87,12 @@ TEST(Image, ContactSheetLayout) {
   EXPECT_EQ(s.pixel(1, 1)[0], 255);
   EXPECT_EQ(s.pixel(0, 0)[0], 0);
 }
+
+TEST(Image, FlipRowsReversesRowOrder) {
+  for (int h : {1, 2, 3}) {
+    Image img = make_image(2, h);
+    for (int y = 0; y < h; ++y) img.pixel(1, y)[0] = static_cast<std::uint8_t>(10 + y);
+    flip_rows(img);
+    for (int y = 0; y < h; ++y) EXPECT_EQ(img.pixel(1, y)[0], 10 + (h - 1 - y)) << "height " << h << " row " << y;
+  }
+}

@@ -96,17 +96,8 @@ class GlfwWindowContext final : public WindowContext {
     glReadBuffer(GL_BACK);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, img.rgba.data());
-    // GL's rows are bottom-up; Image is top row first. The window has no
-    // meaningful alpha (compositors may leave anything there).
-    const std::size_t pitch = static_cast<std::size_t>(w) * 4;
-    std::vector<std::uint8_t> tmp(pitch);
-    for (int y = 0; y < h / 2; ++y) {
-      std::uint8_t* a = img.pixel(0, y);
-      std::uint8_t* b = img.pixel(0, h - 1 - y);
-      std::memcpy(tmp.data(), a, pitch);
-      std::memcpy(a, b, pitch);
-      std::memcpy(b, tmp.data(), pitch);
-    }
+    flip_rows(img);
+    // The window has no meaningful alpha (compositors may leave anything there).
     for (std::size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
     return img;
   }

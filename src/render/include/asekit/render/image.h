@@ -25,6 +25,10 @@ struct Image {
 
 Image make_image(int width, int height, std::uint32_t rgba = 0x000000ff);  // rgba as 0xRRGGBBAA
 
+// Reverses the row order in place: glReadPixels returns rows bottom-up,
+// Image is top row first.
+void flip_rows(Image& img);
+
 // Block-compressed texture data kept compressed for upload
 // (GL_EXT_texture_compression_s3tc), top row of blocks first.
 struct CompressedImage {
