@@ -74,9 +74,9 @@ std::string frame_name(const std::string& pattern, double frame) {
   return out;
 }
 
-bool write(const std::string& path, const render::Image& img) {
+bool write(const std::string& path, const image::Image& img) {
   std::string err;
-  if (!render::write_png_file(path, img, &err)) {
+  if (!image::write_png_file(path, img, &err)) {
     std::fprintf(stderr, "%s: error: cannot write image: %s\n", printable(path).c_str(), err.c_str());
     return false;
   }
@@ -171,11 +171,11 @@ int run_render(RenderArgs a) {
   const double fps = scene->time.frames_per_second > 0 ? scene->time.frames_per_second : 30.0;
 
   if (a.contact_sheet > 0) {
-    std::vector<render::Image> frames;
+    std::vector<image::Image> frames;
     for (double t : render::spread_times(r->start_s(), r->end_s(), a.contact_sheet)) frames.push_back(r->render(t));
     const int cols = a.columns > 0 ? a.columns
                                    : static_cast<int>(std::ceil(std::sqrt(static_cast<double>(a.contact_sheet))));
-    const render::Image sheet = render::make_contact_sheet(frames, cols, 4, 0x101214ff);
+    const image::Image sheet = image::make_contact_sheet(frames, cols, 4, 0x101214ff);
     if (!write(a.output, sheet)) return kExitLoadFailed;
     return exit_code(m, a.in);
   }

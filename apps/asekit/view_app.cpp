@@ -16,7 +16,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "asekit/render/image.h"
+#include "asekit/image/image.h"
 #include "cli_common.h"
 
 namespace asekit::view {
@@ -316,9 +316,9 @@ void Viewer::draw_frame() {
 
 bool Viewer::save_screenshot(const std::string& path) {
   ctx_->make_current();
-  const render::Image img = ctx_->read_pixels();
+  const image::Image img = ctx_->read_pixels();
   std::string err;
-  if (img.empty() || !render::write_png_file(path, img, &err)) {
+  if (img.empty() || !image::write_png_file(path, img, &err)) {
     status("cannot write screenshot " + printable(path) + ": " + (img.empty() ? std::string("empty window") : err));
     return false;
   }
@@ -379,14 +379,14 @@ const Viewer::Thumb* Viewer::thumbnail(const std::string& path) {
   Thumb t;
   t.path = path;
   std::string err;
-  render::Image img = render::load_image_file(path, &err);
+  image::Image img = image::load_image_file(path, &err);
   if (img.empty()) {
     t.error = err;
   } else {
     // Thumbnails only: a box-filtered copy no larger than 128 pixels keeps
     // many big textures from costing GPU memory twice.
     const int step = std::max(1, std::max(img.width, img.height) / 128);
-    render::Image small = render::make_image(std::max(1, img.width / step), std::max(1, img.height / step));
+    image::Image small = image::make_image(std::max(1, img.width / step), std::max(1, img.height / step));
     for (int y = 0; y < small.height; ++y) {
       for (int x = 0; x < small.width; ++x) std::copy_n(img.pixel(x * step, y * step), 4, small.pixel(x, y));
     }

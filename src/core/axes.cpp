@@ -59,4 +59,23 @@ Mat4 convert_matrix(Axes a, const Mat4& m) {
   return kC[i] * m * kCt[i];
 }
 
+Vec3 to_max_point(Axes a, const Vec3& p) {
+  switch (a) {
+    case Axes::kMax: return p;
+    case Axes::kD3D: return {p.x, p.z, p.y};
+    case Axes::kGL: return {p.x, -p.z, p.y};  // inverse of (x, y, z) → (x, z, −y)
+  }
+  return p;
+}
+
+Vec2 to_max_uv(Axes a, const Vec2& uv) { return convert_uv(a, uv); }  // (u, 1 − v) is its own inverse
+
+Mat4 to_max_matrix(Axes a, const Mat4& m) {
+  if (a == Axes::kMax) return m;
+  static const Mat4 kC[2] = {axes_basis(Axes::kD3D), axes_basis(Axes::kGL)};
+  static const Mat4 kCt[2] = {glm::transpose(kC[0]), glm::transpose(kC[1])};
+  const int i = a == Axes::kD3D ? 0 : 1;
+  return kCt[i] * m * kC[i];
+}
+
 }  // namespace asekit

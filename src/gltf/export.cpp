@@ -148,6 +148,8 @@ class Builder {
 
   int material(std::int32_t index);
   int texture(const TextureMap& map);
+  Json texture_info(int texture, const TextureMap& map, const std::string& material_name);
+  int shape_mesh(std::int32_t shape_index, const Node& node);
   int mesh(std::int32_t mesh_index, bool flip, bool skinned, const Mat4* bake = nullptr, int bake_key = -1);
   void cameras_and_lights();
   void skins();
@@ -165,6 +167,7 @@ class Builder {
   std::vector<int> roots_;
   std::map<std::int32_t, int> material_of_;
   std::map<std::string, int> texture_of_;
+  std::map<std::int32_t, int> shape_bake_;  // Scene shape → glTF mesh (−1: nothing drawable)
   std::map<std::tuple<std::int32_t, bool, bool, int>, int> mesh_of_;
   std::set<std::string> extensions_;
   std::vector<int> morph_node_;     // per Scene mesh: glTF node that shows its morph targets, −1
@@ -200,10 +203,10 @@ int Builder::material(std::int32_t index) {
   Json out = {{"name", m.name}};
   Json ext = Json::object();
   for (const TextureMap& map : m.maps) {
-    if (map.resolved.empty()) continue;
+    if (map.resolved.empty() && map.embedded.empty()) continue;
     if (map.kind == "diffuse" && !pbr.contains("baseColorTexture")) {
       const int t = texture(map);
-      if (t >= 0) pbr["baseColorTexture"] = {{"index", t}};
+      if (t >= 0) pbr["baseColorTexture"] = texture_info(t, map, m.name);
     } else {
       warn("material \"" + printable(m.name) + "\": " + map.kind + " map not exported (no glTF core equivalent)");
     }
@@ -230,17 +233,44 @@ int Builder::material(std::int32_t index) {
   return k;
 }
 
+// A texture reference with asekit's UV transform (the renderer samples at
+// uv · tiling + offset, in Scene UVs) as KHR_texture_transform, which applies
+// offset + rotation · (scale · uv): the same map with rotation 0.
+Json Builder::texture_info(int texture, const TextureMap& map, const std::string& material_name) {
+  Json info = {{"index", texture}};
+  const bool finite = std::isfinite(map.offset.x) && std::isfinite(map.offset.y) && std::isfinite(map.tiling.x) &&
+                      std::isfinite(map.tiling.y);
+  if (finite && (map.offset != Vec2(0.f) || map.tiling != Vec2(1.f))) {
+    Json tt = Json::object();
+    if (map.offset != Vec2(0.f)) tt["offset"] = vec({map.offset.x, map.offset.y});
+    if (map.tiling != Vec2(1.f)) tt["scale"] = vec({map.tiling.x, map.tiling.y});
+    info["extensions"] = {{"KHR_texture_transform", std::move(tt)}};
+    extensions_.insert("KHR_texture_transform");
+  }
+  if (std::isfinite(map.angle) && map.angle != 0.f)
+    warn("material \"" + printable(material_name) +
+         "\": UVW angle not exported (asekit does not apply it when rendering either)");
+  return info;
+}
+
 int Builder::texture(const TextureMap& map) {
-  if (auto it = texture_of_.find(map.resolved); it != texture_of_.end()) return it->second;
+  // Images the model file held itself are keyed apart from file paths.
+  const std::string key = map.embedded.empty() ? map.resolved : std::string("\x01") + map.path;
+  const std::string& label = map.embedded.empty() ? map.resolved : map.path;
+  if (auto it = texture_of_.find(key); it != texture_of_.end()) return it->second;
   int result = -1;
   std::string bytes, png, mime;
-  if (!opt_.read_file) {
+  if (!map.embedded.empty()) {
+    if (!to_gltf_image(map.embedded, png, mime))
+      warn("texture \"" + printable(label) + "\": image data not decodable: not exported");
+  } else if (!opt_.read_file) {
     warn("texture \"" + printable(map.resolved) + "\" not exported (no file reader)");
   } else if (!opt_.read_file(map.resolved, bytes)) {
     warn("texture \"" + printable(map.resolved) + "\" cannot be read: not exported");
   } else if (!to_gltf_image(bytes, png, mime)) {
-    warn("texture \"" + printable(map.resolved) + "\": format not supported by glTF and not decodable (DDS?): not exported");
-  } else {
+    warn("texture \"" + printable(map.resolved) + "\": not an image asekit can decode: not exported");
+  }
+  if (!png.empty()) {
     Json image = Json::object();
     const std::size_t k = images_.size();
     if (opt_.binary) {
@@ -251,13 +281,13 @@ int Builder::texture(const TextureMap& map) {
       image["uri"] = name;  // stems are sanitised by the caller (docs/gltf.md)
       result_.files.push_back({name, std::move(png)});
     }
-    const std::size_t slash = map.resolved.find_last_of("/\\");
-    image["name"] = slash == std::string::npos ? map.resolved : map.resolved.substr(slash + 1);
+    const std::size_t slash = label.find_last_of("/\\");
+    image["name"] = slash == std::string::npos ? label : label.substr(slash + 1);
     images_.push_back(std::move(image));
     textures_.push_back({{"sampler", 0}, {"source", k}});
     result = static_cast<int>(textures_.size() - 1);
   }
-  texture_of_[map.resolved] = result;
+  texture_of_[key] = result;
   return result;
 }
 
@@ -422,6 +452,43 @@ int Builder::mesh(std::int32_t mesh_index, bool flip, bool skinned, const Mat4* 
   return result;
 }
 
+// Shapes (splines, already sampled to polylines) as LINE_STRIP / LINE_LOOP
+// primitives, drawn unlit in the node's wireframe colour as asekit's overlay
+// does (KHR_materials_unlit).
+int Builder::shape_mesh(std::int32_t shape_index, const Node& node) {
+  const Shape& sh = scene_.shapes[static_cast<std::size_t>(shape_index)];
+  if (auto it = shape_bake_.find(shape_index); it != shape_bake_.end()) return it->second;
+  Json prims = Json::array();
+  const Vec3 c = node.wireframe_color.value_or(Vec3(1.f));
+  const auto clamp01 = [](float v) { return std::isfinite(v) ? std::clamp(v, 0.f, 1.f) : 1.f; };
+  Json mat = {{"name", node.name + ".line"},
+              {"pbrMetallicRoughness", {{"baseColorFactor", vec({clamp01(c.r), clamp01(c.g), clamp01(c.b), 1.f})},
+                                        {"metallicFactor", 0.0}}},
+              {"extensions", {{"KHR_materials_unlit", Json::object()}}}};
+  int material_index = -1;
+  for (const Shape::Line& line : sh.lines) {
+    std::vector<Vec3> pts;
+    for (const Vec3& p : line.points)
+      if (finite3(p)) pts.push_back(p);
+    if (pts.size() < 2) continue;
+    if (material_index < 0) {
+      materials_.push_back(mat);
+      material_index = static_cast<int>(materials_.size() - 1);
+      extensions_.insert("KHR_materials_unlit");
+    }
+    prims.push_back({{"attributes", {{"POSITION", vec3_accessor(pts, kArrayBuffer, true)}}},
+                     {"mode", line.closed ? 2 : 3},
+                     {"material", material_index}});
+  }
+  int result = -1;
+  if (!prims.empty()) {
+    meshes_.push_back({{"name", node.name}, {"primitives", std::move(prims)}});
+    result = static_cast<int>(meshes_.size() - 1);
+  }
+  shape_bake_[shape_index] = result;
+  return result;
+}
+
 // ---- nodes -----------------------------------------------------------------
 
 void put_trs(Json& j, const Trs& t) {
@@ -433,6 +500,7 @@ void put_trs(Json& j, const Trs& t) {
 Json Builder::node_json(std::int32_t i) {
   const Node& n = scene_.nodes[static_cast<std::size_t>(i)];
   Json j = {{"name", n.name}};
+  Json extras = {{"kind", to_string(n.kind)}};
   // glTF nodes hold only TRS-decomposable transforms (a sheared `matrix` is
   // invalid too): a sheared static node keeps its nearest TRS, and the rest of
   // its local (shear_, computed in run()) is baked into its own copy of the
@@ -440,7 +508,8 @@ Json Builder::node_json(std::int32_t i) {
   const Trs trs = decompose_trs(effective_local(static_cast<std::size_t>(i), n.local));
   const bool baked = baked_[static_cast<std::size_t>(i)];
   const Mat4& bake = shear_[static_cast<std::size_t>(i)];
-  if (baked) j["extras"] = {{"asekit", {{"baked_shear", true}}}};
+  if (baked) extras["baked_shear"] = true;
+  j["extras"] = {{"asekit", std::move(extras)}};
   put_trs(j, trs);
   if (n.mesh >= 0 && static_cast<std::size_t>(n.mesh) < scene_.meshes.size()) {
     const Mesh& m = scene_.meshes[static_cast<std::size_t>(n.mesh)];
@@ -455,6 +524,14 @@ Json Builder::node_json(std::int32_t i) {
         if (morph_targets_[static_cast<std::size_t>(n.mesh)] > 0 && morph_node_[static_cast<std::size_t>(n.mesh)] < 0)
           morph_node_[static_cast<std::size_t>(n.mesh)] = i;
       }
+    }
+  }
+  if (n.shape >= 0 && static_cast<std::size_t>(n.shape) < scene_.shapes.size()) {
+    if (j.contains("mesh")) {
+      warn("node \"" + printable(n.name) + "\": has a mesh and a shape; the shape is not exported");
+    } else {
+      const int k = shape_mesh(n.shape, n);
+      if (k >= 0) j["mesh"] = k;
     }
   }
   if (!children_[static_cast<std::size_t>(i)].empty()) j["children"] = children_[static_cast<std::size_t>(i)];
@@ -768,7 +845,16 @@ ExportResult Builder::run() {
   skins();
   animations();
 
-  Json doc = {{"asset", {{"version", "2.0"}, {"generator", opt_.generator}}}};
+  // The timeline asekit read (glTF has no frame rate), so a re-import keeps it.
+  const TimeInfo& ti = scene_.time;
+  Json asset_extras = {{"frames_per_second", ti.frames_per_second},
+                       {"ticks_per_frame", ti.ticks_per_frame},
+                       {"first_frame", ti.first_frame},
+                       {"last_frame", ti.last_frame},
+                       {"source_format", scene_.format == SourceFormat::kX     ? "x"
+                                          : scene_.format == SourceFormat::kAse ? "ase"
+                                                                                : "gltf"}};
+  Json doc = {{"asset", {{"version", "2.0"}, {"generator", opt_.generator}, {"extras", {{"asekit", asset_extras}}}}}};
   if (!extensions_.empty()) doc["extensionsUsed"] = std::vector<std::string>(extensions_.begin(), extensions_.end());
   if (!roots_.empty()) {
     doc["scene"] = 0;

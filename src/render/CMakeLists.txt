@@ -3,19 +3,16 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ASEKIT_EPOXY REQUIRED epoxy)
 pkg_check_modules(ASEKIT_EGL REQUIRED egl)
-pkg_check_modules(ASEKIT_STB REQUIRED stb)
 
 # Libraries are linked by their full paths (not pkg-config imported targets)
 # so the installed CMake package needs nothing extra to re-create them.
 asekit_module(asekit_render
-  SOURCES context_egl.cpp image.cpp dds.cpp stb_impl.cpp camera.cpp scene_gpu.cpp
+  SOURCES context_egl.cpp camera.cpp scene_gpu.cpp
           renderer.cpp overlays.cpp offline.cpp
-  DEPS asekit_core asekit_scene asekit_anim
+  DEPS asekit_core asekit_scene asekit_anim asekit_image
   PRIVATE_DEPS ${ASEKIT_EPOXY_LINK_LIBRARIES} ${ASEKIT_EGL_LINK_LIBRARIES})
 target_include_directories(asekit_render PRIVATE ${ASEKIT_EPOXY_INCLUDE_DIRS}
-                           ${ASEKIT_EGL_INCLUDE_DIRS} ${ASEKIT_STB_INCLUDE_DIRS})
-# The third-party single-header implementations are not ours to keep warning-clean.
-set_source_files_properties(stb_impl.cpp PROPERTIES COMPILE_OPTIONS "-w")
+                           ${ASEKIT_EGL_INCLUDE_DIRS})
 
 # asekit_render_glfw: the window implementation of Context, for the viewer.
 # Optional: without GLFW the headless renderer and `asekit render` still build.

@@ -188,14 +188,14 @@ class HeadlessContext final : public Context {
     glFinish();
   }
 
-  Image read_pixels() override {
+  image::Image read_pixels() override {
     swap();
-    Image img = make_image(width_, height_);
+    image::Image img = image::make_image(width_, height_);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, img.rgba.data());
     glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-    flip_rows(img);
+    image::flip_rows(img);
     return img;
   }
 

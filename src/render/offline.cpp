@@ -76,7 +76,7 @@ double HeadlessRenderer::end_s() const {
 }
 const FrameStats& HeadlessRenderer::stats() const { return renderer_->stats(); }
 
-Image HeadlessRenderer::render(double time_s) {
+image::Image HeadlessRenderer::render(double time_s) {
   const Scene& sc = *scene_;
   context_->make_current();
   anim::PoseJob job{&sc, clip_, bindings_.get(), time_s, cache_, locals_, worlds_};

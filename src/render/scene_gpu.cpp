@@ -12,7 +12,7 @@ namespace asekit::render {
 
 namespace {
 
-GLuint upload_rgba(const Image& img) {
+GLuint upload_rgba(const image::Image& img) {
   GLuint tex = 0;
   glGenTextures(1, &tex);
   glBindTexture(GL_TEXTURE_2D, tex);
@@ -24,10 +24,10 @@ GLuint upload_rgba(const Image& img) {
   return tex;
 }
 
-GLuint upload_compressed(const CompressedImage& ci) {
+GLuint upload_compressed(const image::CompressedImage& ci) {
   GLenum fmt = GL_COMPRESSED_SRGB_ALPHA_S3TC_DXT1_EXT;
-  if (ci.format == CompressedImage::Format::kDxt3) fmt = GL_COMPRESSED_SRGB_ALPHA_S3TC_DXT3_EXT;
-  if (ci.format == CompressedImage::Format::kDxt5) fmt = GL_COMPRESSED_SRGB_ALPHA_S3TC_DXT5_EXT;
+  if (ci.format == image::CompressedImage::Format::kDxt3) fmt = GL_COMPRESSED_SRGB_ALPHA_S3TC_DXT3_EXT;
+  if (ci.format == image::CompressedImage::Format::kDxt5) fmt = GL_COMPRESSED_SRGB_ALPHA_S3TC_DXT5_EXT;
   GLuint tex = 0;
   glGenTextures(1, &tex);
   glBindTexture(GL_TEXTURE_2D, tex);
@@ -60,29 +60,37 @@ void set_sampling(bool mipmapped) {
   }
 }
 
-// Loads one texture file; 0 when it cannot be read or decoded.
-GLuint load_texture(const std::string& path, std::string* error) {
-  FileBytes f;
-  if (!f.open(path, error)) return 0;
-  if (is_dds(f.view()) && epoxy_has_gl_extension("GL_EXT_texture_compression_s3tc") &&
+// Uploads one encoded image (DDS blocks stay compressed where the GPU takes
+// them); 0 when it cannot be decoded.
+GLuint load_texture_bytes(std::string_view bytes, std::string* error) {
+  if (image::is_dds(bytes) && epoxy_has_gl_extension("GL_EXT_texture_compression_s3tc") &&
       epoxy_has_gl_extension("GL_EXT_texture_sRGB")) {
-    CompressedImage ci;
-    if (parse_dds_compressed(f.view(), ci, nullptr)) {
+    image::CompressedImage ci;
+    if (image::parse_dds_compressed(bytes, ci, nullptr)) {
       const GLuint t = upload_compressed(ci);
       set_sampling(true);
       return t;
     }
   }
-  const Image img = decode_image(f.view(), error);
+  const image::Image img = image::decode_image(bytes, error);
   if (img.empty()) return 0;
   const GLuint t = upload_rgba(img);
   set_sampling(true);
   return t;
 }
 
+// The map's image: the bytes the model file held, else the resolved file.
+GLuint load_texture(const TextureMap& map, std::string* error) {
+  if (!map.embedded.empty()) return load_texture_bytes(map.embedded, error);
+  if (map.resolved.empty()) return 0;
+  FileBytes f;
+  if (!f.open(map.resolved, error)) return 0;
+  return load_texture_bytes(f.view(), error);
+}
+
 GLuint make_checker() {
   // Magenta / dark grey, 8 squares across: unmistakably "texture missing".
-  Image img = make_image(64, 64);
+  image::Image img = image::make_image(64, 64);
   for (int y = 0; y < 64; ++y) {
     for (int x = 0; x < 64; ++x) {
       const bool a = ((x / 8) + (y / 8)) % 2 == 0;
@@ -361,7 +369,8 @@ std::unique_ptr<SceneGpu> SceneGpu::create(const Scene& scene, Diagnostics& diag
     t.amount = std::clamp(map->amount, 0.f, 1.f);
     t.tiling = map->tiling;
     t.offset = map->offset;
-    const std::string& key = map->resolved.empty() ? map->path : map->resolved;
+    // Embedded images are named by their path ("embedded:<k>"), files by where they are.
+    const std::string& key = map->resolved.empty() || !map->embedded.empty() ? map->path : map->resolved;
     if (key.empty() || key == "None") {
       t = Texture{};
       continue;
@@ -369,11 +378,11 @@ std::unique_ptr<SceneGpu> SceneGpu::create(const Scene& scene, Diagnostics& diag
     auto it = by_path.find(key);
     if (it == by_path.end()) {
       std::string err = "file not found";
-      GLuint id = map->resolved.empty() ? 0 : load_texture(map->resolved, &err);
+      GLuint id = load_texture(*map, &err);
       if (id == 0) {
         if (!g->checker_) g->checker_ = make_checker();
         g->missing_.push_back(key);
-        if (warn_unresolved || !map->resolved.empty())
+        if (warn_unresolved || !map->resolved.empty() || !map->embedded.empty())
           diags.warning("render.texture", {},
                       "texture '" + printable(key) + "' cannot be loaded (" + err + "): showing a checker");
       }

@@ -60,3 +60,19 @@ TEST(Axes, ParseNames) {
   EXPECT_FALSE(parse_axes("opengl").has_value());
   EXPECT_EQ(to_string(Axes::kGL), "gl");
 }
+
+TEST(Axes, ToMaxUndoesEveryConversion) {
+  const Mat4 m = mat_from_rows({1, 2, 3}, {4, 5, 6}, {7, 8, 9.5f}, {10, 11, 12});
+  const Vec3 p{0.3f, -2.f, 7.f};
+  for (Axes ax : {Axes::kMax, Axes::kD3D, Axes::kGL}) {
+    expect_near(to_max_point(ax, convert_point(ax, p)), p);
+    const Mat4 back = to_max_matrix(ax, convert_matrix(ax, m));
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) EXPECT_NEAR(back[i][j], m[i][j], kTol) << to_string(ax);
+    const Vec2 uv = to_max_uv(ax, convert_uv(ax, {0.25f, 0.75f}));
+    EXPECT_NEAR(uv.x, 0.25f, kTol);
+    EXPECT_NEAR(uv.y, 0.75f, kTol);
+  }
+  // glTF's +Y up is Max's +Z up.
+  expect_near(to_max_point(Axes::kGL, {0, 1, 0}), {0, 0, 1});
+}

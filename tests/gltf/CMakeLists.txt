@@ -1,4 +1,4 @@
 asekit_test(test_gltf SOURCES test_gltf.cpp
-  DEPS asekit_gltf asekit_obj asekit_ase asekit_x asekit_scene asekit_anim nlohmann_json::nlohmann_json)
+  DEPS asekit_gltf asekit_image asekit_obj asekit_ase asekit_x asekit_scene asekit_anim nlohmann_json::nlohmann_json)
 # The Khronos validator, installed by scripts/test.sh (npm) into <build>/node.
 target_compile_definitions(test_gltf PRIVATE ASEKIT_NODE_MODULES="${CMAKE_BINARY_DIR}/node/node_modules")

@@ -24,6 +24,7 @@
 #include "asekit/ase/parser.h"
 #include "asekit/core/file.h"
 #include "asekit/gltf/export.h"
+#include "asekit/image/image.h"
 #include "asekit/obj/export.h"
 #include "asekit/scene/import_ase.h"
 #include "asekit/scene/import_x.h"
@@ -80,11 +81,22 @@ bool read_whole(const std::string& path, std::string& bytes) {
   return true;
 }
 
+// One fresh folder per test process (tests run in parallel), removed at exit.
 fs::path out_dir() {
-  const fs::path d = fs::temp_directory_path() / "asekit_test_gltf";
-  fs::create_directories(d);
-  return d;
+  static const fs::path dir = [] {
+    std::string tmpl = (fs::temp_directory_path() / "asekit_test_gltf.XXXXXX").string();
+    if (!mkdtemp(tmpl.data())) std::abort();
+    return fs::path(tmpl);
+  }();
+  return dir;
 }
+struct RemoveOutDir : ::testing::Environment {
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(out_dir(), ec);
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kRemoveOutDir = ::testing::AddGlobalTestEnvironment(new RemoveOutDir);
 
 std::string safe_stem(const std::string& path) {
   std::string s = fs::path(path).parent_path().filename().string() + "_" + fs::path(path).stem().string();
@@ -487,6 +499,112 @@ TEST(GltfExport, MirroredNodeIsNegativeScaleAndRewound) {
   EXPECT_LE(max_diff(trs[0].local(), n.local), 1e-6f);
   const std::vector<float> idx = g.read(g.doc["meshes"][0]["primitives"][0]["indices"]);
   EXPECT_EQ(idx, (std::vector<float>{0.f, 2.f, 1.f}));
+}
+
+// A hand-made scene with what the corpus lacks: an image held by the model
+// itself, a UV transform, a shape. Checked in the JSON and by the validator.
+TEST(GltfExport, EmbeddedImageUvTransformShapeAndExtras) {
+  asekit::Scene s;
+  s.axes = asekit::Axes::kGL;
+  s.time.frames_per_second = 25.0;
+  s.time.last_frame = 40;
+  asekit::Node mesh_node;
+  mesh_node.name = "quad";
+  mesh_node.kind = asekit::NodeKind::kMesh;
+  mesh_node.mesh = 0;
+  asekit::Node shape_node;
+  shape_node.name = "outline";
+  shape_node.kind = asekit::NodeKind::kShape;
+  shape_node.shape = 0;
+  shape_node.wireframe_color = Vec3(1.f, 0.5f, 0.f);
+  s.nodes = {mesh_node, shape_node};
+  s.roots = {0, 1};
+  s.order = {0, 1};
+  asekit::Mesh m;
+  m.positions = {Vec3(0.f), Vec3(1.f, 0.f, 0.f), Vec3(0.f, 1.f, 0.f)};
+  m.normals = {Vec3(0, 0, 1), Vec3(0, 0, 1), Vec3(0, 0, 1)};
+  m.uvs = {{asekit::Vec2(0.f), asekit::Vec2(1.f, 0.f), asekit::Vec2(0.f, 1.f)}};
+  m.indices = {0, 1, 2};
+  m.submeshes = {{0, 0, 3}};
+  s.meshes.push_back(m);
+  asekit::Material mat;
+  mat.name = "painted";
+  asekit::TextureMap map;
+  map.kind = "diffuse";
+  map.path = "embedded:0";
+  asekit::image::Image img = asekit::image::make_image(2, 2, 0x3366ccff);
+  map.embedded = asekit::image::encode_png(img);
+  map.tiling = asekit::Vec2(2.f, 3.f);
+  map.offset = asekit::Vec2(0.25f, 0.f);
+  mat.maps.push_back(map);
+  s.materials.push_back(mat);
+  s.top_level_materials = 1;
+  asekit::Shape sh;
+  sh.lines.push_back({{Vec3(0.f), Vec3(1.f, 0.f, 0.f), Vec3(1.f, 1.f, 0.f)}, true});
+  sh.lines.push_back({{Vec3(0.f), Vec3(0.f, 0.f, 1.f)}, false});
+  s.shapes.push_back(sh);
+
+  asekit::gltf::ExportOptions opt;
+  opt.stem = "hand";
+  const auto r = asekit::gltf::export_gltf(s, opt);  // no read_file: the image needs none
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+  const std::string out = write_all(r, out_dir());
+  Gltf g;
+  ASSERT_TRUE(Gltf::parse(out, g));
+  const Json& doc = g.doc;
+  EXPECT_EQ(doc["asset"]["extras"]["asekit"]["frames_per_second"].get<double>(), 25.0);
+  EXPECT_EQ(doc["asset"]["extras"]["asekit"]["last_frame"].get<int>(), 40);
+  EXPECT_EQ(doc["nodes"][0]["extras"]["asekit"]["kind"], "mesh");
+  EXPECT_EQ(doc["nodes"][1]["extras"]["asekit"]["kind"], "shape");
+  // The embedded PNG is carried byte for byte.
+  ASSERT_EQ(doc["images"].size(), 1u);
+  EXPECT_EQ(doc["images"][0]["mimeType"], "image/png");
+  const Json& view = doc["bufferViews"][doc["images"][0]["bufferView"].get<int>()];
+  EXPECT_EQ(g.bin.substr(view.value("byteOffset", 0u), view["byteLength"].get<std::size_t>()), map.embedded);
+  // uv · tiling + offset, as asekit's renderer samples.
+  const Json& tt = doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["extensions"]["KHR_texture_transform"];
+  EXPECT_EQ(tt["scale"], Json::parse("[2.0, 3.0]"));
+  EXPECT_EQ(tt["offset"], Json::parse("[0.25, 0.0]"));
+  // The shape: one LINE_LOOP and one LINE_STRIP, unlit in the wireframe colour.
+  const Json& lines = doc["meshes"][doc["nodes"][1]["mesh"].get<int>()]["primitives"];
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0]["mode"], 2);
+  EXPECT_EQ(lines[1]["mode"], 3);
+  EXPECT_EQ(g.read(lines[0]["attributes"]["POSITION"]).size(), 9u);
+  const Json& line_mat = doc["materials"][lines[0]["material"].get<int>()];
+  EXPECT_TRUE(line_mat["extensions"].contains("KHR_materials_unlit"));
+  EXPECT_EQ(line_mat["pbrMetallicRoughness"]["baseColorFactor"], Json::parse("[1.0, 0.5, 0.0, 1.0]"));
+  if (!have_validator()) GTEST_SKIP() << "gltf-validator not installed";
+  const Json report = validate({out});
+  ASSERT_TRUE(report.is_array() && report.size() == 1u);
+  EXPECT_EQ(report[0]["numErrors"].get<int>(), 0) << report.dump(1);
+  EXPECT_EQ(report[0]["numWarnings"].get<int>(), 0) << report.dump(1);
+}
+
+// tiny.x's skin is a DDS file: decoded and re-encoded as PNG (glTF core has no DDS).
+TEST(GltfExport, DdsTextureBecomesPng) {
+  asekit::Scene s;
+  if (!load(asekit::test::corpus("directx-sdk/Media/Tiny/tiny.x"), s)) GTEST_SKIP() << "corpus file missing";
+  asekit::gltf::ExportOptions opt;
+  opt.read_file = read_whole;
+  const auto r = asekit::gltf::export_gltf(s, opt);
+  ASSERT_TRUE(r.ok);
+  const std::string out = write_all(r, out_dir());
+  Gltf g;
+  ASSERT_TRUE(Gltf::parse(out, g));
+  ASSERT_EQ(g.doc["images"].size(), 1u);
+  EXPECT_EQ(g.doc["images"][0]["mimeType"], "image/png");
+  const Json& view = g.doc["bufferViews"][g.doc["images"][0]["bufferView"].get<int>()];
+  const asekit::image::Image png = asekit::image::decode_image(
+      g.bin.substr(view.value("byteOffset", 0u), view["byteLength"].get<std::size_t>()), nullptr);
+  std::string dds;
+  ASSERT_TRUE(read_whole(asekit::test::corpus("directx-sdk/Media/Tiny/Tiny_skin.dds"), dds));
+  const asekit::image::Image src = asekit::image::decode_dds(dds, nullptr);
+  ASSERT_FALSE(src.empty());
+  ASSERT_EQ(png.width, src.width);
+  ASSERT_EQ(png.height, src.height);
+  EXPECT_EQ(asekit::image::compare_images(png, src, 0).differing, 0u);  // lossless
 }
 
 TEST(ObjExport, CorpusModelsExport) {

@@ -12,11 +12,11 @@
 #include <filesystem>
 #include <string>
 
-#include "asekit/render/image.h"
+#include "asekit/image/image.h"
 
 namespace asekit::test {
 
-using namespace asekit::render;  // Image, compare_images, the golden constants
+using namespace asekit::image;  // Image, compare_images, the golden constants
 
 inline void expect_golden(const std::string& name, const Image& actual) {
   const std::string golden = std::string(ASEKIT_GOLDEN_DIR) + "/" + name + ".png";

@@ -19,6 +19,7 @@
 
 using namespace asekit;
 using namespace asekit::render;
+using namespace asekit::image;
 using asekit::test::expect_golden;
 
 namespace {

@@ -88,15 +88,15 @@ class GlfwWindowContext final : public WindowContext {
   bool srgb_framebuffer() const override { return srgb_; }
   void swap() override { glfwSwapBuffers(window_); }
 
-  Image read_pixels() override {
+  image::Image read_pixels() override {
     const int w = width(), h = height();
     if (w <= 0 || h <= 0) return {};
-    Image img = make_image(w, h);
+    image::Image img = image::make_image(w, h);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
     glReadBuffer(GL_BACK);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, img.rgba.data());
-    flip_rows(img);
+    image::flip_rows(img);
     // The window has no meaningful alpha (compositors may leave anything there).
     for (std::size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
     return img;

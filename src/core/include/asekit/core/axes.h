@@ -32,4 +32,10 @@ Vec3 convert_point(Axes a, const Vec3& p);   // also for directions and normals
 Vec2 convert_uv(Axes a, const Vec2& uv);     // Max (u, v) → (u, v) or (u, 1 − v)
 Mat4 convert_matrix(Axes a, const Mat4& m);  // C⁻¹ · M · C in row-vector terms
 
+// The inverses: data in convention `a` back to Max (importers of files whose
+// own convention is not Max, e.g. glTF's kGL). to_max_*(a, convert_*(a, x)) == x.
+Vec3 to_max_point(Axes a, const Vec3& p);
+Vec2 to_max_uv(Axes a, const Vec2& uv);
+Mat4 to_max_matrix(Axes a, const Mat4& m);   // C · M · C⁻¹ in row-vector terms
+
 }  // namespace asekit

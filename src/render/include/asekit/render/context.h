@@ -20,7 +20,7 @@
 #include <memory>
 #include <string>
 
-#include "asekit/render/image.h"
+#include "asekit/image/image.h"
 
 namespace asekit::render {
 
@@ -41,7 +41,7 @@ class Context {
   // Presents the frame (window) or resolves multisampling (headless).
   virtual void swap() = 0;
   // The current image of framebuffer(), RGBA8 sRGB, top row first.
-  virtual Image read_pixels() = 0;
+  virtual image::Image read_pixels() = 0;
 };
 
 struct HeadlessOptions {

@@ -18,7 +18,7 @@
 
 #include "asekit/anim/pose.h"
 #include "asekit/core/diagnostics.h"
-#include "asekit/render/image.h"
+#include "asekit/image/image.h"
 #include "asekit/render/renderer.h"
 #include "asekit/scene/scene.h"
 
@@ -50,7 +50,7 @@ class HeadlessRenderer {
                                                   Diagnostics& diags, std::string* error);
   ~HeadlessRenderer();
 
-  Image render(double time_s);
+  image::Image render(double time_s);
 
   const Scene& scene() const { return *scene_; }
   const Clip* clip() const { return clip_; }

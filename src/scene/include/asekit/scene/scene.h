@@ -55,6 +55,11 @@ struct TextureMap {
   std::string kind;              // "diffuse", "bump", "opacity", ... (ase::to_string(MapKind))
   std::string path;              // as written in the file (raw bytes)
   std::string resolved;          // a readable file found by the resolver, else empty
+  // The image's bytes when the model file itself holds them (glTF data URI or
+  // bufferView, `path` then names it, e.g. "embedded:3"); empty otherwise.
+  // Consumers read `embedded` first, then `resolved`.
+  std::string embedded;
+  std::string mime;              // of `embedded` when the file says ("image/png"), else empty
   float amount = 1.f;
   Vec2 offset{0.f}, tiling{1.f};
   float angle = 0.f;             // radians

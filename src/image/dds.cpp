@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <cstring>
 
-#include "asekit/render/image.h"
+#include "asekit/image/image.h"
 
-namespace asekit::render {
+namespace asekit::image {
 
 namespace {
 
@@ -228,4 +228,4 @@ Image decode_dds(std::string_view bytes, std::string* error) {
   return img;
 }
 
-}  // namespace asekit::render
+}  // namespace asekit::image

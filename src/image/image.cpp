@@ -1,4 +1,4 @@
-#include "asekit/render/image.h"
+#include "asekit/image/image.h"
 
 #include <stb_image.h>
 #include <stb_image_write.h>
@@ -9,7 +9,7 @@
 
 #include "asekit/core/file.h"
 
-namespace asekit::render {
+namespace asekit::image {
 
 void flip_rows(Image& img) {
   const std::size_t pitch = static_cast<std::size_t>(img.width) * 4;
@@ -134,4 +134,4 @@ Image make_contact_sheet(const std::vector<Image>& frames, int columns, int gap,
   return sheet;
 }
 
-}  // namespace asekit::render
+}  // namespace asekit::image

@@ -3,10 +3,10 @@
 
 #include <cstring>
 
-#include "asekit/render/image.h"
+#include "asekit/image/image.h"
 #include "test_paths.h"
 
-using namespace asekit::render;
+using namespace asekit::image;
 
 TEST(Image, MetricCountsPixelsOverTolerance) {
   Image a = make_image(10, 10, 0x808080ff);

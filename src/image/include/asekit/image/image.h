@@ -1,4 +1,4 @@
-// asekit/render/image.h — 8-bit images: decoding textures, writing PNGs, and
+// asekit/image/image.h — 8-bit images: decoding textures, writing PNGs, and
 // the golden-image metric.
 //
 // An Image is RGBA8, rows top first, no padding (pitch = 4 · width). Decoders
@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-namespace asekit::render {
+namespace asekit::image {
 
 struct Image {
   int width = 0, height = 0;
@@ -73,4 +73,4 @@ ImageDiff compare_images(const Image& actual, const Image& expected,
 // with `gap` pixels of `background` (0xRRGGBBAA) between cells.
 Image make_contact_sheet(const std::vector<Image>& frames, int columns, int gap, std::uint32_t background);
 
-}  // namespace asekit::render
+}  // namespace asekit::image
