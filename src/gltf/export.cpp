@@ -17,6 +17,7 @@
 #include <tuple>
 
 #include "asekit/anim/pose.h"
+#include "asekit/anim/sampling.h"
 #include "asekit/core/diagnostics.h"
 
 namespace asekit::gltf {
@@ -154,6 +155,8 @@ class Builder {
   void cameras_and_lights();
   void skins();
   void animations();
+  void settings_channels(const Clip& clip, const std::vector<double>& times, double t0, Json& samplers,
+                         Json& channels);
   Json node_json(std::int32_t i);
 
   const Scene& scene_;
@@ -167,6 +170,7 @@ class Builder {
   std::vector<int> roots_;
   std::map<std::int32_t, int> material_of_;
   std::map<std::string, int> texture_of_;
+  std::map<std::int32_t, int> camera_of_node_, light_of_node_;  // Scene node → glTF camera / light
   std::map<std::int32_t, int> shape_bake_;  // Scene shape → glTF mesh (−1: nothing drawable)
   std::map<std::tuple<std::int32_t, bool, bool, int>, int> mesh_of_;
   std::set<std::string> extensions_;
@@ -557,6 +561,7 @@ void Builder::cameras_and_lights() {
       if (c.fov_x > 1e-4f && c.fov_x < 3.14f)
         persp["aspectRatio"] = num(std::tan(c.fov_x * 0.5f) / std::tan(yfov * 0.5f));
       cameras_.push_back({{"name", n.name}, {"type", "perspective"}, {"perspective", persp}});
+      camera_of_node_[static_cast<std::int32_t>(i)] = static_cast<int>(cameras_.size() - 1);
       child["camera"] = cameras_.size() - 1;
       child["extras"] = {{"asekit", {{"source_node", i}, {"role", "camera"}}}};
     } else if (n.light >= 0 && static_cast<std::size_t>(n.light) < scene_.lights.size()) {
@@ -578,6 +583,7 @@ void Builder::cameras_and_lights() {
       }
       if (!l.enabled) lj["extras"] = {{"enabled", false}};
       lights_.push_back(std::move(lj));
+      light_of_node_[static_cast<std::int32_t>(i)] = static_cast<int>(lights_.size() - 1);
       child["extensions"] = {{"KHR_lights_punctual", {{"light", lights_.size() - 1}}}};
       child["extras"] = {{"asekit", {{"source_node", i}, {"role", "light"}}}};
       extensions_.insert("KHR_lights_punctual");
@@ -782,6 +788,7 @@ void Builder::animations() {
         add_channel(node, "weights", w.data(), w.size() * 4, w.size(), "SCALAR", in);
       }
     }
+    settings_channels(clip, times, t0, samplers, channels);
     if (channels.empty()) {
       // glTF requires at least one channel: a clip that moves nothing keeps its
       // name and length through a constant channel on the first animated node,
@@ -795,6 +802,68 @@ void Builder::animations() {
     Json anim = {{"name", clip.name}, {"channels", std::move(channels)}, {"samplers", std::move(samplers)}};
     anim["extras"] = {{"asekit", {{"start_s", t0}, {"end_s", t1}}}};
     animations_.push_back(std::move(anim));
+  }
+}
+
+// Camera / light settings over time (ASE CAMERA_ANIMATION / LIGHT_ANIMATION)
+// as KHR_animation_pointer channels on the glTF camera / light properties,
+// sampled at the clip's times like the node channels: yfov (from asekit's
+// horizontal FOV and the exported aspect ratio), light colour, intensity and
+// spot cone half-angles.
+void Builder::settings_channels(const Clip& clip, const std::vector<double>& times, double t0, Json& samplers,
+                                Json& channels) {
+  const auto add = [&](const std::string& pointer, const std::vector<float>& values, int comps) {
+    std::vector<float> tf;
+    for (double t : times) tf.push_back(static_cast<float>(t - t0));
+    const int in = add_accessor(add_view(tf.data(), tf.size() * 4, 0), kFloat, tf.size(), "SCALAR", vec({tf.front()}),
+                                vec({tf.back()}));
+    const int out = add_accessor(add_view(values.data(), values.size() * 4, 0), kFloat, values.size() / comps,
+                                 comps == 1 ? "SCALAR" : "VEC3");
+    samplers.push_back({{"input", in}, {"interpolation", "LINEAR"}, {"output", out}});
+    channels.push_back({{"sampler", samplers.size() - 1},
+                        {"target", {{"path", "pointer"},
+                                    {"extensions", {{"KHR_animation_pointer", {{"pointer", pointer}}}}}}}});
+    extensions_.insert("KHR_animation_pointer");
+  };
+  if (times.empty()) return;
+  for (const SettingsTrack& st : clip.settings) {
+    if (st.keys.empty()) continue;
+    if (auto c = camera_of_node_.find(st.node); c != camera_of_node_.end()) {
+      const Json& persp = cameras_[static_cast<std::size_t>(c->second)]["perspective"];
+      const float aspect = persp.contains("aspectRatio") ? persp["aspectRatio"].get<float>() : 1.f;
+      std::vector<float> yfov;
+      bool varies = false;
+      for (double t : times) {
+        const float fx = anim::sample(st, static_cast<float>(t)).fov;
+        float fy = (fx > 1e-4f && fx < 3.14f) ? 2.f * std::atan(std::tan(fx * 0.5f) / aspect) : persp["yfov"].get<float>();
+        if (!(fy > 1e-4f && fy < 3.14f)) fy = persp["yfov"].get<float>();
+        varies = varies || (!yfov.empty() && yfov.back() != fy);
+        yfov.push_back(fy);
+      }
+      if (varies) add("/cameras/" + std::to_string(c->second) + "/perspective/yfov", yfov, 1);
+    } else if (auto l = light_of_node_.find(st.node); l != light_of_node_.end()) {
+      const Json& lj = lights_[static_cast<std::size_t>(l->second)];
+      const std::string base = "/extensions/KHR_lights_punctual/lights/" + std::to_string(l->second);
+      std::vector<float> color, intensity, inner, outer;
+      for (double t : times) {
+        const SettingsKey k = anim::sample(st, static_cast<float>(t));
+        for (int i = 0; i < 3; ++i) color.push_back(std::isfinite(k.color[i]) ? std::max(0.f, k.color[i]) : 0.f);
+        intensity.push_back(std::isfinite(k.intensity) ? std::max(0.f, k.intensity) : 0.f);
+        const float o = std::clamp(std::isfinite(k.falloff) ? k.falloff * 0.5f : 0.f, 1e-3f, glm::half_pi<float>());
+        outer.push_back(o);
+        inner.push_back(std::clamp(std::isfinite(k.hotspot) ? k.hotspot * 0.5f : 0.f, 0.f, o * 0.999f));
+      }
+      // Whether any sample differs from the first (vectors of `comps` floats).
+      const auto varies = [](const std::vector<float>& v, std::size_t comps) {
+        for (std::size_t i = comps; i < v.size(); ++i)
+          if (v[i] != v[i % comps]) return true;
+        return false;
+      };
+      if (varies(color, 3)) add(base + "/color", color, 3);
+      if (varies(intensity, 1)) add(base + "/intensity", intensity, 1);
+      if (lj.contains("spot") && varies(outer, 1)) add(base + "/spot/outerConeAngle", outer, 1);
+      if (lj.contains("spot") && varies(inner, 1)) add(base + "/spot/innerConeAngle", inner, 1);
+    }
   }
 }
 

@@ -57,6 +57,7 @@ std::vector<std::string> corpus_models() {
   std::sort(out.begin(), out.end());
   out.push_back(asekit::test::source("samples/desk_lamp.ase"));
   out.push_back(asekit::test::fixture("anim/mesh_anim.ase"));  // MESH_ANIMATION → morph targets
+  out.push_back(asekit::test::fixture("anim/settings_anim.ase"));  // camera / light settings, a shape
   return out;
 }
 
@@ -201,7 +202,7 @@ void apply_animation(const Gltf& g, int anim, float t, std::vector<NodeTrs>& nod
   for (const Json& ch : a["channels"]) {
     const Json& s = a["samplers"][ch["sampler"].get<int>()];
     const std::string path = ch["target"]["path"];
-    if (path == "weights") continue;
+    if (path == "weights" || path == "pointer") continue;  // morphs and settings are checked apart
     const std::vector<float> in = g.read(s["input"]);
     int comps = 0;
     const std::vector<float> out = g.read(s["output"], &comps);
@@ -580,6 +581,56 @@ TEST(GltfExport, EmbeddedImageUvTransformShapeAndExtras) {
   ASSERT_TRUE(report.is_array() && report.size() == 1u);
   EXPECT_EQ(report[0]["numErrors"].get<int>(), 0) << report.dump(1);
   EXPECT_EQ(report[0]["numWarnings"].get<int>(), 0) << report.dump(1);
+}
+
+// CAMERA_ANIMATION / LIGHT_ANIMATION → KHR_animation_pointer channels whose
+// samples are asekit's own settings (the FOV as glTF's vertical yfov).
+TEST(GltfExport, CameraAndLightSettingsAnimateThroughPointers) {
+  asekit::Scene s;
+  ASSERT_TRUE(load(asekit::test::fixture("anim/settings_anim.ase"), s));
+  ASSERT_EQ(s.animation.clips.size(), 1u);
+  ASSERT_EQ(s.animation.clips[0].settings.size(), 2u);
+  const auto r = asekit::gltf::export_gltf(s, {});
+  ASSERT_TRUE(r.ok) << r.error;
+  const std::string out = write_all(r, out_dir());
+  Gltf g;
+  ASSERT_TRUE(Gltf::parse(out, g));
+  const Json& used = g.doc["extensionsUsed"];
+  EXPECT_NE(std::find(used.begin(), used.end(), "KHR_animation_pointer"), used.end());
+  std::map<std::string, std::pair<std::vector<float>, std::vector<float>>> curves;  // pointer → (times, values)
+  const Json& anim = g.doc["animations"][0];
+  for (const Json& ch : anim["channels"]) {
+    if (ch["target"]["path"] != "pointer") continue;
+    const Json& smp = anim["samplers"][ch["sampler"].get<int>()];
+    EXPECT_EQ(smp["interpolation"], "LINEAR");
+    curves[ch["target"]["extensions"]["KHR_animation_pointer"]["pointer"].get<std::string>()] = {
+        g.read(smp["input"]), g.read(smp["output"])};
+  }
+  const std::string light = "/extensions/KHR_lights_punctual/lights/0";
+  for (const std::string& p : {std::string("/cameras/0/perspective/yfov"), light + "/color", light + "/intensity",
+                               light + "/spot/outerConeAngle", light + "/spot/innerConeAngle"})
+    EXPECT_TRUE(curves.count(p)) << p;
+  // At t = 1 s (tick 1600, 10 fps × 160) the file's FOV is 1.2 rad horizontal.
+  const Json& persp = g.doc["cameras"][0]["perspective"];
+  const float aspect = persp["aspectRatio"].get<float>();
+  const auto at = [&](const std::string& p, float t, int comps, int c) {
+    const auto& [ts, vs] = curves.at(p);
+    for (std::size_t k = 0; k < ts.size(); ++k)
+      if (std::abs(ts[k] - t) < 1e-5f) return vs[k * comps + c];
+    ADD_FAILURE() << p << " has no sample at " << t;
+    return 0.f;
+  };
+  EXPECT_NEAR(at("/cameras/0/perspective/yfov", 1.f, 1, 0), 2.f * std::atan(std::tan(0.6f) / aspect), 1e-5f);
+  EXPECT_NEAR(at("/cameras/0/perspective/yfov", 0.f, 1, 0), persp["yfov"].get<float>(), 1e-5f);
+  // The light goes from white, 1.0, cone 30°/40° to (1, 0.2, 0.1), 2.0, 60°/80° over 2 s.
+  EXPECT_NEAR(at(light + "/color", 1.f, 3, 1), 0.6f, 1e-5f);
+  EXPECT_NEAR(at(light + "/intensity", 2.f, 1, 0), 2.f, 1e-5f);
+  EXPECT_NEAR(at(light + "/spot/outerConeAngle", 2.f, 1, 0), glm::radians(40.f), 1e-5f);
+  EXPECT_NEAR(at(light + "/spot/innerConeAngle", 0.f, 1, 0), glm::radians(15.f), 1e-5f);
+  // The shape node draws as a closed line.
+  const int border = s.find_node("Border");
+  ASSERT_GE(border, 0);
+  EXPECT_EQ(g.doc["meshes"][g.doc["nodes"][border]["mesh"].get<int>()]["primitives"][0]["mode"], 2);
 }
 
 // tiny.x's skin is a DDS file: decoded and re-encoded as PNG (glTF core has no DDS).
