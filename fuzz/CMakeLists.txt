@@ -9,3 +9,13 @@ add_executable(fuzz_x fuzz_x.cpp)
 target_link_libraries(fuzz_x PRIVATE asekit_x asekit_scene asekit_anim)
 target_link_options(fuzz_x PRIVATE -fsanitize=fuzzer)
 asekit_warnings(fuzz_x)
+
+add_executable(fuzz_gltf fuzz_gltf.cpp)
+target_link_libraries(fuzz_gltf PRIVATE asekit_scene asekit_anim)
+target_link_options(fuzz_gltf PRIVATE -fsanitize=fuzzer)
+asekit_warnings(fuzz_gltf)
+
+add_executable(fuzz_image fuzz_image.cpp)
+target_link_libraries(fuzz_image PRIVATE asekit_image)
+target_link_options(fuzz_image PRIVATE -fsanitize=fuzzer)
+asekit_warnings(fuzz_image)

@@ -4,11 +4,13 @@
 # and fail the run; turn each into a named fixture under tests/fixtures/ase/.
 #   fuzz/run.sh build-fuzz/fuzz/fuzz_ase 60
 #   fuzz/run.sh build-fuzz/fuzz/fuzz_x 60 x     (seeds from .x files instead)
+#   fuzz/run.sh build-fuzz/fuzz/fuzz_gltf 60 gltf   (.gltf / .glb fixtures)
+#   fuzz/run.sh build-fuzz/fuzz/fuzz_image 60 dds   (.dds files)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=$1
 seconds=${2:-60}
-ext=${3:-ase}  # seed files: ase (default) or x
+ext=${3:-ase}  # seed files: ase (default), x, gltf or dds
 shared=${ASEKIT_SHARED:-../shared}
 seeds=build-fuzz/seeds-$(basename "$bin")
 work=build-fuzz/work-$(basename "$bin")
@@ -17,7 +19,12 @@ mkdir -p "$seeds" "$work" "$crashes"
 # Seeds: small real files whole, big ones cut (libFuzzer likes inputs < 64 KB).
 while IFS= read -r -d '' f; do
   head -c 65536 "$f" > "$seeds/$(echo "$f" | md5sum | cut -c1-16)"
-done < <(if [[ "$ext" == x ]]; then
+done < <(if [[ "$ext" == dds ]]; then
+           find "$shared/corpus" tests/fixtures "$shared/fixtures" -type f -iname '*.dds' -print0 2>/dev/null
+         elif [[ "$ext" == gltf ]]; then
+           find "$shared/corpus" tests/fixtures "$shared/fixtures" -type f \
+             \( -iname '*.gltf' -o -iname '*.glb' \) -print0 2>/dev/null
+         elif [[ "$ext" == x ]]; then
            # X seeds: .x / .X files and assimp's extension-less X files.
            find "$shared/corpus" tests/fixtures "$shared/fixtures" -type f \
              \( -iname '*.x' -o -path '*/X/TestFormatDetection' -o -name OV_GetNextToken \) -print0 2>/dev/null

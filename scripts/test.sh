@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The test command (README): installs what is missing, builds, and runs every
 # test: the Release build with warnings as errors, the same suite under
-# AddressSanitizer + UndefinedBehaviorSanitizer, the libFuzzer target for 60 s,
-# and an install + find_package(asekit) check.
+# AddressSanitizer + UndefinedBehaviorSanitizer, the libFuzzer targets (ASE, X
+# and glTF for 60 s each, the DDS decoder for 30 s), and an install +
+# find_package(asekit) check.
 # ASEKIT_FUZZ_SECONDS (default 60) and ASEKIT_SKIP_SANITIZE=1 shorten a local run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -38,6 +39,14 @@ fuzz/run.sh build-fuzz/fuzz/fuzz_ase "${ASEKIT_FUZZ_SECONDS:-60}"
 step "Fuzzing fuzz_x for ${ASEKIT_FUZZ_SECONDS:-60} s"
 cmake --build build-fuzz -j "$jobs" --target fuzz_x
 fuzz/run.sh build-fuzz/fuzz/fuzz_x "${ASEKIT_FUZZ_SECONDS:-60}" x
+
+step "Fuzzing fuzz_gltf for ${ASEKIT_FUZZ_SECONDS:-60} s"
+cmake --build build-fuzz -j "$jobs" --target fuzz_gltf
+fuzz/run.sh build-fuzz/fuzz/fuzz_gltf "${ASEKIT_FUZZ_SECONDS:-60}" gltf
+
+step "Fuzzing fuzz_image (DDS) for $(( ${ASEKIT_FUZZ_SECONDS:-60} / 2 )) s"
+cmake --build build-fuzz -j "$jobs" --target fuzz_image
+fuzz/run.sh build-fuzz/fuzz/fuzz_image "$(( ${ASEKIT_FUZZ_SECONDS:-60} / 2 ))" dds
 
 step "Install and find_package(asekit)"
 prefix=$(mktemp -d)

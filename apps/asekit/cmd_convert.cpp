@@ -121,7 +121,7 @@ Outcome convert_one(const ConvertArgs& a, const std::string& input, const fs::pa
 
 bool is_model_ext(const fs::path& p) {
   const std::string e = lower_ext(p);
-  return e == "ase" || e == "x";
+  return e == "ase" || e == "x" || e == "gltf" || e == "glb";
 }
 
 int run_convert(const ConvertArgs& a) {

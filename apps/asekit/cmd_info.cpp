@@ -39,6 +39,7 @@ nlohmann::json material_json(const Scene& s, std::int32_t index) {
   for (const TextureMap& t : m.maps) {
     maps.push_back({{"kind", t.kind}, {"path", printable(t.path)},
                     {"resolved", t.resolved.empty() ? nlohmann::json(nullptr) : nlohmann::json(t.resolved)}});
+    if (!t.embedded.empty()) maps.back()["embedded_bytes"] = t.embedded.size();
   }
   nlohmann::json subs = nlohmann::json::array();
   for (std::int32_t c : m.submaterials) subs.push_back(material_json(s, c));
@@ -62,7 +63,7 @@ int run_info(const InfoArgs& a) {
   if (a.json) {
     nlohmann::json j;
     j["file"] = a.in.path;
-    j["format"] = s.format == SourceFormat::kAse ? "ase" : "x";
+    j["format"] = to_string(s.format);
     j["time"] = {{"first_frame", s.time.first_frame}, {"last_frame", s.time.last_frame},
                  {"frames_per_second", s.time.frames_per_second},
                  {"ticks_per_frame", s.time.ticks_per_frame}};
@@ -111,7 +112,7 @@ int run_info(const InfoArgs& a) {
     return exit_code(m, a.in);
   }
 
-  fmt::print("{} ({})\n", printable(a.in.path), s.format == SourceFormat::kAse ? "ase" : "x");
+  fmt::print("{} ({})\n", printable(a.in.path), to_string(s.format));
   fmt::print("time: frames {}..{} at {} fps, {} ticks per frame\n", s.time.first_frame,
              s.time.last_frame, s.time.frames_per_second, s.time.ticks_per_frame);
   fmt::print("nodes: {}\n", s.nodes.size());
@@ -149,7 +150,10 @@ int run_info(const InfoArgs& a) {
     fmt::print("{:{}}{} ({})\n", "", depth * 2, printable(mat.name), printable(mat.material_class));
     for (const TextureMap& t : mat.maps) {
       fmt::print("{:{}}{} map {} -> {}\n", "", depth * 2 + 2, t.kind, printable(t.path),
-                 t.resolved.empty() ? std::string("(not found)") : t.resolved);
+                 !t.embedded.empty() ? fmt::format("(embedded, {} bytes{}{})", t.embedded.size(), t.mime.empty() ? "" : ", ",
+                                                   printable(t.mime))
+                 : t.resolved.empty() ? std::string("(not found)")
+                                      : t.resolved);
     }
     for (auto it = mat.submaterials.rbegin(); it != mat.submaterials.rend(); ++it) mstack.emplace_back(*it, depth + 1);
   }

@@ -175,7 +175,7 @@ void Viewer::ui_scene_panel() {
     } else {
       const Scene& sc = *model_->scene;
       ImGui::TextWrapped("%s", printable(path_).c_str());
-      ImGui::Text("format %s, axes gl (right-handed, Y up)", sc.format == SourceFormat::kAse ? "ASE" : "X");
+      ImGui::Text("format %s, axes gl (right-handed, Y up)", sc.format == SourceFormat::kAse ? "ASE" : sc.format == SourceFormat::kX ? "X" : "glTF");
       ImGui::Text("%zu nodes, %zu meshes, %" PRIu64 " triangles", sc.nodes.size(), sc.meshes.size(),
                   model_->triangles);
       ImGui::Text("%zu materials, %zu cameras, %zu lights", sc.materials.size(), sc.cameras.size(), sc.lights.size());

@@ -151,7 +151,9 @@ class Builder {
   int texture(const TextureMap& map);
   Json texture_info(int texture, const TextureMap& map, const std::string& material_name);
   int shape_mesh(std::int32_t shape_index, const Node& node);
-  int mesh(std::int32_t mesh_index, bool flip, bool skinned, const Mat4* bake = nullptr, int bake_key = -1);
+  int mesh(std::int32_t mesh_index, bool flip, bool skinned, const Mat4* bake = nullptr, int bake_key = -1,
+           std::int32_t wire_node = kNone);
+  int wire_material(std::int32_t node);
   void cameras_and_lights();
   void skins();
   void animations();
@@ -172,7 +174,8 @@ class Builder {
   std::map<std::string, int> texture_of_;
   std::map<std::int32_t, int> camera_of_node_, light_of_node_;  // Scene node → glTF camera / light
   std::map<std::int32_t, int> shape_bake_;  // Scene shape → glTF mesh (−1: nothing drawable)
-  std::map<std::tuple<std::int32_t, bool, bool, int>, int> mesh_of_;
+  std::map<std::tuple<std::int32_t, bool, bool, int, std::int32_t>, int> mesh_of_;
+  std::map<std::int32_t, int> wire_material_of_;  // Scene node → its wire-colour material
   std::set<std::string> extensions_;
   std::vector<int> morph_node_;     // per Scene mesh: glTF node that shows its morph targets, −1
   std::vector<int> morph_targets_;  // per Scene mesh: morph target count
@@ -231,6 +234,19 @@ int Builder::material(std::int32_t index) {
     extensions_.insert("KHR_materials_specular");
   }
   if (!ext.empty()) out["extensions"] = std::move(ext);
+  // The source material as asekit holds it, so asekit's importer gets the
+  // same material back (the PBR factors above are approximations).
+  const auto v3 = [](const Vec3& c) { return vec({c.r, c.g, c.b}); };
+  out["extras"] = {{"asekit",
+                    {{"class", m.material_class},
+                     {"ambient", v3(m.ambient)},
+                     {"diffuse", v3(m.diffuse)},
+                     {"specular", v3(m.specular)},
+                     {"emissive", v3(m.emissive)},
+                     {"shine", num(m.shine)},
+                     {"shine_strength", num(m.shine_strength)},
+                     {"self_illum", num(m.self_illum)},
+                     {"opacity", num(m.opacity)}}}};
   materials_.push_back(std::move(out));
   const int k = static_cast<int>(materials_.size() - 1);
   material_of_[index] = k;
@@ -299,8 +315,31 @@ int Builder::texture(const TextureMap& map) {
 
 // `bake`: a matrix applied to the vertices (normals by its inverse transpose),
 // for the shear a glTF node cannot hold; `bake_key` keeps such copies apart.
-int Builder::mesh(std::int32_t mesh_index, bool flip, bool skinned, const Mat4* bake, int bake_key) {
-  const auto key = std::make_tuple(mesh_index, flip, skinned, bake_key);
+// Triangles without a material are drawn by asekit (as by Max) in the node's
+// wire colour; other readers get the same from a plain material tagged
+// extras.asekit.role "wire_color", which asekit's importer reads back as none.
+int Builder::wire_material(std::int32_t node) {
+  if (auto it = wire_material_of_.find(node); it != wire_material_of_.end()) return it->second;
+  const Node& n = scene_.nodes[static_cast<std::size_t>(node)];
+  const Vec3 c = n.wireframe_color.value_or(Vec3(0.7f));
+  const auto clamp01 = [](float v) { return std::isfinite(v) ? std::clamp(v, 0.f, 1.f) : 0.7f; };
+  materials_.push_back({{"name", n.name + ".wire"},
+                        {"pbrMetallicRoughness", {{"baseColorFactor", vec({clamp01(c.r), clamp01(c.g), clamp01(c.b), 1.f})},
+                                                  {"metallicFactor", 0.0},
+                                                  {"roughnessFactor", 1.0}}},
+                        {"extras", {{"asekit", {{"role", "wire_color"}}}}}});
+  const int k = static_cast<int>(materials_.size() - 1);
+  wire_material_of_[node] = k;
+  return k;
+}
+
+int Builder::mesh(std::int32_t mesh_index, bool flip, bool skinned, const Mat4* bake, int bake_key,
+                  std::int32_t wire_node) {
+  const Mesh& mm = scene_.meshes[static_cast<std::size_t>(mesh_index)];
+  const bool needs_wire = std::any_of(mm.submeshes.begin(), mm.submeshes.end(),
+                                      [](const Submesh& sm) { return sm.material == kNone; });
+  if (!needs_wire) wire_node = kNone;
+  const auto key = std::make_tuple(mesh_index, flip, skinned, bake_key, wire_node);
   if (auto it = mesh_of_.find(key); it != mesh_of_.end()) return it->second;
   const Mesh& m = scene_.meshes[static_cast<std::size_t>(mesh_index)];
   int result = -1;
@@ -438,7 +477,7 @@ int Builder::mesh(std::int32_t mesh_index, bool flip, bool skinned, const Mat4* 
       view = add_view(src.data(), src.size_bytes(), kElementArrayBuffer);
     }
     Json p = {{"attributes", attrs}, {"indices", add_accessor(view, type, count, "SCALAR")}, {"mode", 4}};
-    const int mat = material(sm.material);
+    const int mat = sm.material == kNone && wire_node != kNone ? wire_material(wire_node) : material(sm.material);
     if (mat >= 0) p["material"] = mat;
     if (!targets.empty()) p["targets"] = targets;
     prims.push_back(std::move(p));
@@ -505,6 +544,8 @@ Json Builder::node_json(std::int32_t i) {
   const Node& n = scene_.nodes[static_cast<std::size_t>(i)];
   Json j = {{"name", n.name}};
   Json extras = {{"kind", to_string(n.kind)}};
+  if (n.wireframe_color && finite3(*n.wireframe_color))
+    extras["wireframe_color"] = vec({n.wireframe_color->r, n.wireframe_color->g, n.wireframe_color->b});
   // glTF nodes hold only TRS-decomposable transforms (a sheared `matrix` is
   // invalid too): a sheared static node keeps its nearest TRS, and the rest of
   // its local (shear_, computed in run()) is baked into its own copy of the
@@ -513,6 +554,17 @@ Json Builder::node_json(std::int32_t i) {
   const bool baked = baked_[static_cast<std::size_t>(i)];
   const Mat4& bake = shear_[static_cast<std::size_t>(i)];
   if (baked) extras["baked_shear"] = true;
+  // Helper objects (Max dummies) have a class and a box that asekit's overlay
+  // draws; glTF has neither, so they travel in extras.
+  if (n.helper >= 0 && static_cast<std::size_t>(n.helper) < scene_.helpers.size()) {
+    const Helper& h = scene_.helpers[static_cast<std::size_t>(n.helper)];
+    Json hj = {{"class", h.helper_class}};
+    if (!h.bounds.empty() && finite3(h.bounds.min) && finite3(h.bounds.max)) {
+      hj["min"] = vec({h.bounds.min.x, h.bounds.min.y, h.bounds.min.z});
+      hj["max"] = vec({h.bounds.max.x, h.bounds.max.y, h.bounds.max.z});
+    }
+    extras["helper"] = std::move(hj);
+  }
   j["extras"] = {{"asekit", std::move(extras)}};
   put_trs(j, trs);
   if (n.mesh >= 0 && static_cast<std::size_t>(n.mesh) < scene_.meshes.size()) {
@@ -522,7 +574,9 @@ Json Builder::node_json(std::int32_t i) {
       // asekit keeps mirrored nodes' triangles facing outward in WORLD space;
       // glTF reverses the front face of negative-determinant nodes itself, so
       // the local order must be counter-clockwise: rewind once here.
-      const int k = baked ? mesh(n.mesh, det3(n.world) < 0.f, false, &bake, i) : mesh(n.mesh, det3(n.world) < 0.f, false);
+      const std::int32_t wire = n.wireframe_color ? i : kNone;
+      const int k = baked ? mesh(n.mesh, det3(n.world) < 0.f, false, &bake, i, wire)
+                          : mesh(n.mesh, det3(n.world) < 0.f, false, nullptr, -1, wire);
       if (k >= 0) {
         j["mesh"] = k;
         if (morph_targets_[static_cast<std::size_t>(n.mesh)] > 0 && morph_node_[static_cast<std::size_t>(n.mesh)] < 0)

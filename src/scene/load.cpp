@@ -2,6 +2,7 @@
 
 #include "asekit/ase/parser.h"
 #include "asekit/core/file.h"
+#include "asekit/scene/import_gltf.h"
 #include "asekit/scene/import_x.h"
 #include "asekit/x/parser.h"
 
@@ -15,6 +16,7 @@ const char* to_string(ModelFormat f) {
   switch (f) {
     case ModelFormat::kAse: return "ase";
     case ModelFormat::kX: return "x";
+    case ModelFormat::kGltf: return "gltf";
     case ModelFormat::kUnknown: break;
   }
   return "unknown";
@@ -23,10 +25,19 @@ const char* to_string(ModelFormat f) {
 ModelFormat detect_model_format(std::string_view bytes) {
   if (x::looks_like_x(bytes)) return ModelFormat::kX;
   if (ase::looks_like_ase(bytes)) return ModelFormat::kAse;
+  if (looks_like_gltf(bytes)) return ModelFormat::kGltf;
   return ModelFormat::kUnknown;
 }
 
-Axes native_axes(ModelFormat f) { return f == ModelFormat::kX ? Axes::kD3D : Axes::kMax; }
+Axes native_axes(ModelFormat f) {
+  switch (f) {
+    case ModelFormat::kX: return Axes::kD3D;
+    case ModelFormat::kGltf: return Axes::kGL;
+    case ModelFormat::kAse:
+    case ModelFormat::kUnknown: break;
+  }
+  return Axes::kMax;
+}
 
 bool load_model_file(const std::string& path, const ImportOptions& options, Scene& out, Diagnostics& diags,
                      ModelFormat expect, ModelFormat* detected) {
@@ -40,9 +51,10 @@ bool load_model_file(const std::string& path, const ImportOptions& options, Scen
   const ModelFormat format = detect_model_format(bytes.view());
   if (detected) *detected = format;
   if (format == ModelFormat::kUnknown || (expect != ModelFormat::kUnknown && format != expect)) {
-    std::string what = expect == ModelFormat::kAse ? "an ASE file"
-                       : expect == ModelFormat::kX ? "an X file"
-                                                   : "a model file asekit reads (ASE or X)";
+    std::string what = expect == ModelFormat::kAse    ? "an ASE file"
+                       : expect == ModelFormat::kX    ? "an X file"
+                       : expect == ModelFormat::kGltf ? "a glTF file"
+                                                      : "a model file asekit reads (ASE, X or glTF)";
     diags.error("scene.format", SourceLoc{}, (bytes.size() == 0 ? "empty file: not " : "not ") + what);
     return false;
   }
@@ -55,10 +67,12 @@ bool load_model_file(const std::string& path, const ImportOptions& options, Scen
     const ase::Document doc = ase::parse(bytes.view(), diags, {}, &drop_before_cb, &bytes);
     bytes = FileBytes();  // the document owns its data
     out = import_ase(doc, opt, diags);
-  } else {
+  } else if (format == ModelFormat::kX) {
     const x::Document doc = x::parse(bytes.view(), diags);
     bytes = FileBytes();
     out = import_x(doc, opt, diags);
+  } else {
+    out = import_gltf(bytes.view(), opt, diags);
   }
   return true;
 }
@@ -69,6 +83,10 @@ bool load_ase_file(const std::string& path, const ImportOptions& options, Scene&
 
 bool load_x_file(const std::string& path, const ImportOptions& options, Scene& out, Diagnostics& diags) {
   return load_model_file(path, options, out, diags, ModelFormat::kX);
+}
+
+bool load_gltf_file(const std::string& path, const ImportOptions& options, Scene& out, Diagnostics& diags) {
+  return load_model_file(path, options, out, diags, ModelFormat::kGltf);
 }
 
 }  // namespace asekit

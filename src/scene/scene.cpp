@@ -19,6 +19,15 @@ const char* to_string(NodeKind k) {
   return "unknown";
 }
 
+const char* to_string(SourceFormat f) {
+  switch (f) {
+    case SourceFormat::kAse: return "ase";
+    case SourceFormat::kX: return "x";
+    case SourceFormat::kGltf: return "gltf";
+  }
+  return "unknown";
+}
+
 std::int32_t Scene::find_node(std::string_view name) const {
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     if (nodes[i].name == name) return static_cast<std::int32_t>(i);

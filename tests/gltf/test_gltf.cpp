@@ -314,7 +314,13 @@ void check_round_trip(const asekit::Scene& s, const std::string& file, Stats& st
     std::vector<std::string> gmats;
     for (const Json& p : gm["primitives"]) {
       gtris += g.doc["accessors"][p["indices"].get<int>()]["count"].get<std::size_t>() / 3;
-      gmats.push_back(p.contains("material") ? g.doc["materials"][p["material"].get<int>()].value("name", "") : "");
+      // No material in asekit = the node's wire colour: a stand-in material in glTF.
+      const Json* gmat = p.contains("material") ? &g.doc["materials"][p["material"].get<int>()] : nullptr;
+      const bool stand_in = gmat && gmat->contains("extras") && (*gmat)["extras"]["asekit"].value("role", "") == "wire_color";
+      if (stand_in) {
+        EXPECT_TRUE(n.wireframe_color.has_value()) << file << " node " << n.name;
+      }
+      gmats.push_back(gmat && !stand_in ? gmat->value("name", "") : "");
     }
     EXPECT_EQ(gtris, tris) << file << " node " << n.name;
     EXPECT_EQ(gmats, mats) << file << " node " << n.name;

@@ -75,7 +75,7 @@ inline constexpr float kAseCameraAspect = 4.f / 3.f;
 struct ImportOptions {
   Axes axes = Axes::kMax;
   // load_model_file() only: ignore `axes` and keep the file's own convention
-  // (max for ASE, d3d for X), as the CLI does without --axes.
+  // (max for ASE, d3d for X, gl for glTF), as the CLI does without --axes.
   bool axes_from_format = false;
   std::string model_path;                 // the file's path, for resolving textures
   std::vector<std::string> search_paths;  // extra folders for textures (never read outside these and the model's folder)

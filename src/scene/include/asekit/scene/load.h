@@ -5,8 +5,8 @@
 // false — with an error diagnostic "scene.open" or "scene.format" — only when
 // the file cannot be read or is not a model asekit knows; parse and import
 // errors do not make it fail: what could be kept is returned with diagnostics.
-// load_ase_file() / load_x_file() (import_ase.h, import_x.h) are the same with
-// the format fixed: they fail on a file of the other format.
+// load_ase_file() / load_x_file() / load_gltf_file() (import_ase.h, import_x.h,
+// here) are the same with the format fixed: they fail on a file of another format.
 // Thread safety: reentrant.
 #pragma once
 
@@ -19,19 +19,26 @@
 
 namespace asekit {
 
-enum class ModelFormat : std::uint8_t { kUnknown, kAse, kX };
-const char* to_string(ModelFormat f);  // "unknown", "ase", "x"
+enum class ModelFormat : std::uint8_t { kUnknown, kAse, kX, kGltf };
+const char* to_string(ModelFormat f);  // "unknown", "ase", "x", "gltf"
 
-// By content: an X header ("xof 03..") or ASE text (asekit/ase/parser.h looks_like_ase).
+// By content: an X header ("xof 03.."), ASE text (asekit/ase/parser.h
+// looks_like_ase), else glTF (asekit/scene/import_gltf.h looks_like_gltf: GLB
+// magic, or a JSON object naming "asset").
 ModelFormat detect_model_format(std::string_view bytes);
 
-// The convention a format's data is in: Max (ASE) or Direct3D (X). The CLI's
-// default output convention is the file's own (docs/cli.md).
+// The convention a format's data is in: Max (ASE), Direct3D (X) or GL (glTF:
+// right-handed, Y up). The CLI's default output convention is the file's own
+// (docs/cli.md).
 Axes native_axes(ModelFormat f);
 
 // `expect` = kUnknown accepts any format; otherwise a file of another format is
 // refused. `detected` (optional) receives the format found.
 bool load_model_file(const std::string& path, const ImportOptions& options, Scene& out, Diagnostics& diags,
                      ModelFormat expect = ModelFormat::kUnknown, ModelFormat* detected = nullptr);
+
+// load_model_file() with the format fixed to glTF (.gltf or .glb); external
+// buffers and images are read next to `path`.
+bool load_gltf_file(const std::string& path, const ImportOptions& options, Scene& out, Diagnostics& diags);
 
 }  // namespace asekit

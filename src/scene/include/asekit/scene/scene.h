@@ -37,7 +37,8 @@ inline constexpr std::int32_t kNone = -1;
 enum class NodeKind : std::uint8_t { kMesh, kHelper, kShape, kCamera, kLight, kTarget, kFrame, kBone };
 const char* to_string(NodeKind k);  // "mesh", "helper", "shape", "camera", "light", "target", "frame", "bone"
 
-enum class SourceFormat : std::uint8_t { kAse, kX };
+enum class SourceFormat : std::uint8_t { kAse, kX, kGltf };
+const char* to_string(SourceFormat f);  // "ase", "x", "gltf"
 
 // Scene time (ASE *SCENE). Ticks per second = frames_per_second * ticks_per_frame.
 struct TimeInfo {
