@@ -104,9 +104,28 @@ Outcome convert_one(const ConvertArgs& a, const std::string& input, const fs::pa
     std::fprintf(stderr, "%s: error: %s\n", printable(input).c_str(), error.c_str());
     return r;
   }
+  // Nothing the model was read from may be replaced: the input itself, its
+  // external buffers and its textures (a side file named like one of them, in
+  // the same folder, would be).
+  const fs::path dir = output.parent_path();
+  std::vector<std::string> inputs = m.scene.source_files;
+  inputs.push_back(input);
+  for (const Material& mat : m.scene.materials)
+    for (const TextureMap& map : mat.maps)
+      if (!map.resolved.empty()) inputs.push_back(map.resolved);
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const fs::path target = i == 0 ? output : dir / files[i].first;
+    if (!fs::exists(target, ec)) continue;
+    for (const std::string& in_file : inputs) {
+      if (fs::equivalent(target, in_file, ec)) {
+        std::fprintf(stderr, "%s: error: writing %s would overwrite a file the model was read from; nothing written\n",
+                     printable(input).c_str(), printable(target.string()).c_str());
+        return r;
+      }
+    }
+  }
   // Side files first, the main file last: a reader never sees a main file whose
   // buffers are missing. Each one is written to a temporary file and renamed.
-  const fs::path dir = output.parent_path();
   for (std::size_t i = files.size(); i-- > 0;) {
     const fs::path target = i == 0 ? output : dir / files[i].first;
     std::string err;

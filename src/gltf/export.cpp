@@ -156,6 +156,7 @@ class Builder {
   int wire_material(std::int32_t node);
   void cameras_and_lights();
   void skins();
+  int skeleton_root(std::int32_t root);
   void animations();
   void settings_channels(const Clip& clip, const std::vector<double>& times, double t0, Json& samplers,
                          Json& channels);
@@ -176,6 +177,7 @@ class Builder {
   std::map<std::int32_t, int> shape_bake_;  // Scene shape → glTF mesh (−1: nothing drawable)
   std::map<std::tuple<std::int32_t, bool, bool, int, std::int32_t>, int> mesh_of_;
   std::map<std::int32_t, int> wire_material_of_;  // Scene node → its wire-colour material
+  std::map<std::int32_t, int> skeleton_root_of_;  // Scene root node → the identity root added above it
   std::set<std::string> extensions_;
   std::vector<int> morph_node_;     // per Scene mesh: glTF node that shows its morph targets, −1
   std::vector<int> morph_targets_;  // per Scene mesh: morph target count
@@ -649,6 +651,20 @@ void Builder::cameras_and_lights() {
   }
 }
 
+// The identity node put above a root node `root` (once), replacing it in the
+// scene's root list; extras.asekit.role "skeleton_root" (asekit's importer
+// folds it away).
+int Builder::skeleton_root(std::int32_t root) {
+  if (auto it = skeleton_root_of_.find(root); it != skeleton_root_of_.end()) return it->second;
+  nodes_.push_back({{"name", "asekit.skeleton_root"},
+                    {"children", Json::array({root})},
+                    {"extras", {{"asekit", {{"role", "skeleton_root"}}}}}});
+  const int k = static_cast<int>(nodes_.size() - 1);
+  std::replace(roots_.begin(), roots_.end(), static_cast<int>(root), k);
+  skeleton_root_of_[root] = k;
+  return k;
+}
+
 // Skinned meshes go to extra ROOT nodes without a transform: glTF ignores the
 // transform of a skinned mesh node (as asekit does) and the validator warns
 // when such a node is not a root or has one.
@@ -684,14 +700,15 @@ void Builder::skins() {
           ibm[k] = shear_[static_cast<std::size_t>(sk.joints[k])] * ibm[k];
         continue;
       }
-      // The rest joint: a node whose world is the identity at rest, under the
-      // joints' root so that the skin keeps one common root.
+      // The rest joint: a node whose world is the identity at every time (its
+      // vertices stay at rest, as asekit's kNone joint keeps them). glTF wants
+      // one common root for the joints, so the joints' root and the rest joint
+      // become the children of an identity root node added for that.
       Json rest = {{"name", "asekit.rest_joint"}, {"extras", {{"asekit", {{"role", "rest_joint"}}}}}};
       if (root != kNone) {
-        put_trs(rest, decompose_trs(shear_[static_cast<std::size_t>(root)] *
-                                    glm::inverse(scene_.nodes[static_cast<std::size_t>(root)].world)));
         nodes_.push_back(std::move(rest));
-        nodes_[static_cast<std::size_t>(root)]["children"].push_back(nodes_.size() - 1);
+        const int rest_index = static_cast<int>(nodes_.size() - 1);
+        nodes_[static_cast<std::size_t>(skeleton_root(root))]["children"].push_back(rest_index);
       } else {
         nodes_.push_back(std::move(rest));
         roots_.push_back(static_cast<int>(nodes_.size() - 1));
@@ -701,7 +718,10 @@ void Builder::skins() {
     Json skin = {{"joints", joints},
                  {"inverseBindMatrices",
                   add_accessor(add_view(ibm.data(), ibm.size() * sizeof(Mat4), 0), kFloat, ibm.size(), "MAT4")}};
-    if (common && root != kNone) skin["skeleton"] = root;
+    if (common && root != kNone) {
+      const auto w = skeleton_root_of_.find(root);
+      skin["skeleton"] = w != skeleton_root_of_.end() ? w->second : root;
+    }
     if (owner != kNone) skin["name"] = scene_.nodes[static_cast<std::size_t>(owner)].name;
     skins_.push_back(std::move(skin));
     const int k = mesh(sk.mesh, false, true);

@@ -45,7 +45,7 @@ constexpr std::size_t kMaxMorphTargets = 1024;
 constexpr int kMaxTexcoords = 8;
 constexpr float kTinyLength2 = 1e-30f;
 
-enum class Kind : std::uint8_t { kNone, kCamera, kLight, kSkinnedMesh, kRestJoint };
+enum class Kind : std::uint8_t { kNone, kCamera, kLight, kSkinnedMesh, kRestJoint, kSkeletonRoot };
 
 std::string show(const std::string& s) { return "'" + printable(s) + "'"; }
 
@@ -590,7 +590,10 @@ void Importer::load_buffers() {
           std::error_code ec;
           const fs::path canon_dir = fs::weakly_canonical(model_dir_, ec);
           const fs::path canon = fs::weakly_canonical(p, ec);
-          const std::string cd = canon_dir.string(), cf = canon.string();
+          // The folder itself as a prefix with its separator ("/a/model/" does not admit "/a/model2/").
+          std::string cd = canon_dir.string();
+          if (cd.empty() || cd.back() != '/') cd.push_back('/');
+          const std::string cf = canon.string();
           if (ec || cf.compare(0, cd.size(), cd) != 0) {
             warning("gltf.uri-refused", path + "/uri", "URI " + show(uri) + " leads outside the model's folder; refused");
           } else if (!fs::is_regular_file(p, ec)) {
@@ -602,6 +605,7 @@ void Importer::load_buffers() {
               error("gltf.buffer-missing", path + "/uri", "cannot read " + show(p.string()) + ": " + err);
             } else {
               data = files_.back().view(), have = true;
+              scene_.source_files.push_back(p.string());
             }
           }
         }
@@ -987,6 +991,7 @@ void Importer::read_nodes() {
       else if (role == "light") role_[i] = Kind::kLight;
       else if (role == "skinned_mesh") role_[i] = Kind::kSkinnedMesh;
       else if (role == "rest_joint") role_[i] = Kind::kRestJoint;
+      else if (role == "skeleton_root") role_[i] = Kind::kSkeletonRoot;
       std::uint64_t src = 0;
       if (as_uint(member(*ax, "source_node"), src) && src < gcount_) source_node_[i] = static_cast<std::int64_t>(src);
     }
@@ -1070,6 +1075,10 @@ void Importer::build_hierarchy() {
         break;
       case Kind::kRestJoint:
         fold = leaf && !member(n, "mesh") && !member(n, "camera");
+        break;
+      case Kind::kSkeletonRoot:  // an identity root above a skeleton: its children become roots
+        fold = gparent_[i] == kNone && !member(n, "mesh") && !member(n, "camera") && !member(n, "skin") &&
+               glocal_[i] == Mat4(1.f);
         break;
       case Kind::kNone: break;
     }

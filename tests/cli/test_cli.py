@@ -134,5 +134,73 @@ if rc == 0:
 rc, _, _ = run('sample', SAMPLE)
 check('sample without a time is a usage error', rc == 2)
 
+# convert (glTF / OBJ), and reading glTF back
+import hashlib
+import shutil
+import tempfile
+
+
+def digest(path):
+    with open(path, 'rb') as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
+def leftovers(folder):
+    return [f for _, _, fs in os.walk(folder) for f in fs if '.tmp' in f]
+
+
+tmp = tempfile.mkdtemp(prefix='asekit_cli_')
+try:
+    glb = os.path.join(tmp, 'lamp.glb')
+    rc, _, err = run('convert', SAMPLE, '-o', glb)
+    check('convert -o .glb exits 0', rc == 0, err)
+    with open(glb, 'rb') as f:
+        check('convert writes a GLB', f.read(4) == b'glTF')
+    rc, out, err = run('info', glb, '--json')
+    gj = json.loads(out) if rc == 0 else {}
+    check('info reads the .glb back as gltf', rc == 0 and gj.get('format') == 'gltf', err)
+    check('the .glb has the sample\'s nodes in order', [n['name'] for n in gj.get('nodes', [])] == names)
+    rc, _, err = run('render', glb, '-o', os.path.join(tmp, 'from_glb.png'), '--frame', '20', '--size', '64x48')
+    check('render reads a .glb', rc == 0 and os.path.getsize(os.path.join(tmp, 'from_glb.png')) > 0, err)
+
+    gltf = os.path.join(tmp, 'lamp.gltf')
+    rc, _, err = run('convert', SAMPLE, '-o', gltf)
+    side = sorted(os.listdir(tmp))
+    check('convert -o .gltf writes the .bin and the texture next to it',
+          rc == 0 and 'lamp.bin' in side and any(f.startswith('lamp_0.') for f in side), str(side) + err)
+    before = {f: digest(os.path.join(tmp, f)) for f in ('lamp.gltf', 'lamp.bin')}
+    rc, _, err = run('convert', gltf, '-o', gltf)
+    check('convert refuses to overwrite its input', rc == 1 and digest(gltf) == before['lamp.gltf'], err)
+    # a.gltf reads lamp.bin; writing lamp.gltf would replace lamp.bin, the input's buffer.
+    shutil.copy(gltf, os.path.join(tmp, 'a.gltf'))
+    os.remove(gltf)
+    rc, _, err = run('convert', os.path.join(tmp, 'a.gltf'), '-o', gltf)
+    check('convert refuses to overwrite a buffer its input reads',
+          rc == 1 and digest(os.path.join(tmp, 'lamp.bin')) == before['lamp.bin'] and not os.path.exists(gltf), err)
+    rc, _, err = run('convert', os.path.join(tmp, 'a.gltf'), '-o', os.path.join(tmp, 'again.glb'))
+    check('a .gltf with external buffers converts to .glb', rc == 0, err)
+    obj = os.path.join(tmp, 'lamp.obj')
+    rc, _, err = run('convert', glb, '-o', obj, '--frame', '10')
+    check('convert .glb -o .obj --frame', rc == 0 and os.path.exists(os.path.join(tmp, 'lamp.mtl')), err)
+
+    # A folder: two good models (one in a subfolder), one that fails; structure kept.
+    src = os.path.join(tmp, 'in')
+    os.makedirs(os.path.join(src, 'sub'))
+    shutil.copy(SAMPLE, os.path.join(src, 'lamp.ase'))
+    shutil.copy(glb, os.path.join(src, 'sub', 'lamp2.glb'))
+    with open(os.path.join(src, 'broken.x'), 'w') as f:
+        f.write('not a model at all')
+    dst = os.path.join(tmp, 'out')
+    rc, _, err = run('convert', src, '-o', dst)
+    check('convert FOLDER: exit 1 when one input fails', rc == 1, err)
+    check('convert FOLDER: summary line', 'asekit convert: 2 converted' in err and '1 failed' in err, err)
+    check('convert FOLDER: outputs keep the structure',
+          os.path.exists(os.path.join(dst, 'lamp.glb')) and os.path.exists(os.path.join(dst, 'sub', 'lamp2.glb')),
+          str(list(os.walk(dst))))
+    check('convert leaves no temporary files', not leftovers(tmp), str(leftovers(tmp)))
+    check('convert FOLDER leaves its inputs alone', digest(os.path.join(src, 'lamp.ase')) == digest(SAMPLE))
+finally:
+    shutil.rmtree(tmp, ignore_errors=True)
+
 print('%d failed' % len(failures))
 sys.exit(1 if failures else 0)

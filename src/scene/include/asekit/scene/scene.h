@@ -191,6 +191,10 @@ struct Node {
 struct Scene {
   SourceFormat format = SourceFormat::kAse;
   std::string source_path;
+  // Other files the import read besides source_path and the textures (which
+  // TextureMap::resolved names): glTF's external buffers. Writers must not
+  // overwrite any of them.
+  std::vector<std::string> source_files;
   Axes axes = Axes::kMax;
   TimeInfo time;
   std::vector<Node> nodes;       // file order (docs/cli.md `nodes`)
