@@ -29,6 +29,7 @@
 #include "asekit/scene/import_ase.h"
 #include "asekit/scene/import_x.h"
 #include "asekit/x/parser.h"
+#include "models.h"
 #include "test_paths.h"
 
 namespace fs = std::filesystem;
@@ -44,23 +45,6 @@ namespace {
 constexpr float kMatrixTol = 2e-3f;   // world matrices, per entry
 constexpr float kSkinTol = 2e-3f;     // skinned positions
 
-std::vector<std::string> corpus_models() {
-  std::vector<std::string> out;
-  const fs::path root(ASEKIT_CORPUS_DIR);
-  std::error_code ec;
-  for (fs::recursive_directory_iterator it(root, ec), end; !ec && it != end; it.increment(ec)) {
-    if (!it->is_regular_file()) continue;
-    std::string e = it->path().extension().string();
-    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (e == ".ase" || e == ".x") out.push_back(it->path().string());
-  }
-  std::sort(out.begin(), out.end());
-  out.push_back(asekit::test::source("samples/desk_lamp.ase"));
-  out.push_back(asekit::test::fixture("anim/mesh_anim.ase"));  // MESH_ANIMATION → morph targets
-  out.push_back(asekit::test::fixture("anim/settings_anim.ase"));  // camera / light settings, a shape
-  return out;
-}
-
 bool load(const std::string& path, asekit::Scene& scene, asekit::Axes axes = asekit::Axes::kGL) {
   asekit::FileBytes bytes;
   std::string err;
@@ -72,14 +56,6 @@ bool load(const std::string& path, asekit::Scene& scene, asekit::Axes axes = ase
   if (asekit::x::looks_like_x(bytes.view())) return asekit::load_x_file(path, opt, scene, diags);
   if (asekit::ase::looks_like_ase(bytes.view())) return asekit::load_ase_file(path, opt, scene, diags);
   return false;
-}
-
-bool read_whole(const std::string& path, std::string& bytes) {
-  asekit::FileBytes f;
-  std::string err;
-  if (!f.open(path, &err)) return false;
-  bytes.assign(f.view());
-  return true;
 }
 
 // One fresh folder per test process (tests run in parallel), removed at exit.
@@ -99,13 +75,6 @@ struct RemoveOutDir : ::testing::Environment {
 };
 [[maybe_unused]] ::testing::Environment* const kRemoveOutDir = ::testing::AddGlobalTestEnvironment(new RemoveOutDir);
 
-std::string safe_stem(const std::string& path) {
-  std::string s = fs::path(path).parent_path().filename().string() + "_" + fs::path(path).stem().string();
-  for (char& c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  return s;
-}
-
 // Writes an export's files into `dir`; returns the main file's path.
 std::string write_all(const asekit::gltf::ExportResult& r, const fs::path& dir) {
   for (const auto& f : r.files) {
@@ -123,7 +92,7 @@ struct Gltf {
 
   static bool parse(const std::string& path, Gltf& g) {
     std::string bytes;
-    if (!read_whole(path, bytes)) return false;
+    if (!asekit::test::read_whole(path, bytes)) return false;
     if (bytes.size() >= 12 && std::memcmp(bytes.data(), "glTF", 4) == 0) {
       std::uint32_t json_len = 0;
       std::memcpy(&json_len, bytes.data() + 12, 4);
@@ -138,7 +107,7 @@ struct Gltf {
     }
     g.doc = Json::parse(bytes);
     if (g.doc.contains("buffers") && g.doc["buffers"][0].contains("uri"))
-      return read_whole((fs::path(path).parent_path() / g.doc["buffers"][0]["uri"].get<std::string>()).string(), g.bin);
+      return asekit::test::read_whole((fs::path(path).parent_path() / g.doc["buffers"][0]["uri"].get<std::string>()).string(), g.bin);
     return true;
   }
 
@@ -434,7 +403,7 @@ TEST(GltfCorpus, EveryModelConvertsValidatesAndRoundTrips) {
   const fs::path dir = out_dir();
   std::vector<std::string> outputs;
   std::size_t loaded = 0;
-  for (const std::string& path : corpus_models()) {
+  for (const std::string& path : asekit::test::gltf_test_models()) {
     SCOPED_TRACE(path);
     asekit::Scene scene;
     if (!load(path, scene)) continue;  // empty / unrecognised files (tests/x, tests/scene cover them)
@@ -442,8 +411,8 @@ TEST(GltfCorpus, EveryModelConvertsValidatesAndRoundTrips) {
     for (bool binary : {true, false}) {
       asekit::gltf::ExportOptions opt;
       opt.binary = binary;
-      opt.stem = safe_stem(path);
-      opt.read_file = read_whole;
+      opt.stem = asekit::test::model_stem(path);
+      opt.read_file = asekit::test::read_whole;
       const asekit::gltf::ExportResult r = asekit::gltf::export_gltf(scene, opt);
       ASSERT_TRUE(r.ok) << r.error;
       for (const std::string& w : r.warnings) std::printf("  %s: %s\n", opt.stem.c_str(), w.c_str());
@@ -644,7 +613,7 @@ TEST(GltfExport, DdsTextureBecomesPng) {
   asekit::Scene s;
   if (!load(asekit::test::corpus("directx-sdk/Media/Tiny/tiny.x"), s)) GTEST_SKIP() << "corpus file missing";
   asekit::gltf::ExportOptions opt;
-  opt.read_file = read_whole;
+  opt.read_file = asekit::test::read_whole;
   const auto r = asekit::gltf::export_gltf(s, opt);
   ASSERT_TRUE(r.ok);
   const std::string out = write_all(r, out_dir());
@@ -656,7 +625,7 @@ TEST(GltfExport, DdsTextureBecomesPng) {
   const asekit::image::Image png = asekit::image::decode_image(
       g.bin.substr(view.value("byteOffset", 0u), view["byteLength"].get<std::size_t>()), nullptr);
   std::string dds;
-  ASSERT_TRUE(read_whole(asekit::test::corpus("directx-sdk/Media/Tiny/Tiny_skin.dds"), dds));
+  ASSERT_TRUE(asekit::test::read_whole(asekit::test::corpus("directx-sdk/Media/Tiny/Tiny_skin.dds"), dds));
   const asekit::image::Image src = asekit::image::decode_dds(dds, nullptr);
   ASSERT_FALSE(src.empty());
   ASSERT_EQ(png.width, src.width);

@@ -23,6 +23,7 @@
 #include "asekit/gltf/export.h"
 #include "asekit/scene/import_gltf.h"
 #include "asekit/scene/load.h"
+#include "models.h"
 #include "test_paths.h"
 
 namespace fs = std::filesystem;
@@ -36,30 +37,6 @@ constexpr float kMatrixTol = 2e-3f;  // docs/gltf.md "Animation"
 constexpr float kSkinTol = 2e-3f;
 constexpr float kShearResidual = 1e-4f;  // as the exporter: nodes above this are baked (not comparable alone)
 
-std::vector<std::string> models() {
-  std::vector<std::string> out;
-  std::error_code ec;
-  for (fs::recursive_directory_iterator it(fs::path(ASEKIT_CORPUS_DIR), ec), end; !ec && it != end; it.increment(ec)) {
-    if (!it->is_regular_file()) continue;
-    std::string e = it->path().extension().string();
-    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (e == ".ase" || e == ".x") out.push_back(it->path().string());
-  }
-  std::sort(out.begin(), out.end());
-  out.push_back(asekit::test::source("samples/desk_lamp.ase"));
-  out.push_back(asekit::test::fixture("anim/mesh_anim.ase"));
-  out.push_back(asekit::test::fixture("anim/settings_anim.ase"));  // camera / light settings (KHR_animation_pointer)
-  return out;
-}
-
-bool read_whole(const std::string& path, std::string& bytes) {
-  asekit::FileBytes f;
-  std::string err;
-  if (!f.open(path, &err)) return false;
-  bytes.assign(f.view());
-  return true;
-}
-
 struct TempDir {
   fs::path path;
   TempDir() {
@@ -72,13 +49,6 @@ struct TempDir {
     fs::remove_all(path, ec);
   }
 };
-
-std::string stem_of(const std::string& path) {
-  std::string s = fs::path(path).parent_path().filename().string() + "_" + fs::path(path).stem().string();
-  for (char& c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  return s;
-}
 
 struct Worst {
   float matrix = 0.f, skin = 0.f, snapshot = 0.f;
@@ -251,7 +221,7 @@ TEST(GltfRoundTrip, CorpusThroughGlbAndGltf) {
   std::size_t loaded = 0;
   Worst all;
   std::printf("%-48s %10s %10s %10s %6s %8s %6s\n", "file", "world", "skin", "snapshot", "poses", "sheared", "snaps");
-  for (const std::string& path : models()) {
+  for (const std::string& path : asekit::test::gltf_test_models()) {
     SCOPED_TRACE(path);
     Scene src;
     asekit::ImportOptions opt;
@@ -265,8 +235,8 @@ TEST(GltfRoundTrip, CorpusThroughGlbAndGltf) {
     for (const bool binary : {true, false}) {
       asekit::gltf::ExportOptions eo;
       eo.binary = binary;
-      eo.stem = stem_of(path);
-      eo.read_file = read_whole;
+      eo.stem = asekit::test::model_stem(path);
+      eo.read_file = asekit::test::read_whole;
       const auto r = asekit::gltf::export_gltf(src, eo);
       ASSERT_TRUE(r.ok) << r.error;
       Scene back;
