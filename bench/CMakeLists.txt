@@ -36,6 +36,10 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_convert.cpp AND TARGET asekit_gltf)
   target_link_libraries(bench_convert PRIVATE asekit_gltf asekit_ase asekit_x asekit_scene benchmark::benchmark)
   target_compile_definitions(bench_convert PRIVATE ASEKIT_CORPUS_DIR="${ASEKIT_CORPUS_DIR}"
                              ASEKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  if(assimp_FOUND)
+    target_link_libraries(bench_convert PRIVATE assimp::assimp)
+    target_compile_definitions(bench_convert PRIVATE ASEKIT_HAVE_ASSIMP=1)
+  endif()
   asekit_warnings(bench_convert)
 endif()
 

@@ -17,6 +17,6 @@ export ASEKIT_BENCH_DATA=$data
 for who in asekit assimp; do
   ./build-bench/bench/bench_load --peak-rss $who "$data/synth_50mb.ase" || true
 done
-for b in bench_anim bench_x; do
+for b in bench_anim bench_x bench_convert; do
   if [[ -x build-bench/bench/$b ]]; then ./build-bench/bench/$b; fi
 done

@@ -608,6 +608,71 @@ TEST(GltfExport, CameraAndLightSettingsAnimateThroughPointers) {
   EXPECT_EQ(g.doc["meshes"][g.doc["nodes"][border]["mesh"].get<int>()]["primitives"][0]["mode"], 2);
 }
 
+// A vertex without influences stays where it is in asekit (Skin's rest joint,
+// kNone). In glTF its joint must then keep the identity world while the
+// skeleton moves, in any reader: checked with this file's own evaluator.
+TEST(GltfExport, RestJointStaysPutWhileTheSkeletonMoves) {
+  asekit::Scene s;
+  s.axes = asekit::Axes::kGL;
+  asekit::Node hip;
+  hip.name = "Hip";
+  hip.kind = asekit::NodeKind::kBone;
+  asekit::Node body;
+  body.name = "Body";
+  body.kind = asekit::NodeKind::kMesh;
+  body.mesh = 0;
+  s.nodes = {hip, body};
+  s.roots = {0, 1};
+  s.order = {0, 1};
+  asekit::Mesh m;
+  m.positions = {Vec3(0.f), Vec3(1.f, 0.f, 0.f), Vec3(0.f, 1.f, 0.f), Vec3(2.f, 0.f, 0.f)};
+  m.indices = {0, 1, 2, 1, 3, 2};
+  m.submeshes = {{asekit::kNone, 0, 6}};
+  m.skin = 0;
+  s.meshes.push_back(m);
+  asekit::Skin sk;
+  sk.mesh = 0;
+  sk.joints = {0, asekit::kNone};
+  sk.offsets = {Mat4(1.f), Mat4(1.f)};
+  sk.joint_indices = {{0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}, {1, 0, 0, 0}};  // vertex 3: the rest joint
+  sk.joint_weights = {Vec4(1, 0, 0, 0), Vec4(1, 0, 0, 0), Vec4(1, 0, 0, 0), Vec4(1, 0, 0, 0)};
+  sk.max_influences = 1;
+  s.skins.push_back(sk);
+  asekit::Clip clip;
+  clip.name = "move";
+  clip.end_s = 1.0;
+  asekit::NodeTracks tr;
+  tr.node = 0;
+  tr.position.interp = asekit::Interp::kLinear;
+  tr.position.times_s = {0.f, 1.f};
+  tr.position.values = {Vec3(0.f), Vec3(0.f, 0.f, 5.f)};  // Max convention: +Z up = glTF +Y
+  clip.tracks.push_back(tr);
+  s.animation.clips.push_back(clip);
+
+  const auto r = asekit::gltf::export_gltf(s, {});
+  ASSERT_TRUE(r.ok) << r.error;
+  const std::string out = write_all(r, out_dir());
+  Gltf g;
+  ASSERT_TRUE(Gltf::parse(out, g));
+  const Json& skin = g.doc["skins"][0];
+  ASSERT_EQ(skin["joints"].size(), 2u);
+  const std::size_t hip_j = skin["joints"][0], rest_j = skin["joints"][1];
+  std::vector<NodeTrs> trs = rest_trs(g);
+  apply_animation(g, 0, 1.f, trs);
+  const std::vector<Mat4> w = worlds_of(g, trs);
+  EXPECT_NEAR(w[hip_j][3].y, 5.f, 1e-5f);                 // the skeleton moved up
+  EXPECT_LE(max_diff(w[rest_j], Mat4(1.f)), 1e-6f);       // the rest joint did not
+  // Both joints have one common root (glTF), the identity node put above Hip.
+  const std::size_t top = skin["skeleton"];
+  EXPECT_EQ(g.doc["nodes"][top]["extras"]["asekit"]["role"], "skeleton_root");
+  EXPECT_LE(max_diff(w[top], Mat4(1.f)), 1e-6f);
+  if (!have_validator()) GTEST_SKIP() << "gltf-validator not installed";
+  const Json report = validate({out});
+  ASSERT_TRUE(report.is_array() && report.size() == 1u);
+  EXPECT_EQ(report[0]["numErrors"].get<int>(), 0) << report.dump(1);
+  EXPECT_EQ(report[0]["numWarnings"].get<int>(), 0) << report.dump(1);
+}
+
 // tiny.x's skin is a DDS file: decoded and re-encoded as PNG (glTF core has no DDS).
 TEST(GltfExport, DdsTextureBecomesPng) {
   asekit::Scene s;
