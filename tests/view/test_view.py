@@ -207,6 +207,19 @@ if os.path.exists(tiny):
 else:
     check(False, "tiny.x not found at " + tiny)
 
+# 6c. glTF: the sample's own .glb export opens and draws like the sample.
+glb = os.path.join(out, "sample_export.glb")
+rc = subprocess.run([asekit, "convert", sample, "-o", glb], capture_output=True, text=True, timeout=120)
+check(rc.returncode == 0, "glb: the sample converts (%s)" % rc.stderr.strip()[-300:])
+if rc.returncode == 0:
+    rg, pg, sg = view("sample_glb", [glb, "--frame", "0"])
+    rs, ps, ss = view("sample_f0", [sample, "--frame", "0"])
+    check(rg is not None and rg.returncode == 0 and sg is not None and sg["loaded"] and sg["triangles"] > 0,
+          "glb: loaded and drawn")
+    check(sg is not None and ss is not None and sg["triangles"] == ss["triangles"], "glb: same triangle count")
+    check(pg is not None and ps is not None and differing_pixels(pg, ps) < 0.005 * 640 * 480,
+          "glb: looks like the sample (%s pixels differ)" % (differing_pixels(pg, ps) if pg and ps else "?"))
+
 # 7. Without a display the viewer fails fast with exit 1 (run-sample.sh relies on it).
 env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
 try:
