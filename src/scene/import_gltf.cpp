@@ -14,6 +14,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <type_traits>
 #include <unordered_map>
 
 #include "asekit/core/axes.h"
@@ -368,8 +369,13 @@ class Importer {
   }
   Vec2 cuv(const Vec2& uv) const { return axes_ == Axes::kGL ? uv : convert_uv(axes_, to_max_uv(Axes::kGL, uv)); }
   static Vec3 max_point(const Vec3& p) { return to_max_point(Axes::kGL, p); }
+  // rotation_from_matrix(to_max_matrix(kGL, mat4_cast(q))) without the
+  // matrices: the basis change P is a proper rotation, so P·R(q)·Pᵀ is R of
+  // (w, P·v), and rotation_from_matrix reads the conjugate (animation.h).
   static Quat max_rotation(const Quat& q) {
-    return rotation_from_matrix(to_max_matrix(Axes::kGL, glm::mat4_cast(q)));
+    static const glm::mat3 kP = glm::transpose(glm::mat3(axes_basis(Axes::kGL)));
+    const Vec3 v = kP * Vec3(q.x, q.y, q.z);
+    return glm::normalize(Quat(q.w, -v.x, -v.y, -v.z));
   }
   static Vec3 max_scale(const Vec3& s) {
     // Scale factors follow the axis permutation without its signs.
@@ -743,7 +749,16 @@ bool Importer::read_accessor(const Json* index_json, const std::string& path, st
   if (!charge(total * sizeof(T), ap)) return false;
   out.assign(static_cast<std::size_t>(total), T{});
   if (dense) {
-    for (std::uint64_t i = 0; i < n; ++i)
+    // Tightly packed floats (almost every glTF): the bytes are the values
+    // (glTF is little-endian, as asekit's targets are).
+    bool copied = false;
+    if constexpr (std::is_same_v<T, float>) {
+      if (ctype == 5126 && stride == elem && col_bytes == rows * 4) {
+        std::memcpy(out.data(), view.data() + offset, static_cast<std::size_t>(total) * sizeof(float));
+        copied = true;
+      }
+    }
+    for (std::uint64_t i = 0; i < n && !copied; ++i)
       decode_element(view.data() + offset + i * stride, static_cast<std::size_t>(i * static_cast<std::uint64_t>(comps)));
   }
   if (const Json* sp = member(a, "sparse")) {
