@@ -596,9 +596,21 @@ void Importer::import_animation() {
         // Keys are played in time order; files write them so, but make sure.
         std::vector<std::size_t> order(k.ticks.size());
         for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-        std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return k.ticks[a] < k.ticks[b]; });
-        auto clear_vec = [](Vec3Track& v) { v = Vec3Track{}; v.interp = Interp::kLinear; };
-        auto clear_quat = [](QuatTrack& q) { q = QuatTrack{}; q.interp = Interp::kLinear; };
+        if (!std::is_sorted(k.ticks.begin(), k.ticks.end()))
+          std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return k.ticks[a] < k.ticks[b]; });
+        const std::size_t keys = order.size();
+        auto clear_vec = [keys](Vec3Track& v) {
+          v = Vec3Track{};
+          v.interp = Interp::kLinear;
+          v.times_s.reserve(keys);
+          v.values.reserve(keys);
+        };
+        auto clear_quat = [keys](QuatTrack& q) {
+          q = QuatTrack{};
+          q.interp = Interp::kLinear;
+          q.times_s.reserve(keys);
+          q.values.reserve(keys);
+        };
         if (k.type == 0) clear_quat(t.rotation);
         else if (k.type == 1) clear_vec(t.scale);
         else if (k.type == 2) clear_vec(t.position);

@@ -43,6 +43,43 @@ class Lexer {
         base_(base), diags_(diags) {}
 
   Token next() { return binary_ ? next_binary() : next_text(); }
+
+  // ---- the fast path for long numeric arrays ----
+  // What next() would hand out as separator tokens (',' ';'), blanks, newlines
+  // and comments, followed by one plain decimal number, is read here in one
+  // tight loop without building tokens. A "plain" number is
+  // [+-]digits[.digits] with at least one digit before any '.', at most 19
+  // digits in all forming an integer m <= 2^53, at most 22 decimals, and a
+  // byte after it that cannot continue a number or a name (so no exponent, no
+  // "1_Bone"). Then m and 10^decimals are exact doubles and the one division
+  // m / 10^decimals is the correctly rounded value: bit-identical to the
+  // std::from_chars that next() uses (Clinger's fast path).
+  //
+  // Each value is all or nothing: at anything else (a GUID, a string, a
+  // brace, a name, an exponent, a long or malformed number, the end) the
+  // reader stops BEFORE the separators that precede it, so the token path
+  // resumes in exactly the state it would have reached by itself and reports
+  // exactly what it always did, at the same line:column.
+  //
+  // Binary input: values of integer and float lists are copied out directly,
+  // converted as the token path converts them (see binary_values).
+  //
+  // Reads up to `n` values into `out`; returns how many were read.
+  std::size_t fast_reals(float* out, std::size_t n);
+  // The same for DWORDs: plain unsigned integers (no sign, no '.') up to
+  // 4294967295; anything else (including "5.0", which the token path accepts)
+  // is left to the token path.
+  std::size_t fast_dwords(std::uint32_t* out, std::size_t n);
+
+  // Where the token path is now, to find out later, and only if a diagnostic
+  // needs it, where the next token starts (what next().loc would have said).
+  struct Mark {
+    std::size_t pos;
+    std::uint32_t line;
+    std::size_t line_start;
+  };
+  Mark mark() const { return {pos_, line_, line_start_}; }
+  Location next_loc_from(const Mark& m) const;
   // Bytes not yet consumed: an upper bound for what counts can still be honoured.
   std::size_t bytes_left() const {
     return pos_ < data_.size() ? data_.size() - pos_ : 0;
@@ -64,6 +101,8 @@ class Lexer {
 
   Token next_text();
   Token next_binary();
+  template <bool kDword, class T>
+  std::size_t binary_values(T* out, std::size_t count);
 
   std::string_view data_;
   std::size_t pos_ = 0;

@@ -166,7 +166,11 @@ class Reader {
       return true;
     }
   }
+  // The fast path (Lexer::fast_reals / fast_dwords) is tried first where no
+  // token is pending; whatever it leaves is read token by token below, so
+  // values, positions and diagnostics are those of the token path.
   bool real(float& out) {
+    if (!has_peek_ && lex_.fast_reals(&out, 1) == 1) return true;
     double v;
     if (!number(v)) return false;
     // Casting a double beyond float range is undefined; saturate to ±inf.
@@ -176,6 +180,7 @@ class Reader {
     return true;
   }
   bool dword(std::uint32_t& out) {
+    if (!has_peek_ && lex_.fast_dwords(&out, 1) == 1) return true;
     const Location at = peek().loc;
     double v;
     if (!number(v)) return false;
@@ -201,7 +206,8 @@ class Reader {
     }
   }
   bool vec(float* v, int n) {
-    for (int i = 0; i < n; ++i)
+    int i = has_peek_ ? 0 : static_cast<int>(lex_.fast_reals(v, static_cast<std::size_t>(n)));
+    for (; i < n; ++i)
       if (!real(v[i])) return false;
     return true;
   }
@@ -238,16 +244,57 @@ class Reader {
         return false;
       }
       const std::size_t first = out.face_indices.size();
-      for (std::uint32_t j = 0; j < k; ++j) {
-        std::uint32_t v;
-        if (!dword(v)) {
-          out.face_indices.resize(first);
-          short_read(obj, "faces", count, i);
-          return false;
-        }
-        out.face_indices.push_back(v);
+      if (!dwords(out.face_indices, k)) {
+        out.face_indices.resize(first);
+        short_read(obj, "faces", count, i);
+        return false;
       }
       out.face_sizes.push_back(k);
+    }
+    return true;
+  }
+
+  // Face corners come three or four at a time: a call to memmove each would cost more than the copy.
+  template <class T>
+  static void append(std::vector<T>& out, const T* v, std::uint32_t n) {
+    if (n <= 8) {
+      for (std::uint32_t i = 0; i < n; ++i) out.push_back(v[i]);
+    } else {
+      out.insert(out.end(), v, v + n);
+    }
+  }
+  // Appends `n` DWORDs to `out`, in chunks through the fast path; false when
+  // the token path finds fewer (`out` then holds those read).
+  bool dwords(std::vector<std::uint32_t>& out, std::uint32_t n) {
+    std::uint32_t buf[64];
+    for (std::uint32_t done = 0; done < n;) {
+      const std::uint32_t want = std::min<std::uint32_t>(n - done, 64);
+      const auto got = has_peek_ ? 0 : static_cast<std::uint32_t>(lex_.fast_dwords(buf, want));
+      append(out, buf, got);
+      done += got;
+      if (got < want) {
+        std::uint32_t v;
+        if (!dword(v)) return false;
+        out.push_back(v);
+        ++done;
+      }
+    }
+    return true;
+  }
+  // The same for FLOATs.
+  bool reals(std::vector<float>& out, std::uint32_t n) {
+    float buf[64];
+    for (std::uint32_t done = 0; done < n;) {
+      const std::uint32_t want = std::min<std::uint32_t>(n - done, 64);
+      const auto got = has_peek_ ? 0 : static_cast<std::uint32_t>(lex_.fast_reals(buf, want));
+      append(out, buf, got);
+      done += got;
+      if (got < want) {
+        float v;
+        if (!real(v)) return false;
+        out.push_back(v);
+        ++done;
+      }
     }
     return true;
   }
@@ -599,11 +646,8 @@ void Reader::body(Open& o, const Open& parent) {
         return;
       }
       l.face_materials.reserve(cap(count, 1));
-      for (std::uint32_t i = 0; i < count; ++i) {
-        std::uint32_t m;
-        if (!dword(m)) return short_read(o.loc, "face indexes", count, i);
-        l.face_materials.push_back(m);
-      }
+      if (!dwords(l.face_materials, count))
+        return short_read(o.loc, "face indexes", count, l.face_materials.size());
       return;
     }
     case Kind::kMaterial: {  // Material [name] { ColorRGBA faceColor; FLOAT power; ColorRGB specular; ColorRGB emissive; ... }
@@ -674,14 +718,7 @@ void Reader::body(Open& o, const Open& parent) {
         ok = ok && dword(count);
         if (ok) {
           p.floats.reserve(cap(count, 1));
-          for (std::uint32_t i = 0; ok && i < count; ++i) {
-            float v;
-            if (!real(v)) {
-              short_read(o.loc, "floats", count, i);
-              break;
-            }
-            p.floats.push_back(v);
-          }
+          if (!reals(p.floats, count)) short_read(o.loc, "floats", count, p.floats.size());
         }
       }
       if (!ok) error("x.syntax", peek().loc, fmt::format("{}: incomplete", kind_name(o.kind)));
@@ -706,14 +743,7 @@ void Reader::body(Open& o, const Open& parent) {
       }
       if (ok && dword(count)) {
         dd.data.reserve(cap(count, 1));
-        for (std::uint32_t i = 0; i < count; ++i) {
-          std::uint32_t v;
-          if (!dword(v)) {
-            short_read(o.loc, "DWORDs", count, i);
-            break;
-          }
-          dd.data.push_back(v);
-        }
+        if (!dwords(dd.data, count)) short_read(o.loc, "DWORDs", count, dd.data.size());
       }
       doc_.meshes[o.a].decl_data.push_back(std::move(dd));
       return;
@@ -725,14 +755,7 @@ void Reader::body(Open& o, const Open& parent) {
       std::uint32_t count = 0;
       if (dword(f.fvf) && dword(count)) {
         f.data.reserve(cap(count, 1));
-        for (std::uint32_t i = 0; i < count; ++i) {
-          std::uint32_t v;
-          if (!dword(v)) {
-            short_read(o.loc, "DWORDs", count, i);
-            break;
-          }
-          f.data.push_back(v);
-        }
+        if (!dwords(f.data, count)) short_read(o.loc, "DWORDs", count, f.data.size());
       }
       doc_.meshes[o.a].fvf_data.push_back(std::move(f));
       return;
@@ -763,17 +786,11 @@ void Reader::body(Open& o, const Open& parent) {
         return;
       }
       s.vertex_indices.reserve(cap(s.declared_weights, 2));
-      for (std::uint32_t i = 0; i < s.declared_weights; ++i) {
-        std::uint32_t v;
-        if (!dword(v)) return short_read(o.loc, "vertex indices", s.declared_weights, i);
-        s.vertex_indices.push_back(v);
-      }
+      if (!dwords(s.vertex_indices, s.declared_weights))
+        return short_read(o.loc, "vertex indices", s.declared_weights, s.vertex_indices.size());
       s.weights.reserve(s.vertex_indices.size());
-      for (std::uint32_t i = 0; i < s.declared_weights; ++i) {
-        float w;
-        if (!real(w)) return short_read(o.loc, "weights", s.declared_weights, i);
-        s.weights.push_back(w);
-      }
+      if (!reals(s.weights, s.declared_weights))
+        return short_read(o.loc, "weights", s.declared_weights, s.weights.size());
       if (!matrix(s.offset)) {
         error("x.count-mismatch", peek().loc, "SkinWeights: the offset matrix needs 16 numbers");
         return;
@@ -841,18 +858,25 @@ void Reader::body(Open& o, const Open& parent) {
       bool warned = false;
       for (std::uint32_t i = 0; i < k.declared_keys; ++i) {
         std::uint32_t tick = 0, n = 0;
-        const Location at = peek().loc;
+        // Where this key starts, worked out only if a diagnostic needs it.
+        const bool peeked = has_peek_;
+        const Location peek_at = peeked ? peek_.loc : Location{};
+        const Lexer::Mark mark = lex_.mark();
+        auto key_loc = [&] { return peeked ? peek_at : lex_.next_loc_from(mark); };
         if (!dword(tick) || !dword(n)) {
           short_read(o.loc, "keys", k.declared_keys, i);
           break;
         }
         if (n > lex_.bytes_left()) {
-          error("x.count-mismatch", at, fmt::format("key {} claims {} values, more than the file holds", i, n));
+          error("x.count-mismatch", key_loc(),
+                fmt::format("key {} claims {} values, more than the file holds", i, n));
           break;
         }
         std::array<float, 16> v{};
         bool ok = true;
-        for (std::uint32_t j = 0; j < n; ++j) {
+        std::uint32_t j =
+            has_peek_ ? 0 : static_cast<std::uint32_t>(lex_.fast_reals(v.data(), std::min<std::uint32_t>(n, 16)));
+        for (; j < n; ++j) {
           float f;
           if (!real(f)) {
             ok = false;
@@ -867,8 +891,9 @@ void Reader::body(Open& o, const Open& parent) {
         if (stride == 0) continue;
         if (n != stride) {
           if (!warned)
-            error("x.key-values", at, fmt::format("key {} of type {} has {} values, {} expected; such keys are dropped",
-                                                  i, k.type, n, stride));
+            error("x.key-values", key_loc(),
+                  fmt::format("key {} of type {} has {} values, {} expected; such keys are dropped", i, k.type, n,
+                              stride));
           warned = true;
           continue;
         }

@@ -85,11 +85,12 @@ def distinct_colours(png):
     return len(seen)
 
 
-def differing_pixels(a, b):
+def differing_pixels(a, b, box=None):
     (w, h, ch, ra), (_, _, chb, rb) = a, b
+    x0, y0, x1, y1 = box or (0, 0, w, h)
     n = 0
-    for y in range(0, h, 3):
-        for x in range(0, w, 3):
+    for y in range(y0, min(y1, h), 3):
+        for x in range(x0, min(x1, w), 3):
             if ra[y][x * ch:x * ch + 3] != rb[y][x * chb:x * chb + 3]:
                 n += 1
     return n
@@ -217,8 +218,11 @@ if rc.returncode == 0:
     check(rg is not None and rg.returncode == 0 and sg is not None and sg["loaded"] and sg["triangles"] > 0,
           "glb: loaded and drawn")
     check(sg is not None and ss is not None and sg["triangles"] == ss["triangles"], "glb: same triangle count")
-    check(pg is not None and ps is not None and differing_pixels(pg, ps) < 0.005 * 640 * 480,
-          "glb: looks like the sample (%s pixels differ)" % (differing_pixels(pg, ps) if pg and ps else "?"))
+    # The 3D view right of the scene panel (whose text names the file and format).
+    view_box = (340, 60, 640, 380)
+    check(pg is not None and ps is not None and differing_pixels(pg, ps, view_box) < 0.005 * 300 * 320 / 9,
+          "glb: the 3D view looks like the sample's (%s sampled pixels differ)"
+          % (differing_pixels(pg, ps, view_box) if pg and ps else "?"))
 
 # 7. Without a display the viewer fails fast with exit 1 (run-sample.sh relies on it).
 env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
