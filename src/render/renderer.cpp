@@ -74,6 +74,7 @@ in vec4 v_col;
 in float v_weight;
 uniform int u_weight_mode;        // != 0: colour by v_weight (bone weight view)
 uniform vec3 u_ambient, u_diffuse, u_specular;
+uniform vec3 u_emissive;          // D3D emissive (X emissiveColor), scaled by the texture as fixed-function MODULATE does
 uniform float u_shine_exp, u_shine_strength, u_self_illum, u_opacity;
 uniform int u_use_vertex_color;
 uniform int u_has_tex;
@@ -102,14 +103,17 @@ void main() {
   if (!gl_FrontFacing) n = -n;
   vec3 kd = to_linear(u_diffuse);
   vec3 ka = to_linear(u_ambient);
+  vec3 ke = to_linear(u_emissive);
   if (u_has_tex != 0) {
     vec3 t = texture(u_tex, v_uv * u_uv_tiling + u_uv_offset).rgb;
     kd = mix(kd, t, u_tex_amount);
     ka = mix(ka, t, u_tex_amount);
+    ke *= mix(vec3(1.0), t, u_tex_amount);
   }
   if (u_use_vertex_color != 0) {
     kd *= to_linear(v_col.rgb);
     ka *= to_linear(v_col.rgb);
+    ke *= to_linear(v_col.rgb);
   }
   vec3 ks = to_linear(u_specular) * u_shine_strength;
   if (u_weight_mode != 0) {
@@ -138,7 +142,7 @@ void main() {
     float spec = ndl > 0.0 ? pow(max(dot(n, h), 0.0), u_shine_exp) : 0.0;
     c += atten * u_light_color[i] * (kd * ndl + ks * spec);
   }
-  if (u_weight_mode == 0) c += kd * u_self_illum;
+  if (u_weight_mode == 0) c += kd * u_self_illum + ke;
   o_color = vec4(u_encode_srgb != 0 ? to_srgb(c) : c, u_opacity);
 }
 )";
@@ -275,7 +279,7 @@ struct Renderer::Impl {
   std::vector<DrawCmd> opaque, transparent;
   std::vector<LightData> lights;
   struct {
-    GLint model, normal_matrix, view_proj, ambient, diffuse, specular, shine_exp, shine_strength, self_illum,
+    GLint model, normal_matrix, view_proj, ambient, diffuse, specular, emissive, shine_exp, shine_strength, self_illum,
         opacity, use_vertex_color, has_tex, tex, tex_amount, uv_tiling, uv_offset, eye, ambient_light,
         light_count, light_pos, light_color, light_spot, light_hot, flat_color, encode_srgb;
   } u{};
@@ -396,7 +400,7 @@ std::unique_ptr<Renderer> Renderer::create(std::string* error) {
   const GLuint p = m.mesh_prog;
   auto loc = [p](const char* name) { return glGetUniformLocation(p, name); };
   m.u = {loc("u_model"), loc("u_normal_matrix"), loc("u_view_proj"), loc("u_ambient"), loc("u_diffuse"),
-         loc("u_specular"), loc("u_shine_exp"), loc("u_shine_strength"), loc("u_self_illum"), loc("u_opacity"),
+         loc("u_specular"), loc("u_emissive"), loc("u_shine_exp"), loc("u_shine_strength"), loc("u_self_illum"), loc("u_opacity"),
          loc("u_use_vertex_color"), loc("u_has_tex"), loc("u_tex"), loc("u_tex_amount"), loc("u_uv_tiling"),
          loc("u_uv_offset"), loc("u_eye"), loc("u_ambient_light"), loc("u_light_count"), loc("u_light_pos"),
          loc("u_light_color"), loc("u_light_spot"), loc("u_light_hot"), loc("u_flat_color"),
@@ -601,7 +605,7 @@ void Renderer::render(Context& ctx, const FrameSettings& s, std::span<const Draw
     glUniform4fv(m.u.flat_color, 1, glm::value_ptr(flat));
     bool two_sided = false;
     if (flat.a <= 0.f) {
-      Vec3 amb(0.f), dif(0.7f), spec(0.f);
+      Vec3 amb(0.f), dif(0.7f), spec(0.f), emi(0.f);
       float shine = 0.f, strength = 0.f, self = 0.f, opacity = 1.f;
       const SceneGpu::Texture* tex = nullptr;
       if (c.sub->material != kNone) {
@@ -610,6 +614,7 @@ void Renderer::render(Context& ctx, const FrameSettings& s, std::span<const Draw
         amb = mat.ambient;
         dif = mat.diffuse;
         spec = mat.specular;
+        emi = glm::clamp(mat.emissive, Vec3(0.f), Vec3(1.f));
         shine = mat.shine;
         strength = mat.shine_strength;
         self = mat.self_illum;
@@ -624,6 +629,7 @@ void Renderer::render(Context& ctx, const FrameSettings& s, std::span<const Draw
       glUniform3fv(m.u.ambient, 1, glm::value_ptr(amb));
       glUniform3fv(m.u.diffuse, 1, glm::value_ptr(dif));
       glUniform3fv(m.u.specular, 1, glm::value_ptr(spec));
+      glUniform3fv(m.u.emissive, 1, glm::value_ptr(emi));
       // Max's glossiness (0..1) as a Blinn exponent: 0 → 2, 1 → 1024.
       glUniform1f(m.u.shine_exp, std::pow(2.f, 1.f + 9.f * std::clamp(shine, 0.f, 1.f)));
       glUniform1f(m.u.shine_strength, std::max(0.f, strength));

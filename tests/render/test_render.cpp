@@ -225,6 +225,26 @@ TEST(Render, TexturedModelShowsTextureNotChecker) {
   EXPECT_EQ(checker_pixels(r->render(0.0)), 0);
 }
 
+// D3D materials' emissive colour (X emissiveColor) adds light of its own, as
+// fixed-function Direct3D draws it (and as glTF's emissiveFactor, which the
+// exporter writes, does in other viewers).
+TEST(Render, EmissiveMaterialAddsItsColour) {
+  auto plain = load(test::corpus("assimp/models/ASE/ThreeCubesGreen.ASE"));
+  ASSERT_TRUE(plain);
+  auto glowing = std::make_shared<Scene>(*plain);
+  for (Material& m : glowing->materials) m.emissive = Vec3(1.f, 0.f, 0.f);
+  RenderOptions o = small();
+  o.overlays.grid = false;
+  const Image a = make(plain, o)->render(0.0), b = make(glowing, o)->render(0.0);
+  long red_gain = 0, green_change = 0;
+  for (std::size_t p = 0; p < a.rgba.size(); p += 4) {
+    red_gain += b.rgba[p] - a.rgba[p];
+    green_change += std::abs(b.rgba[p + 1] - a.rgba[p + 1]);
+  }
+  EXPECT_GT(red_gain, 20L * 255);  // the cubes turned red ...
+  EXPECT_LE(green_change, red_gain / 20);  // ... and nothing else changed much
+}
+
 TEST(Render, MissingTextureShowsCheckerAndWarnsOnce) {
   // A quad facing the camera (+Z) with two materials mapping the same missing file.
   auto s = std::make_shared<Scene>();
