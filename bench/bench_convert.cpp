@@ -48,17 +48,13 @@ void BM_AsekitConvert(benchmark::State& state, const char* which) {
   if (!fs::exists(in)) return state.SkipWithError("missing input (bench/run.sh generates it)");
   std::size_t bytes = 0;
   for (auto _ : state) {
-    asekit::FileBytes probe;
     std::string err;
-    probe.open(in, &err);
     asekit::ImportOptions opt;
     opt.axes = asekit::Axes::kGL;
     opt.model_path = in;
     asekit::Scene scene;
     asekit::Diagnostics diags(in);
-    const bool ok = asekit::x::looks_like_x(probe.view()) ? asekit::load_x_file(in, opt, scene, diags)
-                                                          : asekit::load_ase_file(in, opt, scene, diags);
-    if (!ok) return state.SkipWithError("load failed");
+    if (!asekit::load_model_file(in, opt, scene, diags)) return state.SkipWithError("load failed");
     asekit::gltf::ExportOptions eo;
     eo.binary = true;
     const asekit::gltf::ExportResult r = asekit::gltf::export_gltf(scene, eo);

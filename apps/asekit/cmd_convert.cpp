@@ -49,14 +49,6 @@ std::string uri_stem(const std::string& stem) {
   return s.empty() ? std::string("model") : s;
 }
 
-bool read_whole(const std::string& path, std::string& bytes) {
-  FileBytes f;
-  std::string err;
-  if (!f.open(path, &err)) return false;
-  bytes.assign(f.view());
-  return true;
-}
-
 Outcome convert_one(const ConvertArgs& a, const std::string& input, const fs::path& output, const std::string& format) {
   Outcome r;
   std::error_code ec;
@@ -78,7 +70,7 @@ Outcome convert_one(const ConvertArgs& a, const std::string& input, const fs::pa
   if (format == "obj") {
     obj::ExportOptions opt;
     opt.stem = stem;
-    opt.read_file = read_whole;
+    opt.read_file = [](const std::string& p, std::string& b) { return read_file(p, b); };
     if (a.time.given()) {
       opt.posed = true;
       if (!resolve_time(m.scene, a.time, opt.clip, opt.time_s)) return r;
@@ -91,7 +83,7 @@ Outcome convert_one(const ConvertArgs& a, const std::string& input, const fs::pa
     gltf::ExportOptions opt;
     opt.binary = format == "glb";
     opt.stem = stem;
-    opt.read_file = read_whole;
+    opt.read_file = [](const std::string& p, std::string& b) { return read_file(p, b); };
     opt.generator = std::string("asekit ") + ASEKIT_VERSION;
     gltf::ExportResult e = gltf::export_gltf(m.scene, opt);
     if (!e.ok) error = e.error;

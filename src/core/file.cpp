@@ -90,6 +90,13 @@ bool FileBytes::open(const std::string& path, std::string* error) {
   return true;
 }
 
+bool read_file(const std::string& path, std::string& bytes, std::string* error) {
+  FileBytes f;
+  if (!f.open(path, error)) return false;
+  bytes.assign(f.view());
+  return true;
+}
+
 FileBytes FileBytes::from_memory(std::string_view bytes) {
   FileBytes f;
   f.buffer_.assign(bytes.begin(), bytes.end());

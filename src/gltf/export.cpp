@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -47,6 +48,18 @@ Json vec(std::initializer_list<float> v) {
 }
 
 bool finite3(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// A colour channel / factor as glTF allows it: in [0, 1], `fallback` when not finite.
+float unit(float v, float fallback = 0.f) { return std::isfinite(v) ? std::clamp(v, 0.f, 1.f) : fallback; }
+
+// A plain material of one colour, no metal (wire-colour stand-ins, shape lines).
+Json colour_material(const std::string& name, const Vec3& c, float fallback) {
+  return {{"name", name},
+          {"pbrMetallicRoughness",
+           {{"baseColorFactor", vec({unit(c.r, fallback), unit(c.g, fallback), unit(c.b, fallback), 1.f})},
+            {"metallicFactor", 0.0},
+            {"roughnessFactor", 1.0}}}};
+}
 
 // A local (glm column-vector) matrix as glTF TRS: T·R·S with unit R; a
 // negative determinant becomes a negative scale on all three axes so that R
@@ -158,8 +171,8 @@ class Builder {
   void skins();
   int skeleton_root(std::int32_t root);
   void animations();
-  void settings_channels(const Clip& clip, const std::vector<double>& times, double t0, Json& samplers,
-                         Json& channels);
+  void settings_channels(const Clip& clip, const std::vector<double>& times, const std::function<int()>& input,
+                         Json& samplers, Json& channels);
   Json node_json(std::int32_t i);
 
   const Scene& scene_;
@@ -200,14 +213,13 @@ int Builder::material(std::int32_t index) {
   if (index < 0 || static_cast<std::size_t>(index) >= scene_.materials.size()) return -1;
   if (auto it = material_of_.find(index); it != material_of_.end()) return it->second;
   const Material& m = scene_.materials[static_cast<std::size_t>(index)];
-  const auto clamp01 = [](float v) { return std::isfinite(v) ? std::clamp(v, 0.f, 1.f) : 0.f; };
-  const float alpha = clamp01(m.opacity);
-  Json pbr = {{"baseColorFactor", vec({clamp01(m.diffuse.r), clamp01(m.diffuse.g), clamp01(m.diffuse.b), alpha})},
+  const float alpha = unit(m.opacity);
+  Json pbr = {{"baseColorFactor", vec({unit(m.diffuse.r), unit(m.diffuse.g), unit(m.diffuse.b), alpha})},
               {"metallicFactor", 0.0}};
   // Glossiness (shine) only matters when the highlight is visible at all.
-  const float level = clamp01(m.shine_strength);
+  const float level = unit(m.shine_strength);
   const bool has_specular = level > 0.f && (m.specular.r + m.specular.g + m.specular.b) > 0.f;
-  const float roughness = has_specular ? std::clamp(1.f - clamp01(m.shine), 0.f, 1.f) : 1.f;
+  const float roughness = has_specular ? std::clamp(1.f - unit(m.shine), 0.f, 1.f) : 1.f;
   pbr["roughnessFactor"] = num(roughness);
   Json out = {{"name", m.name}};
   Json ext = Json::object();
@@ -222,9 +234,9 @@ int Builder::material(std::int32_t index) {
   }
   out["pbrMetallicRoughness"] = std::move(pbr);
   Vec3 emissive = m.emissive;
-  if (emissive == Vec3(0.f) && m.self_illum > 0.f) emissive = m.diffuse * clamp01(m.self_illum);
+  if (emissive == Vec3(0.f) && m.self_illum > 0.f) emissive = m.diffuse * unit(m.self_illum);
   if (emissive != Vec3(0.f))
-    out["emissiveFactor"] = vec({clamp01(emissive.r), clamp01(emissive.g), clamp01(emissive.b)});
+    out["emissiveFactor"] = vec({unit(emissive.r), unit(emissive.g), unit(emissive.b)});
   if (alpha < 1.f) out["alphaMode"] = "BLEND";
   if (m.two_sided) out["doubleSided"] = true;
   // KHR_materials_specular keeps the coloured specular of Max / D3D, which the
@@ -232,7 +244,7 @@ int Builder::material(std::int32_t index) {
   if (has_specular) {
     ext["KHR_materials_specular"] = {
         {"specularFactor", num(level)},
-        {"specularColorFactor", vec({clamp01(m.specular.r), clamp01(m.specular.g), clamp01(m.specular.b)})}};
+        {"specularColorFactor", vec({unit(m.specular.r), unit(m.specular.g), unit(m.specular.b)})}};
     extensions_.insert("KHR_materials_specular");
   }
   if (!ext.empty()) out["extensions"] = std::move(ext);
@@ -323,13 +335,9 @@ int Builder::texture(const TextureMap& map) {
 int Builder::wire_material(std::int32_t node) {
   if (auto it = wire_material_of_.find(node); it != wire_material_of_.end()) return it->second;
   const Node& n = scene_.nodes[static_cast<std::size_t>(node)];
-  const Vec3 c = n.wireframe_color.value_or(Vec3(0.7f));
-  const auto clamp01 = [](float v) { return std::isfinite(v) ? std::clamp(v, 0.f, 1.f) : 0.7f; };
-  materials_.push_back({{"name", n.name + ".wire"},
-                        {"pbrMetallicRoughness", {{"baseColorFactor", vec({clamp01(c.r), clamp01(c.g), clamp01(c.b), 1.f})},
-                                                  {"metallicFactor", 0.0},
-                                                  {"roughnessFactor", 1.0}}},
-                        {"extras", {{"asekit", {{"role", "wire_color"}}}}}});
+  Json mat = colour_material(n.name + ".wire", n.wireframe_color.value_or(Vec3(0.7f)), 0.7f);
+  mat["extras"] = {{"asekit", {{"role", "wire_color"}}}};
+  materials_.push_back(std::move(mat));
   const int k = static_cast<int>(materials_.size() - 1);
   wire_material_of_[node] = k;
   return k;
@@ -504,12 +512,8 @@ int Builder::shape_mesh(std::int32_t shape_index, const Node& node) {
   const Shape& sh = scene_.shapes[static_cast<std::size_t>(shape_index)];
   if (auto it = shape_bake_.find(shape_index); it != shape_bake_.end()) return it->second;
   Json prims = Json::array();
-  const Vec3 c = node.wireframe_color.value_or(Vec3(1.f));
-  const auto clamp01 = [](float v) { return std::isfinite(v) ? std::clamp(v, 0.f, 1.f) : 1.f; };
-  Json mat = {{"name", node.name + ".line"},
-              {"pbrMetallicRoughness", {{"baseColorFactor", vec({clamp01(c.r), clamp01(c.g), clamp01(c.b), 1.f})},
-                                        {"metallicFactor", 0.0}}},
-              {"extensions", {{"KHR_materials_unlit", Json::object()}}}};
+  Json mat = colour_material(node.name + ".line", node.wireframe_color.value_or(Vec3(1.f)), 1.f);
+  mat["extensions"] = {{"KHR_materials_unlit", Json::object()}};
   int material_index = -1;
   for (const Shape::Line& line : sh.lines) {
     std::vector<Vec3> pts;
@@ -862,7 +866,7 @@ void Builder::animations() {
         add_channel(node, "weights", w.data(), w.size() * 4, w.size(), "SCALAR", in);
       }
     }
-    settings_channels(clip, times, t0, samplers, channels);
+    settings_channels(clip, times, get_input, samplers, channels);
     if (channels.empty()) {
       // glTF requires at least one channel: a clip that moves nothing keeps its
       // name and length through a constant channel on the first animated node,
@@ -884,13 +888,11 @@ void Builder::animations() {
 // sampled at the clip's times like the node channels: yfov (from asekit's
 // horizontal FOV and the exported aspect ratio), light colour, intensity and
 // spot cone half-angles.
-void Builder::settings_channels(const Clip& clip, const std::vector<double>& times, double t0, Json& samplers,
-                                Json& channels) {
+// `input` is the clip's time accessor, shared with the node channels.
+void Builder::settings_channels(const Clip& clip, const std::vector<double>& times, const std::function<int()>& input,
+                                Json& samplers, Json& channels) {
   const auto add = [&](const std::string& pointer, const std::vector<float>& values, int comps) {
-    std::vector<float> tf;
-    for (double t : times) tf.push_back(static_cast<float>(t - t0));
-    const int in = add_accessor(add_view(tf.data(), tf.size() * 4, 0), kFloat, tf.size(), "SCALAR", vec({tf.front()}),
-                                vec({tf.back()}));
+    const int in = input();
     const int out = add_accessor(add_view(values.data(), values.size() * 4, 0), kFloat, values.size() / comps,
                                  comps == 1 ? "SCALAR" : "VEC3");
     samplers.push_back({{"input", in}, {"interpolation", "LINEAR"}, {"output", out}});

@@ -31,12 +31,7 @@ inline std::vector<std::string> gltf_test_models() {
   return out;
 }
 
-inline bool read_whole(const std::string& path, std::string& bytes) {
-  FileBytes f;
-  if (!f.open(path, nullptr)) return false;
-  bytes.assign(f.view());
-  return true;
-}
+inline bool read_whole(const std::string& path, std::string& bytes) { return read_file(path, bytes); }
 
 // "<folder>_<stem>" with every other character than [A-Za-z0-9] as '_'.
 inline std::string model_stem(const std::string& path) {

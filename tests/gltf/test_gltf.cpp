@@ -28,6 +28,7 @@
 #include "asekit/obj/export.h"
 #include "asekit/scene/import_ase.h"
 #include "asekit/scene/import_x.h"
+#include "asekit/scene/load.h"
 #include "asekit/x/parser.h"
 #include "models.h"
 #include "test_paths.h"
@@ -46,16 +47,11 @@ constexpr float kMatrixTol = 2e-3f;   // world matrices, per entry
 constexpr float kSkinTol = 2e-3f;     // skinned positions
 
 bool load(const std::string& path, asekit::Scene& scene, asekit::Axes axes = asekit::Axes::kGL) {
-  asekit::FileBytes bytes;
-  std::string err;
-  if (!bytes.open(path, &err) || bytes.size() == 0) return false;
   asekit::ImportOptions opt;
   opt.axes = axes;
   opt.model_path = path;
   asekit::Diagnostics diags(path);
-  if (asekit::x::looks_like_x(bytes.view())) return asekit::load_x_file(path, opt, scene, diags);
-  if (asekit::ase::looks_like_ase(bytes.view())) return asekit::load_ase_file(path, opt, scene, diags);
-  return false;
+  return asekit::load_model_file(path, opt, scene, diags);
 }
 
 // One fresh folder per test process (tests run in parallel), removed at exit.
@@ -406,7 +402,10 @@ TEST(GltfCorpus, EveryModelConvertsValidatesAndRoundTrips) {
   for (const std::string& path : asekit::test::gltf_test_models()) {
     SCOPED_TRACE(path);
     asekit::Scene scene;
-    if (!load(path, scene)) continue;  // empty / unrecognised files (tests/x, tests/scene cover them)
+    if (!load(path, scene)) {  // empty / unrecognised files (tests/x, tests/scene cover them)
+      std::printf("  skipped (not a model): %s\n", path.c_str());
+      continue;
+    }
     ++loaded;
     for (bool binary : {true, false}) {
       asekit::gltf::ExportOptions opt;

@@ -227,10 +227,10 @@ TEST(GltfRoundTrip, CorpusThroughGlbAndGltf) {
     asekit::ImportOptions opt;
     opt.axes = asekit::Axes::kGL;
     asekit::Diagnostics diags(path);
-    asekit::FileBytes probe;
-    std::string err;
-    if (!probe.open(path, &err) || probe.size() == 0) continue;
-    if (!asekit::load_model_file(path, opt, src, diags)) continue;
+    if (!asekit::load_model_file(path, opt, src, diags)) {  // empty / unrecognised (tests/x, tests/scene cover them)
+      std::printf("  skipped (not a model): %s\n", path.c_str());
+      continue;
+    }
     ++loaded;
     for (const bool binary : {true, false}) {
       asekit::gltf::ExportOptions eo;
@@ -250,6 +250,7 @@ TEST(GltfRoundTrip, CorpusThroughGlbAndGltf) {
         const fs::path sub = dir.path / eo.stem;
         fs::create_directories(sub);
         for (const auto& f : r.files) {
+          std::string err;
           ASSERT_TRUE(asekit::write_file_atomic((sub / f.name).string(), f.bytes, &err)) << err;
         }
         asekit::ModelFormat fmt{};

@@ -39,13 +39,6 @@ std::string path_of(const std::string& f) {
   return test::corpus(f);
 }
 
-bool read_whole(const std::string& path, std::string& bytes) {
-  FileBytes f;
-  if (!f.open(path, nullptr)) return false;
-  bytes.assign(f.view());
-  return true;
-}
-
 class GltfRender : public ::testing::TestWithParam<Case> {};
 
 TEST_P(GltfRender, ExportRendersLikeTheSource) {
@@ -60,7 +53,7 @@ TEST_P(GltfRender, ExportRendersLikeTheSource) {
   ASSERT_TRUE(load_model_file(path, io, src, d)) << path;
 
   gltf::ExportOptions eo;
-  eo.read_file = read_whole;
+  eo.read_file = [](const std::string& p, std::string& b) { return read_file(p, b); };
   const gltf::ExportResult r = gltf::export_gltf(src, eo);
   ASSERT_TRUE(r.ok) << r.error;
   Diagnostics gd("export.glb");

@@ -46,6 +46,10 @@ class FileBytes {
   std::vector<char> buffer_;
 };
 
+// The whole file as a string (a copy; FileBytes avoids it where a view will
+// do). The signature of gltf::ExportOptions::read_file. False with a reason.
+bool read_file(const std::string& path, std::string& bytes, std::string* error = nullptr);
+
 // Writes `bytes` to `path` atomically: a temporary file in the same folder,
 // fsync'd, then renamed over the target. Never leaves a partial file behind.
 bool write_file_atomic(const std::string& path, std::string_view bytes, std::string* error);
