@@ -159,13 +159,45 @@ auto evaluate(Source source, const Track& tr, float t, std::uint32_t* hint) {
 
 }  // namespace
 
-PoseBindings PoseBindings::build(const Scene& scene, const Clip* clip) {
+std::vector<TransformParts> rest_parts(const Scene& model) {
+  const std::size_t n = model.nodes.size();
+  std::vector<TransformParts> rest(n);
+  std::vector<char> done(n, 0);
+  for (const Clip& clip : model.animation.clips) {
+    for (const NodeTracks& nt : clip.tracks) {
+      if (nt.node < 0 || static_cast<std::size_t>(nt.node) >= n || done[nt.node]) continue;
+      TransformParts& r = rest[nt.node];
+      r.position = nt.rest_position, r.rotation = nt.rest_rotation, r.scale = nt.rest_scale;
+      r.scale_axis = nt.rest_scale_axis, r.residual = 0.f;
+      done[nt.node] = 1;
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (!done[i]) rest[i] = decompose(to_max_matrix(model.axes, model.nodes[i].local));
+  return rest;
+}
+
+PoseBindings PoseBindings::build(const Scene& scene, const Clip* clip) { return build_impl(scene, clip, {}, {}, false); }
+
+PoseBindings PoseBindings::build(const Scene& model, const Clip* clip, std::span<const std::int32_t> node_map,
+                                 std::span<const TransformParts> model_rest) {
+  std::vector<TransformParts> computed;
+  if (model_rest.size() < model.nodes.size()) {
+    computed = rest_parts(model);
+    model_rest = computed;
+  }
+  return build_impl(model, clip, node_map, model_rest, true);
+}
+
+PoseBindings PoseBindings::build_impl(const Scene& scene, const Clip* clip, std::span<const std::int32_t> node_map,
+                                      std::span<const TransformParts> model_rest, bool mapped) {
   PoseBindings b;
   const std::size_t n = scene.nodes.size();
   b.track_of_node_.assign(n, -1);
   if (clip) {
     for (std::size_t i = 0; i < clip->tracks.size(); ++i) {
-      const std::int32_t node = clip->tracks[i].node;
+      std::int32_t node = clip->tracks[i].node;
+      if (mapped) node = node >= 0 && static_cast<std::size_t>(node) < node_map.size() ? node_map[node] : -1;
       if (node >= 0 && static_cast<std::size_t>(node) < n) b.track_of_node_[node] = static_cast<std::int32_t>(i);
     }
     b.cache_size_ = 4 * clip->tracks.size();
@@ -210,10 +242,17 @@ PoseBindings PoseBindings::build(const Scene& scene, const Clip* clip) {
       const NodeTracks& nt = clip->tracks[track];
       TrackPlan plan;
       plan.track = track;
-      plan.position = plan_component(nt.position, nt.rest_position, plan.fixed_position);
-      plan.rotation = plan_component(nt.rotation, nt.rest_rotation, plan.fixed_rotation);
-      plan.scale = plan_component(nt.scale, nt.rest_scale, plan.fixed_scale);
-      plan.scale_axis = plan_component(nt.scale_axis, nt.rest_scale_axis, plan.fixed_scale_axis);
+      TransformParts rest;
+      if (mapped) {
+        rest = model_rest[i];
+      } else {
+        rest.position = nt.rest_position, rest.rotation = nt.rest_rotation, rest.scale = nt.rest_scale;
+        rest.scale_axis = nt.rest_scale_axis;
+      }
+      plan.position = plan_component(nt.position, rest.position, plan.fixed_position);
+      plan.rotation = plan_component(nt.rotation, rest.rotation, plan.fixed_rotation);
+      plan.scale = plan_component(nt.scale, rest.scale, plan.fixed_scale);
+      plan.scale_axis = plan_component(nt.scale_axis, rest.scale_axis, plan.fixed_scale_axis);
       step.plan = static_cast<std::int32_t>(b.plans_.size());
       step.affine_local = !self_parent;  // S·R·T; axis conversion keeps the last column
       b.plans_.push_back(plan);

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "asekit/core/math.h"
+#include "asekit/scene/animation.h"
 #include "asekit/scene/scene.h"
 
 namespace asekit::anim {
@@ -39,6 +40,14 @@ class PoseBindings {
   // `clip` may be null: the rest pose (Node::local). Tracks whose node index is
   // out of range are ignored (the importer never writes them).
   static PoseBindings build(const Scene& scene, const Clip* clip);
+  // A clip of another scene (an animation source) played on `model`: node_map[k] is
+  // the model node the source's node k drives (−1, or out of range: unbound; a
+  // track whose node is unbound is skipped). Components a track lacks take the
+  // model's rest value, `model_rest[node]` (rest_parts(model) when empty), so a
+  // source's own bind offsets never leak in. The PoseJob then runs with
+  // scene = &model and this clip.
+  static PoseBindings build(const Scene& model, const Clip* clip, std::span<const std::int32_t> node_map,
+                            std::span<const TransformParts> model_rest = {});
 
   std::size_t node_count() const { return track_of_node_.size(); }
   // Hint cursors a PoseJob may use: 4 per track (asekit/anim/sampling.h).
@@ -76,6 +85,8 @@ class PoseBindings {
 
  private:
   friend struct PoseJob;
+  static PoseBindings build_impl(const Scene& scene, const Clip* clip, std::span<const std::int32_t> node_map,
+                                 std::span<const TransformParts> model_rest, bool mapped);
 
   std::vector<std::int32_t> track_of_node_;  // Clip::tracks index or -1
   std::vector<std::int32_t> order_;          // Scene::order, or 0..n−1 when that is unusable
@@ -84,6 +95,12 @@ class PoseBindings {
   std::vector<TrackPlan> plans_;
   std::vector<Mat4> fixed_worlds_;
 };
+
+// Each node's rest decomposition in the Max convention (what an untracked
+// component holds): the rest values of the first model clip's track of that node
+// when there is one (the importer's own decomposition), else decompose() of the
+// node's local converted back to Max. Allocates; for building bindings.
+std::vector<TransformParts> rest_parts(const Scene& model);
 
 struct PoseJob {
   const Scene* scene = nullptr;

@@ -1,0 +1,274 @@
+#include "asekit/anim/clip_set.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "asekit/core/axes.h"
+
+namespace asekit::anim {
+
+namespace {
+
+bool in_range(std::int32_t i, std::size_t n) { return i >= 0 && static_cast<std::size_t>(i) < n; }
+
+// Depth of node i (0 for a root); parent cycles (bad input) stop after n steps.
+std::size_t depth_of(const Scene& scene, std::int32_t i) {
+  const std::size_t n = scene.nodes.size();
+  std::size_t d = 0;
+  for (std::int32_t p = scene.nodes[i].parent; in_range(p, n) && d < n; p = scene.nodes[p].parent) ++d;
+  return d;
+}
+
+bool is_descendant(const Scene& scene, std::int32_t node, std::int32_t ancestor) {
+  const std::size_t n = scene.nodes.size();
+  std::size_t steps = 0;
+  for (std::int32_t i = node; in_range(i, n) && steps <= n; i = scene.nodes[i].parent, ++steps)
+    if (i == ancestor) return true;
+  return false;
+}
+
+// The topmost animated node with an animated descendant, else the topmost animated node.
+std::int32_t topmost_animated(const Scene& scene, const std::vector<char>& animated) {
+  const std::size_t n = scene.nodes.size();
+  std::vector<char> has_child(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!animated[i]) continue;
+    std::size_t steps = 0;
+    for (std::int32_t p = scene.nodes[i].parent; in_range(p, n) && steps < n; p = scene.nodes[p].parent, ++steps)
+      if (animated[p]) has_child[p] = 1;
+  }
+  std::int32_t best = -1, best_any = -1;
+  std::size_t best_depth = n + 1, best_any_depth = n + 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!animated[i]) continue;
+    const std::size_t d = depth_of(scene, static_cast<std::int32_t>(i));
+    if (d < best_any_depth) best_any = static_cast<std::int32_t>(i), best_any_depth = d;
+    if (has_child[i] && d < best_depth) best = static_cast<std::int32_t>(i), best_depth = d;
+  }
+  return best >= 0 ? best : best_any;
+}
+
+bool is_identity_map(const std::vector<std::int32_t>& map, std::size_t n) {
+  if (map.empty()) return true;
+  if (map.size() != n) return false;
+  for (std::size_t i = 0; i < n; ++i)
+    if (map[i] != static_cast<std::int32_t>(i)) return false;
+  return true;
+}
+
+void sanitize(ClipView& v) {
+  if (!std::isfinite(v.start_s)) v.start_s = 0.0;
+  if (!std::isfinite(v.end_s) || v.end_s < v.start_s) v.end_s = v.start_s;
+  if (!std::isfinite(v.speed) || v.speed < 0.0) v.speed = 1.0;
+  const double d = v.duration_s();
+  for (double& t : v.event_times_s) t = std::isfinite(t) ? std::clamp(t, 0.0, d) : 0.0;
+  std::stable_sort(v.event_times_s.begin(), v.event_times_s.end());
+}
+
+}  // namespace
+
+double ClipView::duration_s() const { return std::max(0.0, end_s - start_s); }
+
+double ClipView::source_time_s(double clip_time_s) const {
+  return start_s + std::clamp(clip_time_s, 0.0, duration_s());
+}
+
+std::vector<std::int32_t> ClipSet::map_nodes_by_name(const Scene& model, const Scene& source) {
+  std::vector<std::int32_t> map(source.nodes.size(), -1);
+  for (std::size_t i = 0; i < source.nodes.size(); ++i) map[i] = model.find_node(source.nodes[i].name);
+  for (std::int32_t& m : map)
+    if (!in_range(m, model.nodes.size())) m = -1;
+  return map;
+}
+
+std::int32_t ClipSet::default_root_node(const Scene& model, const Clip* clip) {
+  std::vector<char> animated(model.nodes.size(), 0);
+  if (clip)
+    for (const NodeTracks& nt : clip->tracks)
+      if (in_range(nt.node, animated.size())) animated[nt.node] = 1;
+  return topmost_animated(model, animated);
+}
+
+std::shared_ptr<const ClipSet> ClipSet::from_scene(std::shared_ptr<const Scene> model) {
+  if (!model) return nullptr;
+  std::vector<ClipView> views;
+  const auto& clips = model->animation.clips;
+  for (std::size_t i = 0; i < clips.size(); ++i) {
+    ClipView v;
+    v.name = clips[i].name;
+    v.source = 0;
+    v.source_clip = static_cast<std::int32_t>(i);
+    v.start_s = clips[i].start_s;
+    v.end_s = clips[i].end_s;
+    views.push_back(std::move(v));
+  }
+  if (views.empty()) {
+    ClipView rest;
+    rest.name = "rest";
+    views.push_back(std::move(rest));
+  }
+  std::vector<Source> sources;
+  sources.push_back(Source{model, {}});
+  return create(std::move(model), std::move(sources), std::move(views), -1);
+}
+
+std::shared_ptr<const ClipSet> ClipSet::create(std::shared_ptr<const Scene> model, std::vector<Source> sources,
+                                               std::vector<ClipView> clips, std::int32_t root_node) {
+  if (!model) return nullptr;
+  std::shared_ptr<ClipSet> set(new ClipSet());
+  set->model_ = std::move(model);
+  set->sources_ = std::move(sources);
+  set->views_ = std::move(clips);
+  const Scene& m = *set->model_;
+  const std::size_t n = m.nodes.size();
+  set->model_rest_ = rest_parts(m);
+  set->up_ = convert_point(m.axes, Vec3(0.f, 0.f, 1.f));
+  set->unbound_.assign(set->sources_.size(), 0);
+  std::vector<std::vector<char>> counted(set->sources_.size());
+
+  set->bound_.resize(set->views_.size());
+  for (std::size_t c = 0; c < set->views_.size(); ++c) {
+    ClipView& v = set->views_[c];
+    sanitize(v);
+    Bound& b = set->bound_[c];
+    const Source* src = in_range(v.source, set->sources_.size()) ? &set->sources_[v.source] : nullptr;
+    if (src && src->scene && in_range(v.source_clip, src->scene->animation.clips.size()))
+      b.clip = &src->scene->animation.clips[v.source_clip];
+    if (!b.clip) {
+      b.bindings = PoseBindings::build(m, nullptr);
+      continue;
+    }
+    const Scene& s = *src->scene;
+    if (src->scene.get() == &m && is_identity_map(src->node_map, n)) {
+      b.bindings = PoseBindings::build(m, b.clip);
+    } else {
+      b.bindings = PoseBindings::build(m, b.clip, src->node_map, set->model_rest_);
+    }
+    // Unbound tracks, each source clip counted once.
+    auto& seen = counted[v.source];
+    seen.resize(s.animation.clips.size(), 0);
+    if (!seen[v.source_clip]) {
+      seen[v.source_clip] = 1;
+      const bool identity = src->scene.get() == &m && src->node_map.empty();
+      for (const NodeTracks& nt : b.clip->tracks) {
+        const std::int32_t to = identity ? nt.node
+                                         : (in_range(nt.node, src->node_map.size()) ? src->node_map[nt.node] : -1);
+        if (!in_range(to, n)) ++set->unbound_[v.source];
+      }
+    }
+  }
+
+  if (!in_range(root_node, n)) {
+    root_node = -1;
+    for (std::size_t c = 0; c < set->bound_.size() && root_node < 0; ++c) {
+      if (!set->bound_[c].clip) continue;
+      std::vector<char> animated(n, 0);
+      for (std::size_t i = 0; i < n; ++i) animated[i] = set->bound_[c].bindings.track_of_node(i) >= 0;
+      root_node = topmost_animated(m, animated);
+    }
+  }
+  set->root_node_ = root_node;
+  if (root_node >= 0) {
+    for (const std::int32_t i : set->bound_.empty() ? m.order : set->bound_[0].bindings.order())
+      if (is_descendant(m, i, root_node)) set->root_subtree_.push_back(i);
+    // The root's local translation at each clip's first frame.
+    std::vector<Mat4> locals(n), worlds(n);
+    for (std::size_t c = 0; c < set->bound_.size(); ++c) {
+      Bound& b = set->bound_[c];
+      PoseJob job{&m, b.clip, &b.bindings, set->views_[c].source_time_s(0.0), {}, locals, worlds};
+      if (job.Run()) b.root_start = Vec3(locals[root_node][3]);
+    }
+  }
+  return set;
+}
+
+std::int32_t ClipSet::find_clip(std::string_view name) const {
+  for (std::size_t i = 0; i < views_.size(); ++i)
+    if (views_[i].name == name) return static_cast<std::int32_t>(i);
+  return -1;
+}
+
+std::size_t ClipSet::unbound_tracks(std::size_t source) const {
+  return source < unbound_.size() ? unbound_[source] : 0;
+}
+
+std::size_t ClipSet::cache_size(std::size_t clip) const {
+  return clip < bound_.size() ? bound_[clip].bindings.cache_size() : 0;
+}
+
+bool ClipSet::sample(std::size_t clip, double clip_time_s, std::span<Mat4> locals, std::span<Mat4> worlds,
+                     std::span<std::uint32_t> cache) const {
+  if (clip >= bound_.size() || !std::isfinite(clip_time_s)) return false;
+  const Bound& b = bound_[clip];
+  const PoseJob job{model_.get(), b.clip, &b.bindings, views_[clip].source_time_s(clip_time_s), cache, locals, worlds};
+  if (!job.Run()) return false;
+  apply_root_motion(clip, locals, worlds);
+  return true;
+}
+
+void ClipSet::apply_root_motion(std::size_t clip, std::span<Mat4> locals, std::span<Mat4> worlds) const {
+  if (clip >= views_.size() || views_[clip].root_motion != RootMotion::kInPlace || root_node_ < 0) return;
+  const std::size_t n = model_->nodes.size();
+  if (locals.size() < n || worlds.size() < n) return;
+  const std::int32_t parent = model_->nodes[root_node_].parent;
+  const bool has_parent = in_range(parent, n) && parent != root_node_;
+  // The parent's bind frame measures the ground plane; a singular one falls back to the local frame.
+  Mat4 bind = has_parent ? model_->nodes[parent].world : Mat4(1.f);
+  if (!(std::abs(det3(bind)) > 1e-12f)) bind = Mat4(1.f);
+  const Vec3 moved = transform_dir(bind, Vec3(locals[root_node_][3]) - bound_[clip].root_start);
+  const Vec3 ground = moved - glm::dot(moved, up_) * up_;
+  const Vec3 local_delta = -transform_dir(glm::inverse(bind), ground);
+  locals[root_node_][3] += Vec4(local_delta, 0.f);
+  const Vec3 world_delta = has_parent ? transform_dir(worlds[parent], local_delta) : local_delta;
+  for (const std::int32_t i : root_subtree_) worlds[i][3] += Vec4(world_delta, 0.f);
+}
+
+std::size_t fire_events(std::span<const double> event_times_s, double duration_s, bool loop, double t0_s,
+                        double delta_s, bool starting, std::span<FiredEvent> out) {
+  if (!std::isfinite(delta_s) || delta_s < 0.0 || !std::isfinite(t0_s) || !std::isfinite(duration_s)) return 0;
+  const double d = std::max(0.0, duration_s);
+  const double t0 = std::clamp(t0_s, 0.0, d);
+  // Events outside [0, duration] never fire.
+  const auto* first = std::lower_bound(event_times_s.data(), event_times_s.data() + event_times_s.size(), 0.0);
+  const auto* last = std::upper_bound(first, event_times_s.data() + event_times_s.size(), d);
+  const auto lo = static_cast<std::size_t>(first - event_times_s.data());
+  const auto hi = static_cast<std::size_t>(last - event_times_s.data());
+  std::size_t total = 0;
+  const auto emit = [&](std::size_t id, double occurs) {
+    if (total < out.size()) out[total] = FiredEvent{static_cast<std::uint32_t>(id), event_times_s[id], occurs - t0};
+    ++total;
+  };
+  if (starting)
+    for (std::size_t i = lo; i < hi && event_times_s[i] <= t0; ++i)
+      if (event_times_s[i] == t0) emit(i, t0);
+  const bool wraps = loop && d > 0.0;
+  const double t1 = wraps ? t0 + delta_s : std::min(t0 + delta_s, d);
+  for (std::size_t i = lo; i < hi && event_times_s[i] <= t1; ++i)
+    if (event_times_s[i] > t0) emit(i, event_times_s[i]);
+  if (!wraps || lo == hi) return total;
+  // Pass k >= 1 of event e occurs at e + k·d. Every full pass fires every event, so
+  // the loop ends within out.size() + 1 passes; the rest is counted arithmetically.
+  for (double k = 1.0; event_times_s[lo] + k * d <= t1; k += 1.0) {
+    if (total >= out.size()) {
+      for (std::size_t i = lo; i < hi; ++i) {
+        const double e = event_times_s[i];
+        double k_max = std::floor((t1 - e) / d);
+        while (e + (k_max + 1.0) * d <= t1) k_max += 1.0;
+        while (k_max >= k && e + k_max * d > t1) k_max -= 1.0;
+        if (k_max < k) continue;
+        double passes = k_max - k + 1.0;
+        if (k <= 1.0 && !(e + d > t0)) passes -= 1.0;
+        total += static_cast<std::size_t>(passes);
+      }
+      return total;
+    }
+    for (std::size_t i = lo; i < hi; ++i) {
+      const double occurs = event_times_s[i] + k * d;
+      if (occurs > t1) break;
+      if (occurs > t0) emit(i, occurs);
+    }
+  }
+  return total;
+}
+
+}  // namespace asekit::anim
