@@ -168,16 +168,26 @@ std::shared_ptr<const ClipSet> ClipSet::create(std::shared_ptr<const Scene> mode
     }
   }
   set->root_node_ = root_node;
+  set->order_ = PoseBindings::build(m, nullptr).order();
   if (root_node >= 0) {
-    for (const std::int32_t i : set->bound_.empty() ? m.order : set->bound_[0].bindings.order())
+    for (const std::int32_t i : set->order_)
       if (is_descendant(m, i, root_node)) set->root_subtree_.push_back(i);
-    // The root's local translation at each clip's first frame.
-    std::vector<Mat4> locals(n), worlds(n);
-    for (std::size_t c = 0; c < set->bound_.size(); ++c) {
-      Bound& b = set->bound_[c];
-      PoseJob job{&m, b.clip, &b.bindings, set->views_[c].source_time_s(0.0), {}, locals, worlds};
-      if (job.Run()) b.root_start = Vec3(locals[root_node][3]);
-    }
+    const std::int32_t parent = m.nodes[root_node].parent;
+    if (in_range(parent, n) && parent != root_node && std::abs(det3(m.nodes[parent].world)) > 1e-12f)
+      set->root_bind_ = m.nodes[parent].world;
+  }
+  // The root's translation at each clip's first frame, and that frame's pose.
+  std::vector<Mat4> locals(n), worlds(n);
+  for (std::size_t c = 0; c < set->bound_.size(); ++c) {
+    Bound& b = set->bound_[c];
+    const double t0 = set->views_[c].source_time_s(0.0);
+    b.first_frame.resize(n);
+    LocalPoseJob local{&m, b.clip, &b.bindings, t0, {}, set->model_rest_, b.first_frame};
+    local.Run();
+    if (root_node < 0) continue;
+    PoseJob job{&m, b.clip, &b.bindings, t0, {}, locals, worlds};
+    if (job.Run()) b.root_start = Vec3(locals[root_node][3]);
+    b.root_start_max = b.first_frame[root_node].translation;
   }
   return set;
 }
@@ -206,18 +216,40 @@ bool ClipSet::sample(std::size_t clip, double clip_time_s, std::span<Mat4> local
   return true;
 }
 
+bool ClipSet::sample_local(std::size_t clip, double clip_time_s, std::span<NodeTransform> out,
+                           std::span<std::uint32_t> cache) const {
+  if (clip >= bound_.size() || !std::isfinite(clip_time_s)) return false;
+  const Bound& b = bound_[clip];
+  const LocalPoseJob job{model_.get(), b.clip, &b.bindings, views_[clip].source_time_s(clip_time_s),
+                         cache, model_rest_, out};
+  if (!job.Run()) return false;
+  apply_root_motion(clip, out);
+  return true;
+}
+
+// The translation that cancels the root's ground-plane motion, in the root's parent
+// space: `moved` (the root's local translation minus its first-frame value) seen in
+// the parent's bind frame `bind`, its component along `up` removed, mapped back.
+static Vec3 in_place_delta(const Mat4& bind, const Vec3& moved_local, const Vec3& up) {
+  const Vec3 moved = transform_dir(bind, moved_local);
+  const Vec3 ground = moved - glm::dot(moved, up) * up;
+  return -transform_dir(glm::inverse(bind), ground);
+}
+
+void ClipSet::apply_root_motion(std::size_t clip, std::span<NodeTransform> pose) const {
+  if (clip >= views_.size() || views_[clip].root_motion != RootMotion::kInPlace || root_node_ < 0) return;
+  if (pose.size() < model_->nodes.size() || !pose[root_node_].animated) return;
+  Vec3& t = pose[root_node_].translation;
+  t += in_place_delta(to_max_matrix(model_->axes, root_bind_), t - bound_[clip].root_start_max, Vec3(0.f, 0.f, 1.f));
+}
+
 void ClipSet::apply_root_motion(std::size_t clip, std::span<Mat4> locals, std::span<Mat4> worlds) const {
   if (clip >= views_.size() || views_[clip].root_motion != RootMotion::kInPlace || root_node_ < 0) return;
   const std::size_t n = model_->nodes.size();
   if (locals.size() < n || worlds.size() < n) return;
   const std::int32_t parent = model_->nodes[root_node_].parent;
   const bool has_parent = in_range(parent, n) && parent != root_node_;
-  // The parent's bind frame measures the ground plane; a singular one falls back to the local frame.
-  Mat4 bind = has_parent ? model_->nodes[parent].world : Mat4(1.f);
-  if (!(std::abs(det3(bind)) > 1e-12f)) bind = Mat4(1.f);
-  const Vec3 moved = transform_dir(bind, Vec3(locals[root_node_][3]) - bound_[clip].root_start);
-  const Vec3 ground = moved - glm::dot(moved, up_) * up_;
-  const Vec3 local_delta = -transform_dir(glm::inverse(bind), ground);
+  const Vec3 local_delta = in_place_delta(root_bind_, Vec3(locals[root_node_][3]) - bound_[clip].root_start, up_);
   locals[root_node_][3] += Vec4(local_delta, 0.f);
   const Vec3 world_delta = has_parent ? transform_dir(worlds[parent], local_delta) : local_delta;
   for (const std::int32_t i : root_subtree_) worlds[i][3] += Vec4(world_delta, 0.f);

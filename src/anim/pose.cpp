@@ -330,6 +330,79 @@ bool PoseJob::Run() const {
   return true;
 }
 
+bool LocalPoseJob::Validate() const {
+  if (!scene || !bindings) return false;
+  const std::size_t n = scene->nodes.size();
+  if (bindings->node_count() != n || output.size() < n || rest.size() < n) return false;
+  if (!cache.empty() && cache.size() < bindings->cache_size()) return false;
+  if (bindings->cache_size() > 0 && (!clip || clip->tracks.size() * 4 != bindings->cache_size())) return false;
+  return std::isfinite(time_s);
+}
+
+bool LocalPoseJob::Run() const {
+  if (!Validate()) return false;
+  const auto t = static_cast<float>(time_s);
+  std::uint32_t* hints = cache.empty() ? nullptr : cache.data();
+  const PoseBindings::TrackPlan* plans = bindings->plans_.data();
+  for (const PoseBindings::Step& step : bindings->steps_) {
+    NodeTransform& out = output[step.node];
+    if (step.plan < 0) {
+      const TransformParts& r = rest[step.node];
+      out = NodeTransform{r.position, r.rotation, r.scale, r.scale_axis, false};
+      continue;
+    }
+    const PoseBindings::TrackPlan& plan = plans[step.plan];
+    const NodeTracks& nt = clip->tracks[plan.track];
+    std::uint32_t* h = hints ? hints + 4 * static_cast<std::size_t>(plan.track) : nullptr;
+    out.translation = plan.position == Source::kFixed ? plan.fixed_position
+                                                      : evaluate(plan.position, nt.position, t, h ? h + 0 : nullptr);
+    out.rotation = plan.rotation == Source::kFixed ? plan.fixed_rotation
+                                                   : evaluate(plan.rotation, nt.rotation, t, h ? h + 1 : nullptr);
+    out.scale = plan.scale == Source::kFixed ? plan.fixed_scale : evaluate(plan.scale, nt.scale, t, h ? h + 2 : nullptr);
+    out.scale_axis = plan.scale_axis == Source::kFixed
+                         ? plan.fixed_scale_axis
+                         : evaluate(plan.scale_axis, nt.scale_axis, t, h ? h + 3 : nullptr);
+    out.animated = true;
+  }
+  return true;
+}
+
+bool ComposeJob::Validate() const {
+  if (!scene) return false;
+  const std::size_t n = scene->nodes.size();
+  if (order.size() != n || pose.size() < n || locals.size() < n || worlds.size() < n) return false;
+  return std::all_of(order.begin(), order.end(),
+                     [n](std::int32_t i) { return i >= 0 && static_cast<std::size_t>(i) < n; });
+}
+
+bool ComposeJob::Run() const {
+  if (!Validate()) return false;
+  const auto& nodes = scene->nodes;
+  const std::size_t n = nodes.size();
+  const AxesMap* convert = axes_map(scene->axes);
+  for (const std::int32_t i : order) {
+    const std::int32_t p = nodes[i].parent;
+    const bool self_parent = p == i;
+    const Mat4* parent = p >= 0 && static_cast<std::size_t>(p) < n && !self_parent ? &worlds[p] : nullptr;
+    const NodeTransform& x = pose[i];
+    if (!x.animated) {
+      locals[i] = nodes[i].local;
+      set_world(parent, locals[i], is_affine(locals[i]), worlds[i]);
+      continue;
+    }
+    Vec3 tr = x.translation, s = x.scale;
+    Quat r = x.rotation, sa = x.scale_axis;
+    if (convert) tr = convert->point(tr), r = convert->rotation(r), s = convert->scale(s), sa = convert->rotation(sa);
+    if (detail::has_scale_axis(sa)) {
+      locals[i] = compose_local(tr, r, s, sa);
+      set_world(parent, locals[i], true, worlds[i]);
+    } else {
+      compose_srt_world(tr, r, s, parent, locals[i], worlds[i]);
+    }
+  }
+  return true;
+}
+
 namespace {
 // The shortest rotation taking unit vector a to unit vector b (column-vector sense).
 Quat rotation_between(const Vec3& a, const Vec3& b) {

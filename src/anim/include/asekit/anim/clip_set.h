@@ -110,8 +110,19 @@ class ClipSet {
   std::size_t cache_size(std::size_t clip) const;  // 0 for an out-of-range clip
 
   // Root motion of view `clip` applied to a pose sampled without it: locals[root] and
-  // the worlds of the root's subtree. Used by sample() and by the blending jobs.
+  // the worlds of the root's subtree. Used by sample().
   void apply_root_motion(std::size_t clip, std::span<Mat4> locals, std::span<Mat4> worlds) const;
+
+  // The same pose as sample(), as local components for blending (asekit/anim/blend.h):
+  // LocalPoseJob's output with root motion applied to the root's translation. `out`
+  // has node_count() entries. Same failures as sample(); no allocation.
+  bool sample_local(std::size_t clip, double clip_time_s, std::span<NodeTransform> out,
+                    std::span<std::uint32_t> cache = {}) const;
+  // The pose of view `clip` at its first frame (what additive layers are relative to).
+  // Precondition: clip < clips().size().
+  std::span<const NodeTransform> first_frame(std::size_t clip) const { return bound_[clip].first_frame; }
+  // The parents-first node order every pose of this set is composed in (ComposeJob).
+  std::span<const std::int32_t> order() const { return order_; }
 
   // The model's rest decomposition (Max convention) of each node: the model's own
   // track rest values where a model clip animates the node, else decompose() of the
@@ -124,8 +135,11 @@ class ClipSet {
   struct Bound {
     const Clip* clip = nullptr;
     PoseBindings bindings;
-    Vec3 root_start{0.f};  // the root's local translation at the clip's first frame (model axes)
+    Vec3 root_start{0.f};      // the root's local translation at the clip's first frame (model axes)
+    Vec3 root_start_max{0.f};  // the same in the Max convention
+    std::vector<NodeTransform> first_frame;
   };
+  void apply_root_motion(std::size_t clip, std::span<NodeTransform> pose) const;
   ClipSet() = default;
 
   std::shared_ptr<const Scene> model_;
@@ -135,6 +149,8 @@ class ClipSet {
   std::vector<std::size_t> unbound_;
   std::vector<TransformParts> model_rest_;
   std::vector<std::int32_t> root_subtree_;
+  std::vector<std::int32_t> order_;
+  Mat4 root_bind_{1.f};  // the root's parent's bind world (model axes), identity without a parent
   std::int32_t root_node_ = -1;
   Vec3 up_{0.f, 0.f, 1.f};  // the model's up axis, in model axes
 };

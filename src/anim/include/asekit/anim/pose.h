@@ -85,6 +85,7 @@ class PoseBindings {
 
  private:
   friend struct PoseJob;
+  friend struct LocalPoseJob;
   static PoseBindings build_impl(const Scene& scene, const Clip* clip, std::span<const std::int32_t> node_map,
                                  std::span<const TransformParts> model_rest, bool mapped);
 
@@ -117,6 +118,52 @@ struct PoseJob {
   bool Validate() const;
   // Evaluates the pose; returns false (writing nothing) when !Validate().
   bool Run() const;
+};
+
+// One node's local transform as the components the tracks hold, in the Max
+// (source) convention: local = S·R·T with S = Rs⁻¹·diag(scale)·Rs (Rs the
+// scale_axis rotation; asekit/scene/animation.h). A mirrored node has all three
+// scale factors negative. `animated`: some track drives the node; a node that
+// is not animated composes as its Node::local exactly (which may hold shear the
+// components cannot), the components then hold the rest decomposition.
+struct NodeTransform {
+  Vec3 translation{0.f};
+  Quat rotation{1.f, 0.f, 0.f, 0.f};
+  Vec3 scale{1.f};
+  Quat scale_axis{1.f, 0.f, 0.f, 0.f};
+  bool animated = false;
+};
+
+// The sampling half of PoseJob: the same components PoseJob composes, written as
+// NodeTransforms for blending (asekit/anim/blend.h), without composing. Nodes
+// without a track get `rest[node]` (rest_parts() of the scene, or the ClipSet's
+// model rest) and animated = false.
+struct LocalPoseJob {
+  const Scene* scene = nullptr;
+  const Clip* clip = nullptr;              // null: rest pose
+  const PoseBindings* bindings = nullptr;  // built from this scene and clip
+  double time_s = 0.0;
+  std::span<std::uint32_t> cache;          // empty, or bindings->cache_size() entries
+  std::span<const TransformParts> rest;    // scene->nodes.size() entries
+  std::span<NodeTransform> output;         // scene->nodes.size() entries
+
+  bool Validate() const;  // PoseJob's checks, with rest and output sized
+  bool Run() const;       // false (writing nothing) when !Validate()
+};
+
+// The composing half of PoseJob: locals and worlds (in scene->axes) from
+// NodeTransforms, over `order` (parents before children, e.g.
+// PoseBindings::order()). Equals PoseJob's output for LocalPoseJob's input up
+// to float rounding.
+struct ComposeJob {
+  const Scene* scene = nullptr;
+  std::span<const std::int32_t> order;     // scene->nodes.size() entries, each a node index
+  std::span<const NodeTransform> pose;     // scene->nodes.size() entries
+  std::span<Mat4> locals;                  // scene->nodes.size() entries
+  std::span<Mat4> worlds;                  // scene->nodes.size() entries
+
+  bool Validate() const;  // non-null scene, spans sized, order entries in range
+  bool Run() const;       // false (writing nothing) when !Validate()
 };
 
 // The world matrix of a target camera / light that faces its target: the
