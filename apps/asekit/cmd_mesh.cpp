@@ -9,6 +9,7 @@
 #include "asekit/anim/skinning.h"
 #include "asekit/anim/vertex_anim.h"
 #include "cli_common.h"
+#include "cli_pose.h"
 
 namespace asekit::cli {
 
@@ -18,6 +19,7 @@ struct MeshArgs {
   InputOptions in;
   std::string node;
   TimeArgs time;
+  PoseArgs pose;
   bool json = false;
 };
 
@@ -98,14 +100,17 @@ int run_mesh(const MeshArgs& a) {
   // With a time, evaluate the pose once for all meshes.
   std::vector<Mat4> locals, worlds;
   double time_s = 0.0;
-  if (a.time.given()) {
+  if (a.time.given() || a.pose.given()) {
     const Clip* clip = nullptr;
     if (!resolve_time(s, a.time, clip, time_s)) return kExitUsage;
+    bool bad_pose = false;
+    std::optional<PoseRecipe> recipe = make_recipe(s, clip, a.pose, bad_pose);
+    if (bad_pose) return kExitUsage;
     const anim::PoseBindings bindings = anim::PoseBindings::build(s, clip);
     locals.resize(s.nodes.size());
     worlds.resize(s.nodes.size());
     anim::PoseJob job{&s, clip, &bindings, time_s, {}, locals, worlds};
-    if (!job.Run()) {
+    if (recipe ? !recipe->evaluate(time_s, locals, worlds) : !job.Run()) {
       std::fprintf(stderr, "%s: error: cannot evaluate the pose at %g s\n", printable(a.in.path).c_str(), time_s);
       return kExitLoadFailed;
     }
@@ -146,6 +151,7 @@ void register_mesh(CLI::App& root, RunFn& run) {
   add_input_options(*cmd, args->in, true);
   cmd->add_option("--node", args->node, "Only the mesh of this node");
   add_time_options(*cmd, args->time, false);
+  add_pose_options(*cmd, args->pose);
   cmd->add_flag("--json", args->json, "JSON buffers (docs/cli.md)");
   cmd->callback([args, &run] { run = [args] { return run_mesh(*args); }; });
 }

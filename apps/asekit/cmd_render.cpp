@@ -10,6 +10,7 @@
 
 #include "asekit/render/offline.h"
 #include "cli_common.h"
+#include "cli_pose.h"
 
 namespace asekit::cli {
 
@@ -26,6 +27,7 @@ struct RenderArgs {
   std::string size = "640x480";
   std::string camera = "auto";
   std::string clip;
+  PoseArgs pose;
   std::string show_weights;  // bone (node) name: colour skinned meshes by its weights
   bool wireframe = false, skeleton = false, no_grid = false, world_axes = false, bounds = false,
        normals = false, no_gizmos = false, no_shading = false;
@@ -168,6 +170,16 @@ int run_render(RenderArgs a) {
     std::fprintf(stderr, "%s: error: %s\n", printable(a.in.path).c_str(), err.c_str());
     return err.rfind("no camera named", 0) == 0 ? kExitUsage : kExitLoadFailed;
   }
+  if (a.pose.given()) {
+    bool bad_pose = false;
+    const Clip* clip = ro.clip_index < scene->animation.clips.size() ? &scene->animation.clips[ro.clip_index] : nullptr;
+    std::optional<PoseRecipe> recipe = make_recipe(*scene, clip, a.pose, bad_pose);
+    if (bad_pose) return kExitUsage;
+    auto shared = std::make_shared<PoseRecipe>(std::move(*recipe));
+    r->set_pose([shared, scene](double time_s, std::span<Mat4> locals, std::span<Mat4> worlds) {
+      return shared->evaluate(time_s, locals, worlds);
+    });
+  }
   const double fps = scene->time.frames_per_second > 0 ? scene->time.frames_per_second : 30.0;
 
   if (a.contact_sheet > 0) {
@@ -213,6 +225,7 @@ void register_render(CLI::App& root, RunFn& run) {
   cmd->add_option("--size", args->size, "Image size WxH in pixels (default 640x480)");
   cmd->add_option("--camera", args->camera, "auto (frames the animated model) or a camera node's name");
   cmd->add_option("--clip", args->clip, "Clip to play (default: the first)");
+  add_pose_options(*cmd, args->pose);
   cmd->add_option("--show-weights", args->show_weights,
                   "Colour skinned meshes by their weights for this bone (blue 0, green, red 1)");
   cmd->add_flag("--wireframe", args->wireframe, "Draw mesh edges over the shaded model");

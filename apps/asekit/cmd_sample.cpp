@@ -1,4 +1,5 @@
-// asekit sample FILE (--frame F | --time S | --tick T) [--clip NAME] [--axes A] [--json]:
+// asekit sample FILE (--frame F | --time S | --tick T) [--clip NAME] [--blend ..] [--layer ..]
+// [--transition ..] [--axes A] [--json]:
 // the evaluated pose, one entry per node in file order (docs/cli.md).
 #include <fmt/format.h>
 
@@ -8,6 +9,7 @@
 #include "asekit/anim/pose.h"
 #include "asekit/anim/time.h"
 #include "cli_common.h"
+#include "cli_pose.h"
 
 namespace asekit::cli {
 
@@ -16,6 +18,7 @@ namespace {
 struct SampleArgs {
   InputOptions in;
   TimeArgs time;
+  PoseArgs pose;
   bool json = false;
 };
 
@@ -32,10 +35,13 @@ int run_sample(const SampleArgs& a) {
   double t = 0.0;
   if (!resolve_time(s, a.time, clip, t)) return kExitUsage;
 
+  bool bad_pose = false;
+  std::optional<PoseRecipe> recipe = make_recipe(s, clip, a.pose, bad_pose);
+  if (bad_pose) return kExitUsage;
   const anim::PoseBindings bindings = anim::PoseBindings::build(s, clip);
   std::vector<Mat4> locals(s.nodes.size()), worlds(s.nodes.size());
   anim::PoseJob job{&s, clip, &bindings, t, {}, locals, worlds};
-  if (!job.Run()) {
+  if (recipe ? !recipe->evaluate(t, locals, worlds) : !job.Run()) {
     fmt::print(stderr, "asekit sample: cannot evaluate the pose at time {}\n", t);
     return kExitUsage;
   }
@@ -74,6 +80,7 @@ void register_sample(CLI::App& root, RunFn& run) {
   CLI::App* cmd = root.add_subcommand("sample", "Evaluate the pose (local and world matrices) at a time");
   add_input_options(*cmd, args->in, true);
   add_time_options(*cmd, args->time, true);
+  add_pose_options(*cmd, args->pose);
   cmd->add_flag("--json", args->json, "One JSON object (docs/cli.md)");
   cmd->callback([args, &run] {
     if (!args->time.given())

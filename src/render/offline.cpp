@@ -80,7 +80,7 @@ image::Image HeadlessRenderer::render(double time_s) {
   const Scene& sc = *scene_;
   context_->make_current();
   anim::PoseJob job{&sc, clip_, bindings_.get(), time_s, cache_, locals_, worlds_};
-  if (!job.Run()) {
+  if (pose_ ? !pose_(time_s, locals_, worlds_) : !job.Run()) {
     for (std::size_t i = 0; i < sc.nodes.size(); ++i) worlds_[i] = sc.nodes[i].world;
   }
   FrameSettings fs;

@@ -134,6 +134,64 @@ if rc == 0:
 rc, _, _ = run('sample', SAMPLE)
 check('sample without a time is a usage error', rc == 2)
 
+# sample --blend / --layer / --transition (docs/cli.md "Blending") on tiny_4anim.x
+TINY4 = os.path.join(CORPUS, 'directx-sdk', 'Direct3D', 'MultiAnimation', 'tiny_4anim.x')
+
+
+def pose(*args):
+    rc, out, err = run('sample', TINY4, '--json', *args)
+    if rc != 0:
+        return None, rc, err
+    return {n['name']: n for n in json.loads(out)['nodes']}, rc, err
+
+
+def max_diff(a, b, key='world', names=None):
+    return max(abs(x - y) for name in (names or a) for ra, rb in zip(a[name][key], b[name][key]) for x, y in zip(ra, rb))
+
+
+walk, rc, err = pose('--clip', 'Walk', '--time', '0.3')
+check('sample tiny_4anim --clip Walk exits 0', walk is not None, err)
+if walk:
+    for label, args in (('Walk=1,Jog=0', ('--blend', 'Walk=1,Jog=0')), ('Walk=1,Walk=3', ('--blend', 'Walk=1,Walk=3')),
+                        ('Walk=0.5,Walk=0.5', ('--blend', 'Walk=0.5,Walk=0.5'))):
+        got, rc, err = pose('--clip', 'Walk', '--time', '0.3', *args)
+        check('sample --blend %s equals Walk' % label, got is not None and max_diff(got, walk) < 1e-2, err)
+    jog, _, _ = pose('--clip', 'Jog', '--time', '0.3')
+    half, rc, err = pose('--clip', 'Walk', '--time', '0.3', '--blend', 'Walk=0.5,Jog=0.5')
+    check('sample --blend Walk=0.5,Jog=0.5 is neither', half is not None and max_diff(half, walk) > 1 and
+          max_diff(half, jog) > 1, err)
+    wave, rc, err = pose('--clip', 'Walk', '--time', '0.3', '--layer', 'Bip01_Spine1=Wave')
+    info = json.loads(run('info', TINY4, '--json')[1])
+    parent = {n['name']: n['parent'] for n in info['nodes']}
+
+    def under(name, root):
+        while name is not None:
+            if name == root:
+                return True
+            name = parent[name]
+        return False
+    outside = [n for n in walk if not under(n, 'Bip01_Spine1')]
+    inside = [n for n in walk if under(n, 'Bip01_Spine1')]
+    check('sample --layer: nodes outside the mask keep the base',
+          wave is not None and max_diff(wave, walk, 'local', outside) < 1e-3, err)
+    check('sample --layer: nodes inside the mask move', wave is not None and max_diff(wave, walk, 'world', inside) > 1)
+    start, rc, err = pose('--clip', 'Walk', '--time', '0.2', '--transition', 'Walk:Jog@0.2')
+    walk02, _, _ = pose('--clip', 'Walk', '--time', '0.2')
+    check('sample --transition at its start equals the source',
+          start is not None and walk02 is not None and max_diff(start, walk02) < 1e-2, err)
+    end, rc, err = pose('--time', '0.55', '--transition', 'Walk:Jog@0.2')
+    jog035, _, _ = pose('--clip', 'Jog', '--time', '0.35')
+    check('sample --transition after its 0.25 s equals the target',
+          end is not None and jog035 is not None and max_diff(end, jog035) < 1e-2, err)
+    mid, rc, err = pose('--time', '0.3', '--transition', 'Walk:Jog@0.2', '--transition-duration', '1')
+    check('sample --transition midway is neither', mid is not None and max_diff(mid, walk) > 1e-2, err)
+    for bad in (('--blend', 'Nope=1'), ('--blend', 'Walk=x'), ('--blend', 'Walk=0'), ('--layer', 'NoSuchNode=Wave'),
+                ('--layer', 'Bip01_Spine1=Wave@-1'), ('--transition', 'Walk-Jog'), ('--transition', 'Walk:Nope@0')):
+        rc, _, err = run('sample', TINY4, '--time', '0', *bad)
+        check('sample %s is a usage error (2)' % ' '.join(bad), rc == 2 and 'error' in err, err)
+    rc, out, err = run('mesh', TINY4, '--blend', 'Walk=1,Jog=1', '--json')
+    check('mesh --blend exits 0 with world-space buffers', rc == 0 and json.loads(out)['space'] == 'world', err)
+
 # convert (glTF / OBJ), and reading glTF back
 import hashlib
 import shutil

@@ -10,8 +10,10 @@
 // Thread safety: one thread; the object's GL context is current on it.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -52,6 +54,13 @@ class HeadlessRenderer {
 
   image::Image render(double time_s);
 
+  // Replaces the clip's PoseJob in render(): `pose(time_s, locals, worlds)` writes
+  // the pose (Scene::nodes.size() entries each, in the scene's axes), e.g. a blend
+  // of clips (asekit/anim/blend.h); returning false renders the bind pose. Empty:
+  // the clip again. The camera stays framed on the clip's animated bounds.
+  using PoseFn = std::function<bool(double time_s, std::span<Mat4> locals, std::span<Mat4> worlds)>;
+  void set_pose(PoseFn pose) { pose_ = std::move(pose); }
+
   const Scene& scene() const { return *scene_; }
   const Clip* clip() const { return clip_; }
   double start_s() const;            // clip range, or the scene's frames
@@ -78,6 +87,7 @@ class HeadlessRenderer {
   std::unique_ptr<anim::PoseBindings> bindings_;
   std::vector<std::uint32_t> cache_;
   std::vector<Mat4> locals_, worlds_;
+  PoseFn pose_;
   std::int32_t camera_node_ = kNone;
   OrbitCamera orbit_;
   Bounds bounds_;
