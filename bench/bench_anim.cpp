@@ -12,7 +12,10 @@
 #include <new>
 #include <vector>
 
+#include "asekit/anim/animator.h"
+#include "asekit/anim/crowd.h"
 #include "asekit/anim/model.h"
+#include "asekit/scene/load.h"
 #include "asekit/scene/import_ase.h"
 
 namespace {
@@ -106,6 +109,105 @@ void BM_PoseSynth50MB(benchmark::State& state) {
   run_instances(state, model, 8);
 }
 BENCHMARK(BM_PoseSynth50MB)->Unit(benchmark::kMicrosecond);
+
+// ---- the character runtime (anim/animator.h): MotionCaptureROM × 1000 animators ----
+
+std::shared_ptr<const Scene> load_scene(const std::string& path) {
+  auto scene = std::make_shared<Scene>();
+  Diagnostics d(path);
+  ImportOptions o;
+  o.resolve_textures = false;
+  if (!load_model_file(path, o, *scene, d)) return nullptr;
+  return scene;
+}
+
+// Two views of MotionCaptureROM's one clip (its first and second half), so a
+// crossfade and a layer blend two different poses.
+std::shared_ptr<const anim::ClipSet> mocap_set() {
+  static const auto set = []() -> std::shared_ptr<const anim::ClipSet> {
+    auto scene = load_scene(std::string(ASEKIT_CORPUS_DIR) + "/assimp/models/ASE/MotionCaptureROM.ase");
+    if (!scene || scene->animation.clips.empty()) return nullptr;
+    const Clip& c = scene->animation.clips[0];
+    std::vector<anim::ClipView> views(2);
+    const double mid = 0.5 * (c.start_s + c.end_s);
+    views[0].name = "first", views[0].source = 0, views[0].source_clip = 0, views[0].start_s = c.start_s;
+    views[0].end_s = mid;
+    views[1] = views[0];
+    views[1].name = "second", views[1].start_s = mid, views[1].end_s = c.end_s;
+    return anim::ClipSet::create(scene, {anim::ClipSet::Source{scene, {}}}, views, -1);
+  }();
+  return set;
+}
+
+enum class Mode { kOneClip, kCrossfade, kLayer };
+
+void run_animators(benchmark::State& state, Mode mode) {
+  const auto set = mocap_set();
+  if (!set) {
+    state.SkipWithError("MotionCaptureROM.ase not found");
+    return;
+  }
+  constexpr int kCount = 1000;
+  std::vector<anim::Animator> animators;
+  animators.reserve(kCount);
+  // The layer's mask: the subtree of the node with the most descendants below the root's children.
+  std::vector<float> mask;
+  if (mode == Mode::kLayer) {
+    const Scene& m = set->model();
+    const std::int32_t include[] = {m.nodes.size() > 2 ? static_cast<std::int32_t>(m.nodes.size() / 2) : 0};
+    mask = anim::mask_weights(m, include);
+  }
+  for (int i = 0; i < kCount; ++i) {
+    animators.emplace_back(set, 1);
+    if (mode == Mode::kLayer) animators.back().set_layer(0, 1, mask, 1.f);
+  }
+  anim::stagger(animators, 0);
+  std::size_t frame = 0;
+  const std::size_t before = g_allocations.load();
+  for (auto _ : state) {
+    // A crossfade restarted every 20 frames, so every update blends two clips.
+    if (mode == Mode::kCrossfade && frame++ % 20 == 0)
+      for (auto& a : animators) a.transition_to(a.clip() == 0 ? 1 : 0, 1.0);
+    for (auto& a : animators) a.update(1.0 / 60.0);
+    benchmark::DoNotOptimize(animators.front().worlds().data());
+    benchmark::ClobberMemory();
+  }
+  const std::size_t allocs = g_allocations.load() - before;
+  const double evaluations = static_cast<double>(state.iterations()) * kCount;
+  state.counters["nodes"] = static_cast<double>(set->node_count());
+  state.counters["ns_per_node"] = benchmark::Counter(evaluations * static_cast<double>(set->node_count()),
+                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["allocs_per_frame"] = static_cast<double>(allocs) / evaluations;
+}
+
+void BM_AnimatorOneClip1000(benchmark::State& state) { run_animators(state, Mode::kOneClip); }
+void BM_AnimatorCrossfade1000(benchmark::State& state) { run_animators(state, Mode::kCrossfade); }
+void BM_AnimatorLayer1000(benchmark::State& state) { run_animators(state, Mode::kLayer); }
+BENCHMARK(BM_AnimatorOneClip1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AnimatorCrossfade1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AnimatorLayer1000)->Unit(benchmark::kMicrosecond);
+
+// 1000 tiny.x instances, each with its own Animator, updated on N threads.
+void BM_CrowdTiny1000(benchmark::State& state) {
+  static const auto scene = load_scene(std::string(ASEKIT_CORPUS_DIR) + "/directx-sdk/Media/Tiny/tiny.x");
+  if (!scene) {
+    state.SkipWithError("tiny.x not found");
+    return;
+  }
+  static const auto set = anim::ClipSet::from_scene(scene);
+  std::vector<anim::Animator> crowd;
+  crowd.reserve(1000);
+  for (int i = 0; i < 1000; ++i) crowd.emplace_back(set, 0);
+  anim::stagger(crowd, 0);
+  const int threads = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    anim::update_parallel(crowd, 1.0 / 60.0, threads);
+    benchmark::DoNotOptimize(crowd.front().worlds().data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["nodes"] = static_cast<double>(set->node_count());
+}
+BENCHMARK(BM_CrowdTiny1000)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config python3 git
-  libglm-dev libfmt-dev libcli11-dev nlohmann-json3-dev zlib1g-dev
+  libglm-dev libfmt-dev libcli11-dev nlohmann-json3-dev zlib1g-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev   # libFuzzer target and the sanitizer build
   # Renderer: GL through libepoxy, headless EGL on Mesa (llvmpipe without a GPU), stb_image

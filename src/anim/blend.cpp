@@ -12,8 +12,8 @@ float usable(float w) { return std::isfinite(w) && w > 0.f ? w : 0.f; }
 Quat aligned(const Quat& q, const Quat& to) { return glm::dot(q, to) < 0.f ? -q : q; }
 
 Quat normalized_or(const Quat& q, const Quat& fallback) {
-  const float len = glm::length(q);
-  return len > 1e-20f ? q / len : fallback;
+  const float d = glm::dot(q, q);
+  return d > 1e-30f ? q * (1.f / std::sqrt(d)) : fallback;
 }
 
 // Accumulates weighted components; the rotations aligned to the first one added.
@@ -62,8 +62,31 @@ bool BlendJob::Validate() const {
   });
 }
 
+namespace {
+
+// a·(1 − w) + b·w for 0 < w < 1: Accumulator's arithmetic for two inputs, inline.
+inline NodeTransform mix2(const NodeTransform& a, const NodeTransform& b, float wa, float wb) {
+  const float inv = 1.f / (wa + wb);
+  const float ua = wa * inv, ub = wb * inv;
+  const Quat r = ua * a.rotation + ub * aligned(b.rotation, a.rotation);
+  const Quat sa = ua * a.scale_axis + ub * aligned(b.scale_axis, a.scale_axis);
+  return NodeTransform{ua * a.translation + ub * b.translation, normalized_or(r, a.rotation),
+                       ua * a.scale + ub * b.scale, normalized_or(sa, a.scale_axis), a.animated || b.animated};
+}
+
+}  // namespace
+
 bool BlendJob::Run() const {
   if (!Validate()) return false;
+  // Two inputs with uniform weights (a crossfade): the same result without the general loop.
+  if (inputs.size() == 2 && inputs[0].node_weights.empty() && inputs[1].node_weights.empty()) {
+    const float wa = usable(inputs[0].weight), wb = usable(inputs[1].weight);
+    const NodeTransform* a = inputs[0].pose.data();
+    const NodeTransform* b = inputs[1].pose.data();
+    for (std::size_t i = 0; i < output.size(); ++i)
+      output[i] = wb <= 0.f ? a[i] : wa <= 0.f ? b[i] : mix2(a[i], b[i], wa, wb);
+    return true;
+  }
   for (std::size_t i = 0; i < output.size(); ++i) {
     Accumulator acc;
     for (const BlendInput& in : inputs) {
@@ -89,14 +112,7 @@ bool LayerJob::Run() const {
     const NodeTransform& x = layer[i];
     NodeTransform& b = base[i];
     if (reference.empty()) {
-      if (w >= 1.f) {
-        b = x;
-        continue;
-      }
-      Accumulator acc;
-      acc.add(b, 1.f - w);
-      acc.add(x, w);
-      b = acc.result();
+      b = w >= 1.f ? x : mix2(b, x, 1.f - w, w);
       continue;
     }
     if (!x.animated) continue;

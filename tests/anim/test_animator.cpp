@@ -9,6 +9,7 @@
 
 #include "anim_scenes.h"
 #include "asekit/anim/animator.h"
+#include "asekit/anim/crowd.h"
 
 namespace asekit::anim {
 namespace {
@@ -142,6 +143,24 @@ TEST(Animator, ThreadsBesideEachOther) {
   for (int i = 0; i < kAnimators; ++i) {
     run(*serial[i], i);
     for (std::size_t n = 0; n < set->node_count(); ++n) EXPECT_EQ(parallel[i]->worlds()[n], serial[i]->worlds()[n]);
+  }
+}
+
+// update_parallel equals updating one after another; stagger spreads the clocks.
+TEST(Crowd, ParallelUpdateEqualsSerial) {
+  auto set = event_set();
+  std::vector<Animator> parallel, serial;
+  for (int i = 0; i < 100; ++i) parallel.emplace_back(set), serial.emplace_back(set);
+  stagger(parallel, 0);
+  stagger(serial, 0);
+  EXPECT_NEAR(parallel[50].time_s(), 1.0, 1e-12);
+  for (int k = 0; k < 20; ++k) {
+    update_parallel(parallel, 0.02, 2);
+    for (Animator& a : serial) a.update(0.02);
+  }
+  for (std::size_t i = 0; i < parallel.size(); ++i) {
+    EXPECT_EQ(parallel[i].time_s(), serial[i].time_s());
+    for (std::size_t n = 0; n < set->node_count(); ++n) EXPECT_EQ(parallel[i].worlds()[n], serial[i].worlds()[n]);
   }
 }
 
