@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "asekit/anim/crowd.h"
 #include "asekit/render/offline.h"
 #include "cli_common.h"
 #include "cli_pose.h"
@@ -28,6 +29,7 @@ struct RenderArgs {
   std::string camera = "auto";
   std::string clip;
   PoseArgs pose;
+  int crowd = 0;
   std::string show_weights;  // bone (node) name: colour skinned meshes by its weights
   bool wireframe = false, skeleton = false, no_grid = false, world_axes = false, bounds = false,
        normals = false, no_gizmos = false, no_shading = false;
@@ -84,6 +86,37 @@ bool write(const std::string& path, const image::Image& img) {
   }
   std::printf("%s\n", path.c_str());
   return true;
+}
+
+// `--crowd N`: N instances on a square grid, each with its own Animator playing the
+// clip from a staggered start (anim/crowd.h), updated in parallel, then advanced by
+// t seconds; drawn as N GPU-skinned instances.
+image::Image render_crowd(render::HeadlessRenderer& r, const std::shared_ptr<const Scene>& scene, std::size_t clip,
+                          int count, double t) {
+  auto set = anim::ClipSet::from_scene(scene);
+  std::vector<anim::Animator> crowd;
+  crowd.reserve(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) crowd.emplace_back(set, 0);
+  anim::stagger(crowd, clip < set->clips().size() ? clip : 0);
+  anim::update_parallel(crowd, t);
+  const Bounds& one = r.bounds();
+  const Vec3 size = one.empty() ? Vec3(1.f) : one.max - one.min;
+  const float spacing = 1.25f * std::max({size.x, size.z, 1e-3f});  // rendering is Y up
+  const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(count))));
+  std::vector<render::DrawInstance> draws(static_cast<std::size_t>(count));
+  Bounds box;
+  for (int i = 0; i < count; ++i) {
+    const float half = static_cast<float>(cols - 1) / 2.f;
+    const Vec3 offset(spacing * (static_cast<float>(i % cols) - half), 0.f,
+                      spacing * (static_cast<float>(i / cols) - half));
+    render::DrawInstance& d = draws[static_cast<std::size_t>(i)];
+    d.model = &r.gpu();
+    d.worlds = crowd[static_cast<std::size_t>(i)].worlds();
+    d.placement = glm::translate(Mat4(1.f), offset);
+    d.time_s = t;
+    if (!one.empty()) box.add(one.min + offset), box.add(one.max + offset);
+  }
+  return r.render_instances(draws, box);
 }
 
 int run_render(RenderArgs a) {
@@ -181,6 +214,13 @@ int run_render(RenderArgs a) {
     });
   }
   const double fps = scene->time.frames_per_second > 0 ? scene->time.frames_per_second : 30.0;
+  if (a.crowd > 0) {
+    double t = 0.0;
+    if (a.frame) t = *a.frame / fps;
+    if (a.time_s) t = *a.time_s;
+    if (!write(a.output, render_crowd(*r, scene, ro.clip_index, a.crowd, t))) return kExitLoadFailed;
+    return exit_code(m, a.in);
+  }
 
   if (a.contact_sheet > 0) {
     std::vector<image::Image> frames;
@@ -226,6 +266,11 @@ void register_render(CLI::App& root, RunFn& run) {
   cmd->add_option("--camera", args->camera, "auto (frames the animated model) or a camera node's name");
   cmd->add_option("--clip", args->clip, "Clip to play (default: the first)");
   add_pose_options(*cmd, args->pose);
+  cmd->add_option("--crowd", args->crowd,
+                  "Draw N instances on a grid, each with its own animator on a staggered clock (1..10000)")
+      ->check(CLI::Range(1, 10000))
+      ->excludes(fr)
+      ->excludes(cs);
   cmd->add_option("--show-weights", args->show_weights,
                   "Colour skinned meshes by their weights for this bone (blue 0, green, red 1)");
   cmd->add_flag("--wireframe", args->wireframe, "Draw mesh edges over the shaded model");

@@ -105,6 +105,21 @@ image::Image HeadlessRenderer::render(double time_s) {
   return context_->read_pixels();
 }
 
+image::Image HeadlessRenderer::render_instances(std::span<const DrawInstance> instances, const Bounds& box) {
+  context_->make_current();
+  FrameSettings fs;
+  OrbitCamera orbit = orbit_;
+  orbit.frame(box, static_cast<float>(context_->width()) / static_cast<float>(std::max(1, context_->height())));
+  fs.camera = orbit.view_camera(box);
+  if (options_.background) fs.background = *options_.background;
+  fs.shaded = options_.shaded;
+  fs.overlays = options_.overlays;
+  fs.weight_joint = options_.weight_joint;
+  fs.scene_box = box;
+  renderer_->render(*context_, fs, instances);
+  return context_->read_pixels();
+}
+
 std::vector<double> spread_times(double start_s, double end_s, int count) {
   std::vector<double> out;
   if (count <= 0) return out;

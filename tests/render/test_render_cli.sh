@@ -19,6 +19,12 @@ for f in 0000 0003 0006; do png "$out/seq_$f.png" || fail "sequence frame $f"; d
 png "$out/sheet.png" || fail "contact sheet"
 [[ $(ls "$out" | grep -c '\.tmp') == 0 ]] || fail "temporary files left behind"
 
+"$asekit" render "$src/samples/desk_lamp.ase" -o "$out/crowd1.png" --crowd 1 --time 0.4 --size 96x64 >/dev/null
+"$asekit" render "$src/samples/desk_lamp.ase" -o "$out/crowd9.png" --crowd 9 --time 0.4 --size 96x64 >/dev/null
+png "$out/crowd9.png" || fail "--crowd 9"
+! cmp -s "$out/crowd1.png" "$out/crowd9.png" || fail "--crowd 9 draws more than one instance"
+rc=0; "$asekit" render "$src/samples/desk_lamp.ase" -o "$out/x.png" --crowd 0 2>/dev/null || rc=$?
+[[ $rc == 2 ]] || fail "--crowd 0 must be usage error 2 (got $rc)"
 rc=0; "$asekit" render "$src/samples/desk_lamp.ase" -o "$out/x.png" --frames 0:4 2>/dev/null || rc=$?
 [[ $rc == 2 ]] || fail "--frames without {frame} must be usage error 2 (got $rc)"
 rc=0; "$asekit" render "$src/samples/desk_lamp.ase" -o "$out/x.png" --size 0x0 2>/dev/null || rc=$?

@@ -61,6 +61,11 @@ class HeadlessRenderer {
   using PoseFn = std::function<bool(double time_s, std::span<Mat4> locals, std::span<Mat4> worlds)>;
   void set_pose(PoseFn pose) { pose_ = std::move(pose); }
 
+  // Draws many posed instances of this scene (a crowd: each DrawInstance with its
+  // own worlds and placement; model = &gpu()) with the auto camera framed on `box`
+  // (world space, covering every instance) and this renderer's settings.
+  image::Image render_instances(std::span<const DrawInstance> instances, const Bounds& box);
+
   const Scene& scene() const { return *scene_; }
   const Clip* clip() const { return clip_; }
   double start_s() const;            // clip range, or the scene's frames
