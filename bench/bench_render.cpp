@@ -104,4 +104,7 @@ BENCHMARK_CAPTURE(frame_time, MotionCaptureROM, std::string(ASEKIT_CORPUS_DIR) +
     ->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(frame_time, desk_lamp, std::string(ASEKIT_SOURCE_DIR) + "/samples/desk_lamp.ase")
     ->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
+// GPU-skinned: 100 tiny.x drawn one after another (issue 14's baseline for instancing).
+BENCHMARK_CAPTURE(frame_time, tiny, std::string(ASEKIT_CORPUS_DIR) + "/directx-sdk/Media/Tiny/tiny.x")
+    ->Arg(1)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();
