@@ -121,4 +121,57 @@ std::string resolve_texture(const std::string& written_path, const std::string& 
   return {};
 }
 
+namespace {
+
+// `p` (canonical) equals `dir` (canonical) or lies below it.
+bool is_below(const fs::path& p, const fs::path& dir) {
+  if (dir.empty() || !dir.is_absolute()) return false;
+  auto d = dir.begin();
+  auto q = p.begin();
+  for (; d != dir.end(); ++d, ++q) {
+    if (d->empty()) continue;  // a trailing separator
+    if (q == p.end() || *q != *d) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string resolve_contained(const std::string& written, const std::string& base_dir,
+                              const std::vector<std::string>& allowed_dirs, std::string* why) {
+  const auto fail = [&](const char* reason) {
+    if (why) *why = reason;
+    return std::string();
+  };
+  if (written.empty()) return fail("empty path");
+  if (written.find('\0') != std::string::npos) return fail("NUL byte in path");
+  if (is_absolute_like(written)) return fail("absolute path (paths are relative to the file's folder)");
+  std::string normalised = written;
+  for (char& c : normalised) {
+    if (c == '\\') c = '/';
+  }
+  std::vector<fs::path> dirs{fs::path(base_dir.empty() ? "." : base_dir)};
+  for (const std::string& d : allowed_dirs) {
+    if (!d.empty()) dirs.emplace_back(d);
+  }
+  std::vector<fs::path> roots;
+  std::error_code ec;
+  for (const fs::path& d : dirs) {
+    fs::path root = fs::canonical(d, ec);
+    if (!ec) roots.push_back(std::move(root));
+  }
+  bool found_outside = false;
+  for (const fs::path& d : dirs) {
+    const fs::path candidate = d / normalised;
+    if (!file_at(candidate)) continue;
+    const fs::path canon = fs::canonical(candidate, ec);
+    if (ec) continue;
+    for (const fs::path& root : roots) {
+      if (is_below(canon, root)) return canon.string();
+    }
+    found_outside = true;
+  }
+  return fail(found_outside ? "leads outside the file's folder and the --texture-dir folders" : "file not found");
+}
+
 }  // namespace asekit

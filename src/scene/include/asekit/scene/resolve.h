@@ -23,4 +23,12 @@ namespace asekit {
 std::string resolve_texture(const std::string& written_path, const std::string& model_dir,
                             const std::vector<std::string>& search_dirs);
 
+// The canonical path of the regular file a document names by the RELATIVE path
+// `written` (separators '/' or '\\'), looked up relative to `base_dir`, then to each
+// of `allowed_dirs`, accepted only when, with symlinks resolved, it lies inside
+// `base_dir` or one of `allowed_dirs` (themselves canonicalised). Empty, with the
+// reason in *why, otherwise (absolute path, drive, not found, outside the folders).
+std::string resolve_contained(const std::string& written, const std::string& base_dir,
+                              const std::vector<std::string>& allowed_dirs, std::string* why);
+
 }  // namespace asekit

@@ -1,0 +1,3 @@
+asekit_test(test_character
+  SOURCES test_document.cpp
+  DEPS asekit_character)
