@@ -4,12 +4,13 @@
 #include <cstdio>
 #include <fmt/format.h>
 
+#include "asekit/core/file.h"
 #include "asekit/scene/load.h"
 
 namespace asekit::cli {
 
 void add_input_options(CLI::App& cmd, InputOptions& in, bool with_axes) {
-  cmd.add_option("FILE", in.path, "Model file (.ase or .x; detected by content)")->required();
+  cmd.add_option("FILE", in.path, "Model file (.ase, .x, glTF) or character file (.character.json); detected by content")->required();
   if (with_axes) {
     cmd.add_option("--axes", in.axes,
                    "Output convention: max (the file's own, right-handed Z up), d3d (the "
@@ -65,6 +66,88 @@ Loaded load_model(const InputOptions& in) {
   m.ok = load_model_file(in.path, opt, m.scene, m.diags);
   print_diagnostics(m.diags);
   return m;
+}
+
+namespace {
+
+bool is_character_file(const std::string& path) {
+  FileBytes bytes;
+  std::string err;
+  return bytes.open(path, &err) && character::looks_like_character(bytes.view());
+}
+
+// The frame rate --frame counts in for view `clip` (its source scene's).
+double clip_fps(const anim::ClipSet& set, std::int32_t clip) {
+  if (clip < 0) return set.model().time.frames_per_second;
+  const anim::ClipView& v = set.clips()[static_cast<std::size_t>(clip)];
+  if (v.source < 0 || static_cast<std::size_t>(v.source) >= set.sources().size()) return set.model().time.frames_per_second;
+  return set.sources()[static_cast<std::size_t>(v.source)].scene->time.frames_per_second;
+}
+
+}  // namespace
+
+LoadedInput load_input(const InputOptions& in) {
+  LoadedInput m;
+  m.diags.set_file(in.path);
+  if (!is_character_file(in.path)) {
+    Loaded plain = load_model(in);
+    m.ok = plain.ok;
+    m.diags = std::move(plain.diags);
+    if (m.ok) {
+      m.scene = std::make_shared<const Scene>(std::move(plain.scene));
+      m.clips = anim::ClipSet::from_scene(m.scene);
+    }
+    return m;
+  }
+  character::LoadOptions opt;
+  const std::optional<Axes> axes = parse_axes(in.axes);
+  opt.axes = axes.value_or(Axes::kMax);
+  opt.axes_from_format = !axes;
+  opt.search_dirs = in.texture_dirs;
+  auto c = std::make_shared<character::LoadedCharacter>();
+  m.ok = character::load_character(in.path, opt, *c, m.diags);
+  print_diagnostics(m.diags);
+  if (m.ok) {
+    m.scene = c->model;
+    m.clips = c->clips;
+    m.character = std::move(c);
+  }
+  return m;
+}
+
+int exit_code(const LoadedInput& m, const InputOptions& in) {
+  if (!m.ok) return kExitLoadFailed;
+  if (in.strict && m.diags.has_errors()) return kExitLoadFailed;
+  return kExitOk;
+}
+
+bool resolve_clip_time(const LoadedInput& m, const TimeArgs& a, std::int32_t& clip, double& clip_time_s) {
+  const anim::ClipSet& set = *m.clips;
+  clip = set.clips().empty() ? -1 : 0;
+  if (!a.clip.empty()) {
+    clip = set.find_clip(a.clip);
+    if (clip < 0) {
+      std::fprintf(stderr, "asekit: error: no clip named \"%s\"\n", printable(a.clip).c_str());
+      return false;
+    }
+  }
+  const double start = clip < 0 ? 0.0 : set.clips()[static_cast<std::size_t>(clip)].start_s;
+  const TimeInfo& time = m.scene->time;
+  if (!m.character) {
+    // The scene timeline (docs/cli.md), measured from the clip's start.
+    double t = start;
+    if (a.time_s) t = *a.time_s;
+    if (a.frame) t = *a.frame / time.frames_per_second;
+    if (a.tick) t = *a.tick / time.ticks_per_second();
+    clip_time_s = t - start;
+    return true;
+  }
+  const double fps = clip_fps(set, clip);
+  clip_time_s = 0.0;
+  if (a.time_s) clip_time_s = *a.time_s;
+  if (a.frame) clip_time_s = *a.frame / fps;
+  if (a.tick) clip_time_s = *a.tick / (fps * time.ticks_per_frame);
+  return true;
 }
 
 int exit_code(const Loaded& m, const InputOptions& in) {

@@ -4,11 +4,14 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "asekit/anim/clip_set.h"
+#include "asekit/character/loaded.h"
 #include "asekit/core/axes.h"
 #include "asekit/core/diagnostics.h"
 #include "asekit/scene/scene.h"
@@ -58,6 +61,29 @@ Loaded load_model(const InputOptions& in);
 // 0, or 1 when the model could not be loaded or --strict saw an error.
 int exit_code(const Loaded& m, const InputOptions& in);
 
+// A model file or a character file (docs/character.md; detected by content: a
+// JSON object with the key "asekit_character"), as the model Scene and its
+// clips. For a plain model the clips are anim::ClipSet::from_scene (one view
+// per clip, its full range); for a character, one view per character clip.
+// Diagnostics are printed to stderr as they stand after loading.
+struct LoadedInput {
+  std::shared_ptr<const Scene> scene;                            // the model (null when !ok)
+  std::shared_ptr<const anim::ClipSet> clips;                    // never null when ok
+  std::shared_ptr<const character::LoadedCharacter> character;   // null for a plain model
+  Diagnostics diags;
+  bool ok = false;  // the file (and a character's model) could be read and recognised
+};
+LoadedInput load_input(const InputOptions& in);
+int exit_code(const LoadedInput& m, const InputOptions& in);
+
+// The clip view --clip names (default: the first) and the time on its own
+// timeline in seconds (clip time, 0..duration, what ClipSet::sample takes).
+// Plain models keep docs/cli.md's meaning of --time / --frame / --tick (the
+// scene timeline; the clip's start when none is given); for a character they
+// are clip time (--frame F = F / fps of the clip's source). `clip` is -1 for a
+// model without clips. False, with a message on stderr, for an unknown name.
+bool resolve_clip_time(const LoadedInput& m, const TimeArgs& a, std::int32_t& clip, double& clip_time_s);
+
 void print_diagnostics(const Diagnostics& diags);
 nlohmann::json diagnostics_json(const Diagnostics& diags);
 nlohmann::json matrix_json(const Mat4& m);  // 4 rows; row i = m[i]
@@ -72,6 +98,8 @@ void register_mesh(CLI::App& root, RunFn& run);
 void register_sample(CLI::App& root, RunFn& run);
 void register_render(CLI::App& root, RunFn& run);  // with ASEKIT_HAVE_RENDER
 void register_convert(CLI::App& root, RunFn& run);
+void register_character(CLI::App& root, RunFn& run);  // character init | check
+void register_events(CLI::App& root, RunFn& run);
 void register_view(CLI::App& root, RunFn& run);    // with ASEKIT_HAVE_VIEWER
 
 }  // namespace asekit::cli

@@ -54,10 +54,89 @@ nlohmann::json material_json(const Scene& s, std::int32_t index) {
           {"submaterials", subs}};
 }
 
+std::string node_name(const Scene& s, std::int32_t n) {
+  return n < 0 || static_cast<std::size_t>(n) >= s.nodes.size() ? std::string() : printable(s.nodes[static_cast<std::size_t>(n)].name);
+}
+
+nlohmann::json or_null(const std::string& v) { return v.empty() ? nlohmann::json(nullptr) : nlohmann::json(printable(v)); }
+
+// A character's clips (each on its own timeline: start_s 0, end_s its duration)
+// with their events, masks, transitions, attachments and hit volumes.
+void character_json(const character::LoadedCharacter& c, nlohmann::json& j) {
+  const character::Character& d = c.doc;
+  const Scene& s = *c.model;
+  j["character"] = {{"name", printable(d.name)}, {"model", printable(d.model)},
+                    {"root_bone", node_name(s, c.clips->root_node())}};
+  nlohmann::json clips = nlohmann::json::array();
+  for (std::size_t i = 0; i < c.clips->clips().size(); ++i) {
+    const anim::ClipView& v = c.clips->clips()[i];
+    nlohmann::json events = nlohmann::json::array();
+    for (std::size_t e = 0; e < v.event_times_s.size(); ++e) {
+      const character::Event& ev = c.event(i, static_cast<std::uint32_t>(e));
+      events.push_back({{"name", printable(ev.name)}, {"frame", ev.frame}, {"time_s", v.event_times_s[e]},
+                        {"bone", or_null(ev.bone)},
+                        {"data", ev.data_json.empty() ? nlohmann::json(nullptr) : nlohmann::json::parse(ev.data_json, nullptr, false)}});
+    }
+    const std::size_t tracks = c.clips->source_clip(i) ? c.clips->source_clip(i)->tracks.size() : 0;
+    clips.push_back({{"name", printable(v.name)}, {"source", printable(d.clips[i].source)}, {"start_s", 0.0},
+                     {"end_s", v.duration_s()}, {"source_start_s", v.start_s}, {"source_end_s", v.end_s},
+                     {"loop", v.loop}, {"speed", v.speed},
+                     {"root_motion", v.root_motion == anim::RootMotion::kInPlace ? "in_place" : "keep"},
+                     {"animated_nodes", tracks}, {"events", events}});
+  }
+  j["clips"] = clips;
+  nlohmann::json masks = nlohmann::json::array();
+  for (std::size_t i = 0; i < c.masks.size(); ++i) {
+    nlohmann::json nodes = nlohmann::json::array();
+    for (std::int32_t n : c.masks[i]) nodes.push_back(node_name(s, n));
+    masks.push_back({{"name", printable(d.masks[i].name)}, {"nodes", nodes}});
+  }
+  j["masks"] = masks;
+  nlohmann::json transitions = nlohmann::json::array();
+  for (const character::Transition& t : d.transitions)
+    transitions.push_back({{"from", printable(t.from)}, {"to", printable(t.to)}, {"duration_s", t.duration_s}});
+  j["transitions"] = transitions;
+  nlohmann::json attachments = nlohmann::json::array();
+  for (const character::LoadedAttachment& a : c.attachments)
+    attachments.push_back({{"name", printable(a.name)}, {"bone", node_name(s, a.bone)}, {"model", printable(a.model->source_path)},
+                           {"offset", matrix_json(a.offset)}});
+  j["attachments"] = attachments;
+  nlohmann::json volumes = nlohmann::json::array();
+  for (const character::LoadedHitVolume& h : c.hit_volumes) {
+    const character::HitVolume& v = d.hit_volumes[h.index];
+    volumes.push_back({{"name", printable(v.name)}, {"bone", node_name(s, h.bone)}, {"shape", character::to_string(v.shape)}});
+  }
+  j["hit_volumes"] = volumes;
+}
+
+void print_character(const character::LoadedCharacter& c) {
+  const Scene& s = *c.model;
+  fmt::print("character \"{}\": model {}, root bone {}\n", printable(c.doc.name), printable(c.doc.model),
+             node_name(s, c.clips->root_node()));
+  fmt::print("character clips: {}\n", c.clips->clips().size());
+  for (std::size_t i = 0; i < c.clips->clips().size(); ++i) {
+    const anim::ClipView& v = c.clips->clips()[i];
+    fmt::print("  \"{}\" 0.000s..{:.3f}s ({} {:.3f}s..{:.3f}s), {}, speed {}{}\n", printable(v.name), v.duration_s(),
+               printable(c.doc.clips[i].source), v.start_s, v.end_s, v.loop ? "loop" : "once", v.speed,
+               v.root_motion == anim::RootMotion::kInPlace ? ", in place" : "");
+    for (std::size_t e = 0; e < v.event_times_s.size(); ++e)
+      fmt::print("    event \"{}\" at {:.3f}s\n", printable(c.event(i, static_cast<std::uint32_t>(e)).name), v.event_times_s[e]);
+  }
+  for (std::size_t i = 0; i < c.masks.size(); ++i)
+    fmt::print("mask \"{}\": {} nodes\n", printable(c.doc.masks[i].name), c.masks[i].size());
+  for (const character::Transition& t : c.doc.transitions)
+    fmt::print("transition \"{}\" -> \"{}\" over {}s\n", printable(t.from), printable(t.to), t.duration_s);
+  for (const character::LoadedAttachment& a : c.attachments)
+    fmt::print("attachment \"{}\" on {}: {}\n", printable(a.name), node_name(s, a.bone), printable(a.model->source_path));
+  for (const character::LoadedHitVolume& h : c.hit_volumes)
+    fmt::print("hit volume \"{}\" on {}: {}\n", printable(c.doc.hit_volumes[h.index].name), node_name(s, h.bone),
+               character::to_string(c.doc.hit_volumes[h.index].shape));
+}
+
 int run_info(const InfoArgs& a) {
-  Loaded m = load_model(a.in);
+  LoadedInput m = load_input(a.in);
   if (!m.ok) return exit_code(m, a.in);
-  const Scene& s = m.scene;
+  const Scene& s = *m.scene;
   const auto animated = animated_nodes(s);
 
   if (a.json) {
@@ -107,6 +186,7 @@ int run_info(const InfoArgs& a) {
                        {"animated_nodes", c.tracks.size()}});
     }
     j["clips"] = clips;
+    if (m.character) character_json(*m.character, j);
     j["diagnostics"] = diagnostics_json(m.diags);
     print_json(j);
     return exit_code(m, a.in);
@@ -162,6 +242,7 @@ int run_info(const InfoArgs& a) {
     fmt::print("  \"{}\" {:.3f}s..{:.3f}s, {} animated nodes\n", printable(c.name), c.start_s, c.end_s,
                c.tracks.size());
   }
+  if (m.character) print_character(*m.character);
   fmt::print("diagnostics: {} errors, {} warnings\n", m.diags.error_count(), m.diags.warning_count());
   return exit_code(m, a.in);
 }

@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 
+#include "asekit/anim/clip_set.h"
 #include "asekit/anim/pose.h"
 #include "asekit/anim/time.h"
 #include "cli_common.h"
@@ -24,22 +25,27 @@ void print_matrix(const Mat4& m) {
 }
 
 int run_sample(const SampleArgs& a) {
-  Loaded m = load_model(a.in);
+  LoadedInput m = load_input(a.in);
   if (!m.ok) return exit_code(m, a.in);
-  const Scene& s = m.scene;
+  const Scene& s = *m.scene;
 
-  const Clip* clip = nullptr;
-  double t = 0.0;
-  if (!resolve_time(s, a.time, clip, t)) return kExitUsage;
-
-  const anim::PoseBindings bindings = anim::PoseBindings::build(s, clip);
+  std::int32_t clip = -1;
+  double clip_t = 0.0;
+  if (!resolve_clip_time(m, a.time, clip, clip_t)) return kExitUsage;
   std::vector<Mat4> locals(s.nodes.size()), worlds(s.nodes.size());
-  anim::PoseJob job{&s, clip, &bindings, t, {}, locals, worlds};
-  if (!job.Run()) {
-    fmt::print(stderr, "asekit sample: cannot evaluate the pose at time {}\n", t);
+  if (clip >= 0 && !m.clips->sample(static_cast<std::size_t>(clip), clip_t, locals, worlds)) {
+    fmt::print(stderr, "asekit sample: cannot evaluate the pose at time {}\n", clip_t);
     return kExitUsage;
   }
-
+  if (clip < 0) {
+    // No clip: the rest pose.
+    const anim::PoseBindings rest = anim::PoseBindings::build(s, nullptr);
+    anim::PoseJob job{&s, nullptr, &rest, 0.0, {}, locals, worlds};
+    job.Run();
+  }
+  // Plain models print the scene timeline (docs/cli.md), characters the clip's own.
+  const double t = m.character || clip < 0 ? clip_t : clip_t + m.clips->clips()[static_cast<std::size_t>(clip)].start_s;
+  const anim::ClipView* view = clip < 0 ? nullptr : &m.clips->clips()[static_cast<std::size_t>(clip)];
   const double frame = anim::seconds_to_frames(s.time, t);
   const double tick = anim::seconds_to_ticks(s.time, t);
   if (a.json) {
@@ -48,7 +54,7 @@ int run_sample(const SampleArgs& a) {
     j["frame"] = frame;
     j["tick"] = tick;
     j["axes"] = std::string(to_string(s.axes));
-    j["clip"] = clip ? nlohmann::json(printable(clip->name)) : nlohmann::json(nullptr);
+    j["clip"] = view ? nlohmann::json(printable(view->name)) : nlohmann::json(nullptr);
     nlohmann::json nodes = nlohmann::json::array();
     for (std::size_t i = 0; i < s.nodes.size(); ++i)
       nodes.push_back({{"name", printable(s.nodes[i].name)}, {"local", matrix_json(locals[i])},

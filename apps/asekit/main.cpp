@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   asekit::cli::register_mesh(app, run);
   asekit::cli::register_sample(app, run);
   asekit::cli::register_convert(app, run);
+  asekit::cli::register_character(app, run);
+  asekit::cli::register_events(app, run);
 #ifdef ASEKIT_HAVE_RENDER
   asekit::cli::register_render(app, run);
 #endif

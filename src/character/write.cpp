@@ -1,4 +1,6 @@
 // Stable JSON for a character (asekit/character/character.h to_json / save_character).
+#include <cmath>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 
 #include "asekit/character/character.h"
@@ -18,7 +20,13 @@ struct Field {
   bool is_default = false;
 };
 
-Json vec3(const Vec3& v) { return Json::array({v.x, v.y, v.z}); }
+// Whole numbers are written without a fraction ("30", not "30.0"), as people write them.
+Json num(double v) {
+  if (v == std::floor(v) && std::abs(v) < 9007199254740992.0) return Json(static_cast<std::int64_t>(v));
+  return Json(v);
+}
+
+Json vec3(const Vec3& v) { return Json::array({num(v.x), num(v.y), num(v.z)}); }
 
 // The object in the file's key order (unknown keys in place), then the known
 // keys it gained, in `fields` order.
@@ -53,7 +61,7 @@ Json list(const std::vector<T>& items, Fn fn) {
 }
 
 Json event_json(const Event& e) {
-  return emit(e.kept, {{"frame", e.frame},
+  return emit(e.kept, {{"frame", num(e.frame)},
                        {"name", e.name},
                        {"bone", e.bone, e.bone.empty()},
                        {"data", e.data_json.empty() ? Json::object() : Json::parse(e.data_json, nullptr, false),
@@ -63,10 +71,10 @@ Json event_json(const Event& e) {
 Json clip_json(const Clip& c) {
   return emit(c.kept, {{"name", c.name},
                        {"source", c.source, c.source.empty()},
-                       {"start_frame", c.start_frame ? Json(*c.start_frame) : Json(), !c.start_frame},
-                       {"end_frame", c.end_frame ? Json(*c.end_frame) : Json(), !c.end_frame},
+                       {"start_frame", c.start_frame ? num(*c.start_frame) : Json(), !c.start_frame},
+                       {"end_frame", c.end_frame ? num(*c.end_frame) : Json(), !c.end_frame},
                        {"loop", c.loop},
-                       {"speed", c.speed, c.speed == 1.0},
+                       {"speed", num(c.speed), c.speed == 1.0},
                        {"root_motion", c.root_motion == RootMotion::kInPlace ? "in_place" : "keep",
                         c.root_motion == RootMotion::kKeep},
                        {"events", list(c.events, event_json), c.events.empty()}});
@@ -78,7 +86,7 @@ Json attachment_json(const Attachment& a) {
                        {"bone", a.bone},
                        {"translation", vec3(a.translation)},
                        {"rotation_deg", vec3(a.rotation_deg)},
-                       {"scale", a.scale}});
+                       {"scale", num(a.scale)}});
 }
 
 Json hit_volume_json(const HitVolume& h) {
@@ -87,7 +95,7 @@ Json hit_volume_json(const HitVolume& h) {
                        {"bone", h.bone},
                        {"shape", to_string(h.shape)},
                        {"center", vec3(h.center), capsule},
-                       {"radius", h.radius, box},
+                       {"radius", num(h.radius), box},
                        {"half_extents", vec3(h.half_extents), !box},
                        {"rotation_deg", vec3(h.rotation_deg), !box},
                        {"a", vec3(h.a), !capsule},
@@ -116,7 +124,7 @@ Json document_json(const Character& c) {
                {"transitions",
                 list(c.transitions,
                      [](const Transition& t) {
-                       return emit(t.kept, {{"from", t.from}, {"to", t.to}, {"duration_s", t.duration_s}});
+                       return emit(t.kept, {{"from", t.from}, {"to", t.to}, {"duration_s", num(t.duration_s)}});
                      }),
                 c.transitions.empty()},
                {"attachments", list(c.attachments, attachment_json), c.attachments.empty()},

@@ -117,7 +117,7 @@ TEST(CharacterDocument, SaveKeepsUnknownKeysAndOrderAndIsStable) {
   EXPECT_NE(once.find("\"my_tag\": \"x\""), std::string::npos);
   EXPECT_LT(once.find("\"root_bone\""), once.find("\"x_editor\""));
   EXPECT_LT(once.find("\"x_editor\""), once.find("\"clips\""));
-  EXPECT_NE(once.find("\"translation\": [1.0, 2.0, 3.0]"), std::string::npos) << once;
+  EXPECT_NE(once.find("\"translation\": [1, 2, 3]"), std::string::npos) << once;
   // Re-parsing gives the same document, and writing it again the same bytes.
   const Parsed q = parse(once);
   ASSERT_TRUE(q.ok);

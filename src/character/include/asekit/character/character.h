@@ -25,6 +25,7 @@
 #include <utility>
 #include <vector>
 
+#include "asekit/anim/clip_set.h"
 #include "asekit/core/diagnostics.h"
 #include "asekit/core/math.h"
 
@@ -54,7 +55,8 @@ struct Event {
   KeptKeys kept;
 };
 
-enum class RootMotion : std::uint8_t { kKeep, kInPlace };
+// keep (default) or in_place: the one definition is the runtime's.
+using RootMotion = anim::RootMotion;
 
 struct Clip {
   std::string name;

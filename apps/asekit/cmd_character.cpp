@@ -1,0 +1,112 @@
+// asekit character init MODEL [-o FILE] | asekit character check FILE
+// (docs/cli.md, docs/character.md).
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+
+#include "asekit/character/character.h"
+#include "cli_common.h"
+
+namespace asekit::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct InitArgs {
+  InputOptions in;
+  std::string output;  // empty: stdout
+};
+
+struct CheckArgs {
+  InputOptions in;
+};
+
+// The model's path as the character file names it: relative to the file's folder.
+std::string model_reference(const std::string& model, const std::string& output) {
+  std::error_code ec;
+  const fs::path m = fs::weakly_canonical(fs::absolute(model, ec), ec);
+  const fs::path dir = output.empty() ? fs::current_path(ec) : fs::weakly_canonical(fs::absolute(output, ec), ec).parent_path();
+  const fs::path rel = fs::relative(m, dir, ec);
+  return (ec || rel.empty() ? m : rel).generic_string();
+}
+
+// Frames written as integers when they are (almost) whole, to keep files tidy.
+double tidy_frame(double f) {
+  const double r = std::round(f);
+  return std::abs(f - r) < 1e-6 ? r : f;
+}
+
+character::Character init_character(const Scene& s, const std::string& model_ref) {
+  character::Character c;
+  c.name = fs::path(model_ref).stem().string();
+  c.model = model_ref;
+  std::set<std::string> used;
+  const double fps = s.time.frames_per_second > 0.0 ? s.time.frames_per_second : 30.0;
+  for (std::size_t i = 0; i < s.animation.clips.size(); ++i) {
+    const Clip& src = s.animation.clips[i];
+    character::Clip clip;
+    // An unnamed clip (an ASE scene's one clip) is named as X files' unnamed sets are.
+    std::string name = src.name.empty() ? fmt::format("clip{}", i) : src.name;
+    for (int n = 2; !used.insert(name).second; ++n) name = fmt::format("{}_{}", src.name, n);
+    clip.name = name;
+    if (i != 0 || !src.name.empty()) clip.source = src.name;
+    clip.start_frame = tidy_frame(src.start_s * fps);
+    clip.end_frame = tidy_frame(src.end_s * fps);
+    c.clips.push_back(std::move(clip));
+  }
+  return c;
+}
+
+int run_init(const InitArgs& a) {
+  Loaded m = load_model(a.in);
+  if (!m.ok) return exit_code(m, a.in);
+  const character::Character c = init_character(m.scene, model_reference(a.in.path, a.output));
+  if (a.output.empty()) {
+    const std::string text = character::to_json(c);
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    return exit_code(m, a.in);
+  }
+  std::string err;
+  if (!character::save_character(a.output, c, &err)) {
+    std::fprintf(stderr, "%s: error: cannot write: %s\n", printable(a.output).c_str(), err.c_str());
+    return kExitLoadFailed;
+  }
+  std::printf("%s\n", a.output.c_str());
+  return exit_code(m, a.in);
+}
+
+int run_check(const CheckArgs& a) {
+  LoadedInput m = load_input(a.in);
+  if (m.ok && !m.character) {
+    std::fprintf(stderr, "%s: error: not a character file (a JSON object with the key \"asekit_character\")\n",
+                 printable(a.in.path).c_str());
+    return kExitLoadFailed;
+  }
+  std::printf("%s: %zu errors, %zu warnings\n", printable(a.in.path).c_str(), m.diags.error_count(),
+              m.diags.warning_count());
+  return m.ok && !m.diags.has_errors() ? kExitOk : kExitLoadFailed;
+}
+
+}  // namespace
+
+void register_character(CLI::App& root, RunFn& run) {
+  CLI::App* cmd = root.add_subcommand("character", "Create or check a character file (docs/character.md)");
+  cmd->require_subcommand(1);
+
+  auto init = std::make_shared<InitArgs>();
+  CLI::App* i = cmd->add_subcommand("init", "A character with one clip per clip of MODEL");
+  i->add_option("MODEL", init->in.path, "Model file (.ase, .x, glTF)")->required();
+  i->add_option("-o,--output", init->output, "Character file to write (atomically); default: stdout");
+  i->callback([init, &run] { run = [init] { return run_init(*init); }; });
+
+  auto check = std::make_shared<CheckArgs>();
+  CLI::App* c = cmd->add_subcommand("check", "Diagnostics of a character file; exit 1 on any error");
+  add_input_options(*c, check->in, false);
+  c->callback([check, &run] { run = [check] { return run_check(*check); }; });
+}
+
+}  // namespace asekit::cli

@@ -1,0 +1,125 @@
+// asekit/character/loaded.h — a character file bound to its models: clips, events,
+// masks, attachments and hit volumes ready to play and draw (docs/character.md).
+//
+//   character::ModelCache cache;                      // optional, shared between characters
+//   character::LoadedCharacter c;
+//   if (character::load_character("tiny.character.json", {.cache = &cache}, c, diags)) {
+//     c.clips->sample(clip, clip_time_s, locals, worlds);     // asekit/anim/clip_set.h
+//     Mat4 pistol = character::attachment_world(c.attachments[0], worlds);
+//   }
+//
+// Loading reads the model and every animation source through load_model_file
+// (format by content), binds source tracks to model nodes BY NAME
+// (anim::ClipSet::map_nodes_by_name) and makes one anim::ClipView per character
+// clip, in the file's order: a view of its source clip's range, no key data
+// copied. Frames convert to seconds with the SOURCE scene's frames_per_second.
+//
+// Paths the file names are relative to its folder and must stay inside it or
+// one of LoadOptions::search_dirs (the CLI's --texture-dir folders) once
+// symlinks are resolved (scene/resolve.h resolve_contained).
+//
+// Bad input: every problem is a diagnostic "PATH:LINE:COLUMN" into the JSON
+// (codes "character.*"), the source files' own diagnostics are appended under
+// their paths. What fails is left out and the rest kept: a clip whose source or
+// frames are wrong plays the rest pose, an attachment or hit volume on an unknown
+// bone is dropped, a source that fails to load contributes no clips. Tracks of
+// a source whose nodes the model lacks are reported once per source (warning
+// "character.unbound-tracks") and ignored.
+//
+// Matrices: Scene::axes of the model (LoadOptions::axes), row-vector meaning
+// of core/math.h, i.e. world = parent * local in glm terms.
+// Thread safety: a LoadedCharacter is immutable after loading and may be
+// shared; ModelCache is synchronised.
+#pragma once
+
+#include <array>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "asekit/anim/clip_set.h"
+#include "asekit/character/character.h"
+#include "asekit/core/axes.h"
+#include "asekit/scene/scene.h"
+
+namespace asekit::character {
+
+// Models loaded once and shared: by canonical path and axes. Diagnostics of a
+// load are reported to the caller that loaded it first.
+class ModelCache {
+ public:
+  // The scene of `canonical_path` in `axes` (axes_from_format: the file's own),
+  // loaded on first use with textures resolved next to it and in `search_dirs`.
+  // Null when the file cannot be read or is not a model.
+  std::shared_ptr<const Scene> get(const std::string& canonical_path, Axes axes, bool axes_from_format,
+                                   const std::vector<std::string>& search_dirs, Diagnostics& diags);
+  std::size_t size() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<const Scene>> scenes_;
+};
+
+struct LoadOptions {
+  Axes axes = Axes::kMax;
+  bool axes_from_format = false;          // the model file's own convention (as the CLI without --axes)
+  std::vector<std::string> search_dirs;   // also allowed for paths the file names, and for textures
+  ModelCache* cache = nullptr;            // null: one private to this load
+};
+
+struct LoadedAttachment {
+  std::string name;
+  std::int32_t bone = kNone;       // model node
+  Mat4 offset{1.f};                // offset_matrix() of the attachment
+  std::shared_ptr<const Scene> model;               // shared through the ModelCache
+  std::shared_ptr<const anim::ClipSet> clips;       // the attached model's own clips
+};
+
+// A hit volume in world space (model axes): sphere (center, radius), box
+// (center, axes[i] = half extent i along the box's i-th axis) or capsule
+// (segment a..b, radius). Radii scale by the largest axis scale of the bone's world.
+struct WorldShape {
+  Shape shape = Shape::kSphere;
+  Vec3 center{0.f};
+  std::array<Vec3, 3> axes{};
+  Vec3 a{0.f}, b{0.f};
+  float radius = 0.f;
+};
+
+struct LoadedHitVolume {
+  std::size_t index = 0;           // into Character::hit_volumes
+  std::int32_t bone = kNone;       // model node
+};
+
+struct LoadedCharacter {
+  Character doc;
+  std::string path;                // the character file as given
+  std::string folder;              // its folder (canonical)
+  std::shared_ptr<const Scene> model;
+  std::shared_ptr<const anim::ClipSet> clips;  // view i = doc.clips[i]
+  // Per clip: the doc event index of each event id (ClipView::event_times_s order).
+  std::vector<std::vector<std::size_t>> event_ids;
+  std::vector<std::vector<std::int32_t>> masks;  // per doc mask: its model nodes, ascending
+  std::vector<LoadedAttachment> attachments;     // those whose model and bone bound
+  std::vector<LoadedHitVolume> hit_volumes;      // those whose bone bound
+
+  const Event& event(std::size_t clip, std::uint32_t id) const { return doc.clips[clip].events[event_ids[clip][id]]; }
+};
+
+// Reads and binds a character file. False (with an error) only when the file
+// cannot be read, is not a character, or its model cannot be loaded.
+bool load_character(const std::string& path, const LoadOptions& options, LoadedCharacter& out, Diagnostics& diags);
+
+// scale, then rotation (X, Y, Z Euler degrees, docs/character.md), then translation.
+Mat4 offset_matrix(const Vec3& translation, const Vec3& rotation_deg, float scale);
+
+// The attached model's root: bone world × offset. `worlds`: one per model node.
+Mat4 attachment_world(const LoadedAttachment& a, std::span<const Mat4> worlds);
+
+// A hit volume posed with its bone.
+WorldShape pose_hit_volume(const HitVolume& h, const Mat4& bone_world);
+
+}  // namespace asekit::character
