@@ -164,10 +164,9 @@ bool PoseRecipe::sample(std::size_t clip, double t, std::span<anim::NodeTransfor
   return set_->sample_local(clip, clip_time(clip, t), out);
 }
 
-bool PoseRecipe::evaluate(double time_s, std::span<Mat4> locals, std::span<Mat4> worlds) {
+bool PoseRecipe::evaluate(double clip_time_s, std::span<Mat4> locals, std::span<Mat4> worlds) {
   const anim::ClipSet& cs = *set_;
-  // Clip time on the command's clip (base_clip of create()).
-  const double t = time_s - cs.clips()[base_].start_s;
+  const double t = clip_time_s;
   if (!blend_.empty()) {
     std::vector<anim::BlendInput> in;
     for (std::size_t k = 0; k < blend_.size(); ++k) {
@@ -203,6 +202,29 @@ std::optional<PoseRecipe> make_recipe(const Scene& scene, const Clip* clip, cons
   const std::size_t base =
       clip && !scene.animation.clips.empty() ? static_cast<std::size_t>(clip - scene.animation.clips.data()) : 0;
   auto recipe = PoseRecipe::create(set, args, base);
+  failed = !recipe;
+  return recipe;
+}
+
+std::optional<PoseRecipe> make_recipe(const LoadedInput& input, std::int32_t clip, const PoseArgs& args,
+                                      bool& failed) {
+  failed = false;
+  if (!args.given()) return std::nullopt;
+  PoseNames names;
+  if (input.character) {
+    const Scene& model = *input.scene;
+    const auto& doc = input.character->doc;
+    for (std::size_t i = 0; i < doc.masks.size() && i < input.character->masks.size(); ++i) {
+      PoseNames::Mask m;
+      m.name = doc.masks[i].name;
+      m.weights.assign(model.nodes.size(), 0.f);
+      for (const std::int32_t node : input.character->masks[i])
+        if (node >= 0 && static_cast<std::size_t>(node) < model.nodes.size()) m.weights[node] = 1.f;
+      names.masks.push_back(std::move(m));
+    }
+    for (const auto& t : doc.transitions) names.transitions.push_back({t.from, t.to, t.duration_s});
+  }
+  auto recipe = PoseRecipe::create(input.clips, args, clip < 0 ? 0 : static_cast<std::size_t>(clip), names);
   failed = !recipe;
   return recipe;
 }

@@ -1,10 +1,10 @@
 // The pose options of `sample`, `mesh` and `render`: --blend, --layer and
 // --transition (docs/cli.md "Blending"), parsed once and evaluated per time.
 //
-// Times: the command's --time / --frame stay on the --clip's timeline (the first
-// clip's by default; with --transition, FROM's), as without these options; every
-// clip named here is sampled at the same CLIP time, the seconds since its own start
-// (looping clips wrap, one-shot clips hold their ends).
+// Times: the command resolves --time / --frame for its --clip as without these
+// options, giving a CLIP time (seconds since that clip's start); every clip named
+// here is sampled at that same clip time (with --transition it is FROM's), looping
+// clips wrap, one-shot clips hold their ends.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -17,6 +17,7 @@
 
 #include "asekit/anim/blend.h"
 #include "asekit/anim/clip_set.h"
+#include "cli_common.h"
 
 namespace asekit::cli {
 
@@ -56,9 +57,12 @@ class PoseRecipe {
   static std::optional<PoseRecipe> create(std::shared_ptr<const anim::ClipSet> set, const PoseArgs& args,
                                           std::size_t base_clip, const PoseNames& names = {});
 
-  // The pose at `time_s` of the base clip's timeline (source seconds): locals and
-  // worlds of set.node_count() entries, in the model's axes.
-  bool evaluate(double time_s, std::span<Mat4> locals, std::span<Mat4> worlds);
+  // The pose at clip time `clip_time_s` (seconds since the base clip's start; every
+  // clip named is sampled at this clip time): locals and worlds of set.node_count()
+  // entries, in the model's axes.
+  bool evaluate(double clip_time_s, std::span<Mat4> locals, std::span<Mat4> worlds);
+  // The base clip's start on its source timeline (scene seconds = clip time + this).
+  double base_start_s() const { return set_->clips()[base_].start_s; }
 
  private:
   struct Weighted {
@@ -93,4 +97,9 @@ std::shared_ptr<const Scene> borrow(const Scene& s);
 // (nullptr: the first); otherwise nullopt without a message. `failed` is set when
 // the options are bad (the message is printed).
 std::optional<PoseRecipe> make_recipe(const Scene& scene, const Clip* clip, const PoseArgs& args, bool& failed);
+// The same over a model or character file (cli_common.h load_input): a character's
+// masks and transition durations are used by name; `clip` is the --clip's view (-1:
+// none, then the first).
+std::optional<PoseRecipe> make_recipe(const LoadedInput& input, std::int32_t clip, const PoseArgs& args,
+                                      bool& failed);
 }  // namespace asekit::cli

@@ -110,7 +110,7 @@ int run_mesh(const MeshArgs& a) {
     locals.resize(s.nodes.size());
     worlds.resize(s.nodes.size());
     anim::PoseJob job{&s, clip, &bindings, time_s, {}, locals, worlds};
-    if (recipe ? !recipe->evaluate(time_s, locals, worlds) : !job.Run()) {
+    if (recipe ? !recipe->evaluate(time_s - recipe->base_start_s(), locals, worlds) : !job.Run()) {
       std::fprintf(stderr, "%s: error: cannot evaluate the pose at %g s\n", printable(a.in.path).c_str(), time_s);
       return kExitLoadFailed;
     }

@@ -210,7 +210,7 @@ int run_render(RenderArgs a) {
     if (bad_pose) return kExitUsage;
     auto shared = std::make_shared<PoseRecipe>(std::move(*recipe));
     r->set_pose([shared, scene](double time_s, std::span<Mat4> locals, std::span<Mat4> worlds) {
-      return shared->evaluate(time_s, locals, worlds);
+      return shared->evaluate(time_s - shared->base_start_s(), locals, worlds);
     });
   }
   const double fps = scene->time.frames_per_second > 0 ? scene->time.frames_per_second : 30.0;

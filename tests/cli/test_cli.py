@@ -192,6 +192,40 @@ if walk:
     rc, out, err = run('mesh', TINY4, '--blend', 'Walk=1,Jog=1', '--json')
     check('mesh --blend exits 0 with world-space buffers', rc == 0 and json.loads(out)['space'] == 'world', err)
 
+    # A character file's masks and transition durations, by name.
+    import shutil
+    import tempfile
+    cdir = tempfile.mkdtemp()
+    try:
+        shutil.copy(TINY4, os.path.join(cdir, 'tiny_4anim.x'))
+        char = os.path.join(cdir, 't.character.json')
+        with open(char, 'w') as f:
+            json.dump({'asekit_character': 1, 'name': 'T', 'model': 'tiny_4anim.x',
+                       'clips': [{'name': 'walk', 'source': 'Walk', 'start_frame': 0, 'end_frame': 30},
+                                 {'name': 'jog', 'source': 'Jog', 'start_frame': 0, 'end_frame': 90},
+                                 {'name': 'wave', 'source': 'Wave', 'start_frame': 0, 'end_frame': 90}],
+                       'masks': [{'name': 'upper', 'include': ['Bip01_Spine1'], 'exclude': []}],
+                       'transitions': [{'from': 'walk', 'to': 'jog', 'duration_s': 0.5}]}, f)
+
+        def char_pose(*args):
+            rc, out, err = run('sample', char, '--json', *args)
+            return ({n['name']: n for n in json.loads(out)['nodes']} if rc == 0 else None), err
+        got, err = char_pose('--clip', 'walk', '--time', '0.3', '--layer', 'upper=wave')
+        check('sample CHARACTER --layer MASK=CLIP uses the mask by name',
+              got is not None and wave is not None and max_diff(got, wave) < 1e-2, err)
+        jog025, _, _ = pose('--clip', 'Jog', '--time', '0.25')
+        mid, err = char_pose('--clip', 'walk', '--time', '0.45', '--transition', 'walk:jog@0.2')
+        check('sample CHARACTER --transition takes its 0.5 s duration',
+              mid is not None and jog025 is not None and max_diff(mid, jog025) > 1, err)
+        done, err = char_pose('--clip', 'walk', '--time', '0.45', '--transition', 'walk:jog@0.2',
+                              '--transition-duration', '0.25')
+        check('sample CHARACTER --transition-duration overrides it',
+              done is not None and jog025 is not None and max_diff(done, jog025) < 1e-2, err)
+        rc, _, err = run('sample', char, '--time', '0', '--layer', 'nosuchmask=wave')
+        check('sample CHARACTER --layer with an unknown mask is a usage error (2)', rc == 2, err)
+    finally:
+        shutil.rmtree(cdir, ignore_errors=True)
+
 # convert (glTF / OBJ), and reading glTF back
 import hashlib
 import shutil
