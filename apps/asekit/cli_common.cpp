@@ -19,6 +19,10 @@ void add_input_options(CLI::App& cmd, InputOptions& in, bool with_axes) {
   cmd.add_option("--texture-dir", in.texture_dirs,
                  "Extra folder to look for textures in (repeatable)");
   cmd.add_flag("--strict", in.strict, "Exit with 1 if any error diagnostic was reported");
+  cmd.add_option("--ticks-per-second", in.ticks_per_second,
+                 "X files: ticks per second of the animation keys, overriding AnimTicksPerSecond "
+                 "and the frame-keyed rule (docs/x-notes.md)")
+      ->check(CLI::PositiveNumber);
 }
 
 void add_time_options(CLI::App& cmd, TimeArgs& t, bool with_tick) {
@@ -57,6 +61,7 @@ Loaded load_model(const InputOptions& in) {
   ImportOptions opt;
   opt.model_path = in.path;
   opt.search_paths = in.texture_dirs;
+  opt.ticks_per_second = in.ticks_per_second;
   // Without --axes the output keeps the file's own convention (docs/cli.md):
   // the format is only known once the bytes are read, so ask for it then.
   const std::optional<Axes> axes = parse_axes(in.axes);

@@ -28,6 +28,7 @@ struct InputOptions {
   std::string axes = "";            // empty: the format's default
   std::vector<std::string> texture_dirs;
   bool strict = false;
+  double ticks_per_second = 0.0;    // X: overrides AnimTicksPerSecond; 0 = the file's
 };
 void add_input_options(CLI::App& cmd, InputOptions& in, bool with_axes);
 

@@ -220,13 +220,13 @@ void AnimImporter::import_tm_animation(const ase::TmAnimation& tm, std::int32_t 
     if (convert_track(tr, nt)) seen[c] = true;
   }
   if (!seen[0] && !seen[1] && !seen[2]) return;
-  // Components without a track are rebuilt from the rest decomposition, which
-  // cannot hold shear: say so rather than silently changing the node.
+  // Components without a track are rebuilt from the rest decomposition (a
+  // polar one, exact for every nonsingular local): say so when it is not.
   const float magnitude = std::max({1.f, std::abs(rest.scale.x), std::abs(rest.scale.y), std::abs(rest.scale.z)});
   if ((!seen[1] || !seen[2]) && rest.residual > 1e-3f * magnitude)
     diags_.warning("anim.rest-shear", tm.loc,
                    "local transform of " + quoted(scene_.nodes[node].name) +
-                       " has shear that S·R·T cannot represent; its untracked components drop it");
+                       " cannot be decomposed exactly (a zero scale); its untracked components approximate it");
   clip.tracks.push_back(std::move(nt));
 }
 

@@ -22,6 +22,8 @@ constexpr float kTinyLength2 = 1e-30f;
 // Largest difference between a matrix key and its S·R·T rebuild before the
 // lost shear is reported.
 constexpr float kShearTolerance = 1e-3f;
+// Below this last key tick a file without AnimTicksPerSecond is frame-keyed.
+constexpr std::uint64_t kFrameKeyedLimit = 240;
 
 std::string show(const std::string& s) { return "'" + printable(s) + "'"; }
 
@@ -84,12 +86,16 @@ class Importer {
   void import_animation();
   std::string resolve(const std::string& path, const x::Location& loc);
   std::int32_t add_material(const x::Material& m);
+  double choose_ticks_per_second();
 
   const x::Document& doc_;
   const ImportOptions& opt_;
   Diagnostics& diags_;
   Scene scene_;
   std::string model_dir_;
+  double tps_ = 4800.0;          // ticks per second used for every key (choose_ticks_per_second)
+  std::size_t alpha_zero_ = 0;  // materials whose faceColor alpha 0 was taken as opaque
+  x::Location alpha_zero_loc_;
   std::unordered_set<std::string> warned_paths_;
   NameIndex frame_names_, material_names_;
   // Per doc mesh: its Scene mesh, and the Scene material of each list entry.
@@ -105,7 +111,12 @@ Scene Importer::run() {
     model_dir_ = std::filesystem::path(opt_.model_path).parent_path().string();
     if (model_dir_.empty()) model_dir_ = ".";
   }
+  tps_ = choose_ticks_per_second();
   import_materials();
+  if (alpha_zero_ > 0)
+    report(diags_, Severity::kNote, "scene.x-alpha-zero", alpha_zero_loc_,
+           std::to_string(alpha_zero_) +
+               " material(s) with faceColor alpha 0 drawn opaque, as Direct3D draws them without alpha blending");
   create_nodes();
   scene_mesh_of_.assign(doc_.meshes.size(), kNone);
   for (std::size_t i = 0; i < doc_.meshes.size(); ++i) scene_mesh_of_[i] = build_mesh(i);
@@ -117,8 +128,33 @@ Scene Importer::run() {
   return std::move(scene_);
 }
 
+// Ticks per second: --ticks-per-second, else AnimTicksPerSecond, else
+// D3DX's 4800, except for FRAME-keyed files (docs/x-notes.md "Time"): no
+// AnimTicksPerSecond, keys on whole ticks, and a last key below 240 (the
+// animation would play for under 1/20 s at 4800, as Blitz3D's mak_running.x
+// with keys 0..23 does): then the keys are frames at 30 per second.
+double Importer::choose_ticks_per_second() {
+  if (opt_.ticks_per_second > 0.0 && std::isfinite(opt_.ticks_per_second)) return opt_.ticks_per_second;
+  if (doc_.has_ticks_per_second) return doc_.ticks_per_second > 0 ? doc_.ticks_per_second : 4800.0;
+  std::uint64_t last = 0;
+  std::size_t keys = 0;
+  x::Location where;
+  for (const x::AnimationSet& set : doc_.animation_sets)
+    for (const x::Animation& an : set.animations)
+      for (const x::AnimationKey& k : an.keys) {
+        for (const auto tick : k.ticks) last = std::max<std::uint64_t>(last, tick);
+        keys += k.ticks.size();
+        if (keys > 0 && where.loc.line == 0) where = k.loc;
+      }
+  if (keys < 3 || last == 0 || last >= kFrameKeyedLimit) return 4800.0;
+  report(diags_, Severity::kNote, "scene.x-frame-keys", where,
+         "no AnimTicksPerSecond and keys end at tick " + std::to_string(last) +
+             ": keys taken as frames at 30 per second (--ticks-per-second overrides)");
+  return 30.0;
+}
+
 void Importer::import_time() {
-  const double tps = doc_.ticks_per_second;
+  const double tps = tps_;
   TimeInfo& t = scene_.time;
   t.ticks_per_frame = std::max(1, static_cast<int>(std::lround(tps / 30.0)));
   t.frames_per_second = tps / t.ticks_per_frame;
@@ -144,7 +180,15 @@ std::int32_t Importer::add_material(const x::Material& m) {
   out.material_class = "X";
   out.diffuse = Vec3(m.face_color);
   out.ambient = out.diffuse;
+  // Direct3D blends only when the application turns alpha blending on, and
+  // the SDK viewers draw meshes opaque: alpha 0 (invisible under blending,
+  // never what an author means) is an unused field. Other alphas are kept as
+  // the transparency an application that blends would show (docs/x-notes.md).
   out.opacity = m.face_color.a;
+  if (out.opacity == 0.f) {
+    out.opacity = 1.f;
+    if (alpha_zero_++ == 0) alpha_zero_loc_ = m.loc;
+  }
   out.specular = m.specular;
   out.shine = std::clamp(m.power / 100.f, 0.f, 1.f);
   if (!std::isfinite(out.shine)) out.shine = 0.f;
@@ -558,7 +602,7 @@ void Importer::import_skin(std::size_t mi, std::int32_t scene_mesh) {
 }
 
 void Importer::import_animation() {
-  const double tps = doc_.ticks_per_second;
+  const double tps = tps_;
   for (std::size_t si = 0; si < doc_.animation_sets.size(); ++si) {
     const x::AnimationSet& set = doc_.animation_sets[si];
     Clip clip;
@@ -587,6 +631,7 @@ void Importer::import_animation() {
         t.rest_position = rest.position;
         t.rest_rotation = rest.rotation;
         t.rest_scale = rest.scale;
+        t.rest_scale_axis = rest.scale_axis;
         clip.tracks.push_back(std::move(t));
       }
       NodeTracks& t = clip.tracks[it->second];
@@ -618,8 +663,10 @@ void Importer::import_animation() {
           clear_quat(t.rotation);
           clear_vec(t.scale);
           clear_vec(t.position);
+          clear_quat(t.scale_axis);
         }
         bool warned_shear = false;
+        Quat prev_axis(1.f, 0.f, 0.f, 0.f);
         Quat prev(1.f, 0.f, 0.f, 0.f);
         for (const std::size_t i : order) {
           const float time = static_cast<float>(k.ticks[i] / tps);
@@ -645,11 +692,13 @@ void Importer::import_animation() {
           } else {
             Mat4 m;
             for (int r = 0; r < 4; ++r) m[r] = Vec4(v[4 * r], v[4 * r + 1], v[4 * r + 2], v[4 * r + 3]);
-            const TransformParts p = decompose(to_max(m));
+            // Polar: shear becomes a scale axis, continuous from key to key.
+            const TransformParts p = decompose(to_max(m), prev_axis);
+            prev_axis = p.scale_axis;
             if (p.residual > kShearTolerance && !warned_shear) {
               warned_shear = true;
               report(diags_, Severity::kWarning, "scene.matrix-key-shear", k.loc,
-                     "matrix keys hold shear that S·R·T cannot represent; it is lost");
+                     "matrix keys with a zero scale cannot be decomposed exactly; approximated");
             }
             Quat q = p.rotation;
             if (glm::dot(q, prev) < 0.f) q = -q;
@@ -660,8 +709,13 @@ void Importer::import_animation() {
             t.rotation.values.push_back(q);
             t.scale.times_s.push_back(time);
             t.scale.values.push_back(p.scale);
+            t.scale_axis.times_s.push_back(time);
+            t.scale_axis.values.push_back(p.scale_axis);
           }
         }
+        const auto& axes = t.scale_axis.values;
+        if (std::all_of(axes.begin(), axes.end(), [](const Quat& q) { return std::abs(q.w) > 1.f - 1e-7f; }))
+          t.scale_axis = QuatTrack{};
       }
     }
     if (spline)

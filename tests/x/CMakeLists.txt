@@ -1,4 +1,4 @@
 # X parser, X import and skinning: unit tests, fixtures, corpus invariants, robustness.
 asekit_test(test_x
-  SOURCES test_x_parser.cpp test_x_robustness.cpp test_x_corpus.cpp test_skinning.cpp test_x_fast_path.cpp
+  SOURCES test_x_parser.cpp test_x_robustness.cpp test_x_corpus.cpp test_skinning.cpp test_x_fast_path.cpp test_x_time_alpha.cpp
   DEPS asekit_x asekit_scene asekit_anim)

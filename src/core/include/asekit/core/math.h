@@ -43,4 +43,24 @@ inline Vec3 transform_dir(const Mat4& m, const Vec3& d) { return Vec3(m * Vec4(d
 // Determinant of the upper 3x3: negative for mirrored transforms.
 inline float det3(const Mat4& m) { return glm::determinant(glm::mat3(m)); }
 
+// Polar decomposition of a 3x3 matrix in glm's column-vector sense:
+//   a = rotation · axes · diag(scale) · axesᵀ
+// with `rotation` and `axes` proper rotations (det +1) and the symmetric
+// stretch axes·diag(scale)·axesᵀ. A mirrored matrix (det < 0) gets all three
+// scale factors negated so `rotation` stays proper (as 3ds Max's own
+// decomposition does). Exact for every matrix with no zero scale; a zero
+// scale keeps a rotation completed to an orthonormal basis. Non-finite input
+// gives the identity. The eigenvector frame is not unique (order, sign, and
+// any frame within equal scale factors): the result is the one closest to
+// `prefer_axes` (identity by default), and `prefer_axes` itself when it
+// diagonalises the stretch within rounding, so a stretch-free matrix gets
+// identity axes and the same matrix sampled over time gets continuous axes.
+// Computed in double precision. Thread-safe (pure).
+struct Polar {
+  glm::mat3 rotation{1.f};
+  glm::mat3 axes{1.f};
+  Vec3 scale{1.f};
+};
+Polar polar_decompose(const glm::mat3& a, const glm::mat3& prefer_axes = glm::mat3(1.f));
+
 }  // namespace asekit

@@ -138,12 +138,16 @@ inline Mat4 compose_local(const Vec3& position, const Quat& rotation, const Vec3
   return out;
 }
 
-// Decomposition of a Max-convention affine matrix into compose_local's parts:
-// identity scale axis, scale = length of each row; a mirrored matrix (negative
-// determinant) gets all three scale factors negated so the rotation stays
-// proper (as 3ds Max's own decomposition does). Shear cannot be represented:
-// `residual` is the largest absolute difference between the input's upper 3x3
-// and the recomposed one (0 for an exact S·R).
+// Decomposition of a Max-convention affine matrix into compose_local's parts
+// by a polar decomposition (M = Stretch · Q, docs/ase-format.md): the
+// symmetric stretch becomes scale along scale_axis, so every nonsingular
+// matrix, sheared ones included, is reproduced exactly. A mirrored matrix
+// (negative determinant) gets all three scale factors negated so the rotation
+// stays proper (as 3ds Max's own decomposition does). The scale axis is the
+// identity whenever the stretch is along the principal directions, otherwise
+// the frame closest to `prefer_axis` (pass the previous key's axis for a
+// continuous track). `residual` is the largest absolute difference between the
+// input's upper 3x3 and the recomposed one (rounding only, or a zero scale).
 struct TransformParts {
   Vec3 position{0.f};
   Quat rotation{1.f, 0.f, 0.f, 0.f};
@@ -152,24 +156,17 @@ struct TransformParts {
   float residual = 0.f;
 };
 
-inline TransformParts decompose(const Mat4& m) {
+inline TransformParts decompose(const Mat4& m, const Quat& prefer_axis = Quat(1.f, 0.f, 0.f, 0.f)) {
   TransformParts parts;
   parts.position = Vec3(m[3]);
-  const Vec3 rows[3] = {Vec3(m[0]), Vec3(m[1]), Vec3(m[2])};
-  const float sign = det3(m) < 0.f ? -1.f : 1.f;
-  bool degenerate = false;
-  for (int i = 0; i < 3; ++i) {
-    const float len = glm::length(rows[i]);
-    parts.scale[i] = sign * len;
-    if (!(len > 1e-12f)) degenerate = true;
-  }
-  if (!degenerate) {
-    // Gram–Schmidt: the rows of a scaled rotation are orthogonal already; this
-    // only absorbs the file's rounding.
-    const Vec3 x = glm::normalize(rows[0] / parts.scale.x);
-    const Vec3 y1 = rows[1] / parts.scale.y;
-    const Vec3 y = glm::normalize(y1 - glm::dot(y1, x) * x);
-    parts.rotation = rotation_from_matrix(mat_from_rows(x, y, glm::cross(x, y), Vec3(0.f)));
+  // In glm's terms the upper 3x3 is Qᵀ · Uᵀ·S·U: rotation = Qᵀ, axes = Uᵀ,
+  // and compose_local builds Qᵀ from conjugate(rotation), Uᵀ from conjugate(scale_axis).
+  const Polar p = polar_decompose(glm::mat3(m), glm::mat3_cast(glm::conjugate(prefer_axis)));
+  parts.rotation = glm::normalize(glm::conjugate(glm::quat_cast(p.rotation)));
+  parts.scale = p.scale;
+  if (p.axes != glm::mat3(1.f)) {
+    parts.scale_axis = glm::normalize(glm::conjugate(glm::quat_cast(p.axes)));
+    if (glm::dot(parts.scale_axis, prefer_axis) < 0.f) parts.scale_axis = -parts.scale_axis;
   }
   const Mat4 back = compose_local(parts.position, parts.rotation, parts.scale, parts.scale_axis);
   for (int c = 0; c < 3; ++c)

@@ -80,6 +80,9 @@ struct ImportOptions {
   std::string model_path;                 // the file's path, for resolving textures
   std::vector<std::string> search_paths;  // extra folders for textures (never read outside these and the model's folder)
   bool resolve_textures = true;
+  // X only: ticks per second for every key, overriding AnimTicksPerSecond and
+  // the frame-keyed rule (docs/x-notes.md "Time"); 0 = from the file.
+  double ticks_per_second = 0.0;
 };
 
 Scene import_ase(const ase::Document& doc, const ImportOptions& options, Diagnostics& diags);

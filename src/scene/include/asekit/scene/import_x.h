@@ -47,7 +47,8 @@
 //     the set's 0-based position in the file) when unnamed. Times = tick /
 //     AnimTicksPerSecond (4800 when absent, as D3DX plays). Keys: type 0
 //     quaternion (w, x, y, z), type 1 scale, 2 position, 3/4 matrices decomposed
-//     into S/R/T keys (warning "scene.matrix-key-shear" when shear is lost);
+//     by a polar decomposition into S/R/T keys plus scale-axis keys where they
+//     carry shear (exact; warning "scene.matrix-key-shear" for a zero scale);
 //     interpolation linear / shortest-arc slerp (AnimationOptions spline:
 //     warning "scene.spline", linear used). A clip spans the first to the last
 //     key time of its tracks. Frames without keys keep FrameTransformMatrix.
