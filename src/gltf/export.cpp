@@ -29,6 +29,13 @@ using Json = nlohmann::ordered_json;
 
 constexpr int kFloat = 5126, kUByte = 5121, kUShort = 5123, kUInt = 5125;
 constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
+// The animation sample budget (node samples for the whole export): at least
+// this many, else this many per key of the input.
+constexpr std::size_t kMinSampleBudget = std::size_t{1} << 20;
+constexpr std::size_t kSamplesPerKey = 256;
+// GLB stores its lengths as 32-bit (glTF 2.0 "GLB File Format Specification").
+constexpr std::size_t kMaxGlbBytes = 0xFFFFFFFFu;
+
 // Below this a local's upper 3x3 is taken as exactly T·R·S (shear-free).
 constexpr float kTrsResidual = 1e-4f;
 
@@ -742,25 +749,56 @@ void Builder::skins() {
 
 // ---- animation ---------------------------------------------------------------
 
-void collect_times(const std::vector<float>& t, std::vector<double>& out) { out.insert(out.end(), t.begin(), t.end()); }
+// Key times, plus for sampled tracks the start of the last step before each
+// wide gap (the value holds until there: anim's sampled_u), so LINEAR output
+// at these times alone reproduces the track.
+template <class Track>
+void collect_times(const Track& tr, std::vector<double>& out) {
+  out.insert(out.end(), tr.times_s.begin(), tr.times_s.end());
+  if (tr.interp != Interp::kSampled || !(tr.step_s > 0.f)) return;
+  for (std::size_t k = 1; k < tr.times_s.size(); ++k)
+    if (tr.times_s[k] - tr.times_s[k - 1] > 1.5f * tr.step_s) out.push_back(double(tr.times_s[k]) - tr.step_s);
+}
+
+// The uniform sample grid costs (samples × animated nodes) for each clip; the
+// whole export shares one budget proportional to the input (its key count),
+// so a file with a few keys far apart cannot ask for gigabytes.
+std::size_t sample_budget(const Scene& scene) {
+  std::size_t keys = 0;
+  for (const Clip& c : scene.animation.clips)
+    for (const NodeTracks& t : c.tracks)
+      keys += t.position.times_s.size() + t.rotation.times_s.size() + t.scale.times_s.size() +
+              t.scale_axis.times_s.size();
+  return std::max<std::size_t>(kMinSampleBudget, kSamplesPerKey * keys);
+}
+
+// Whether a track's keys alone, played LINEAR, miss its curve: only such
+// channels need the uniform grid (linear / sampled keys are exact at the keys).
+bool needs_grid(const NodeTracks& t) {
+  const auto curved = [](Interp i) { return i == Interp::kTcb || i == Interp::kBezier; };
+  return curved(t.position.interp) || curved(t.rotation.interp) || curved(t.scale.interp) || !t.scale_axis.empty();
+}
 
 void Builder::animations() {
   const double rate = opt_.sample_rate > 0.0 ? opt_.sample_rate
                       : scene_.time.frames_per_second > 0.0 ? scene_.time.frames_per_second
                                                             : 30.0;
+  std::size_t budget = sample_budget(scene_);
   std::vector<Mat4> locals(scene_.nodes.size()), worlds(scene_.nodes.size());
   for (std::size_t ci = 0; ci < scene_.animation.clips.size(); ++ci) {
     const Clip& clip = scene_.animation.clips[ci];
     const double t0 = std::isfinite(clip.start_s) ? clip.start_s : 0.0;
     const double t1 = std::isfinite(clip.end_s) && clip.end_s > t0 ? clip.end_s : t0;
     // Sample times: every key inside the clip (linear keys are then exact)
-    // plus a uniform grid for the curves between (TCB, Bezier, steps).
+    // plus a uniform grid for the curves between (TCB, Bezier, scale axes).
     std::vector<double> times = {t0, t1};
+    bool grid_wanted = false;
     for (const NodeTracks& tr : clip.tracks) {
-      collect_times(tr.position.times_s, times);
-      collect_times(tr.rotation.times_s, times);
-      collect_times(tr.scale.times_s, times);
-      collect_times(tr.scale_axis.times_s, times);
+      collect_times(tr.position, times);
+      collect_times(tr.rotation, times);
+      collect_times(tr.scale, times);
+      collect_times(tr.scale_axis, times);
+      grid_wanted = grid_wanted || needs_grid(tr);
       // Held keys jump: a sample just before each key keeps the step sharp.
       if (tr.position.interp == Interp::kStep || tr.rotation.interp == Interp::kStep ||
           tr.scale.interp == Interp::kStep) {
@@ -769,9 +807,21 @@ void Builder::animations() {
         for (float k : tr.scale.times_s) times.push_back(double(k) - 1e-4);
       }
     }
+    for (const SettingsTrack& st : clip.settings)
+      for (const SettingsKey& k : st.keys) times.push_back(k.time_s);
     const double span = t1 - t0;
-    const std::size_t grid = static_cast<std::size_t>(std::min(1e6, std::floor(span * rate)));
-    for (std::size_t k = 1; k < grid; ++k) times.push_back(t0 + double(k) / rate);
+    std::size_t grid = grid_wanted ? static_cast<std::size_t>(std::min(1e9, std::floor(span * rate))) : 0;
+    const std::size_t per_sample = std::max<std::size_t>(1, clip.tracks.size());
+    const std::size_t affordable = budget / per_sample > times.size() ? budget / per_sample - times.size() : 0;
+    double step = 1.0 / rate;
+    if (grid > affordable) {
+      warn("clip \"" + printable(clip.name) + "\": resampling grid limited to " + std::to_string(affordable) +
+           " samples (input-proportional budget); curves between keys are coarser");
+      grid = affordable;
+      step = grid > 0 ? span / static_cast<double>(grid) : span;
+    }
+    budget -= std::min(budget, (times.size() + grid) * per_sample);
+    for (std::size_t k = 1; k < grid; ++k) times.push_back(t0 + double(k) * step);
     std::erase_if(times, [&](double t) { return !(t >= t0 && t <= t1); });
     std::sort(times.begin(), times.end());
     // Merge times closer than float precision of the output.
@@ -1037,6 +1087,12 @@ ExportResult Builder::run() {
       glb.append(reinterpret_cast<const char*>(&x), 4);  // glTF is little-endian, as are asekit's targets
     };
     const std::size_t total = 12 + 8 + json.size() + (bin_.empty() ? 0 : 8 + bin_.size());
+    if (total > std::min(kMaxGlbBytes, opt_.max_glb_bytes)) {
+      result_.error = "the GLB would be " + std::to_string(total) +
+                      " bytes, over the format's 4 GiB limit (its lengths are 32-bit); write .gltf instead";
+      result_.files.clear();
+      return std::move(result_);
+    }
     glb.reserve(total);
     u32(0x46546C67u);  // "glTF"
     u32(2);

@@ -54,8 +54,15 @@ struct ExportOptions {
   // Animation resampling: samples per second on top of every key time (0: the
   // scene's frames_per_second). Linear / sampled keys are reproduced exactly;
   // TCB / Bezier curves within the tolerance of docs/gltf.md at the default.
+  // The whole export's resampling shares one budget proportional to the input
+  // (256 node samples per key, at least 2^20): a clip whose grid would exceed
+  // it gets a coarser grid and a warning. Only clips with curves (TCB,
+  // Bezier, scale axes) get a grid at all.
   double sample_rate = 0.0;
   std::string generator = "asekit";
+  // .glb: a file larger than this (and always than 4 GiB − 1, GLB's 32-bit
+  // lengths) is refused with `error` rather than written with a wrapped header.
+  std::size_t max_glb_bytes = 0xFFFFFFFFu;
 };
 
 struct OutputFile {
