@@ -12,6 +12,8 @@ packages=(
   libepoxy-dev libegl-dev libgl-dev libstb-dev libgl1-mesa-dri libegl-mesa0
   # Viewer: GLFW window, Dear ImGui, Xvfb for its tests
   libglfw3-dev libimgui-dev xvfb xauth
+  # Another glTF reader for the tests: f3d (VTK's glTF importer) draws the skinned exports
+  f3d
 )
 if [[ "${ASEKIT_WITH_ASSIMP:-0}" == 1 ]]; then
   packages+=(libassimp-dev assimp-utils)  # only for the side-by-side benchmark

@@ -177,6 +177,7 @@ class Builder {
   void cameras_and_lights();
   void skins();
   int skeleton_root(std::int32_t root);
+  Mat4 rest_rebind(const Skin& sk) const;
   void animations();
   void settings_channels(const Clip& clip, const std::vector<double>& times, const std::function<int()>& input,
                          Json& samplers, Json& channels);
@@ -676,6 +677,30 @@ int Builder::skeleton_root(std::int32_t root) {
   return k;
 }
 
+// The rest skinning matrix (joint world · inverse bind) of the joint with
+// the largest total weight, when it is finite, invertible and keeps the
+// winding; the identity otherwise (and for a mesh already at its bind pose).
+Mat4 Builder::rest_rebind(const Skin& sk) const {
+  std::vector<double> total(sk.joints.size(), 0.0);
+  for (std::size_t v = 0; v < sk.joint_indices.size() && v < sk.joint_weights.size(); ++v)
+    for (int i = 0; i < 4; ++i)
+      if (sk.joint_indices[v][i] < total.size()) total[sk.joint_indices[v][i]] += sk.joint_weights[v][i];
+  const auto best = std::max_element(total.begin(), total.end());
+  if (best == total.end()) return Mat4(1.f);
+  const std::int32_t joint = sk.joints[static_cast<std::size_t>(best - total.begin())];
+  if (joint < 0 || static_cast<std::size_t>(joint) >= scene_.nodes.size()) return Mat4(1.f);
+  const Mat4 m = scene_.nodes[static_cast<std::size_t>(joint)].world * sk.offsets[static_cast<std::size_t>(best - total.begin())];
+  const float det = glm::determinant(glm::mat3(m));
+  for (int c = 0; c < 4; ++c)
+    if (!std::isfinite(m[c].x) || !std::isfinite(m[c].y) || !std::isfinite(m[c].z) || !std::isfinite(m[c].w))
+      return Mat4(1.f);
+  if (!(det > 1e-6f) || std::abs(m[0][3]) + std::abs(m[1][3]) + std::abs(m[2][3]) > 0.f) return Mat4(1.f);
+  Mat4 d = m - Mat4(1.f);
+  float off = 0.f;
+  for (int c = 0; c < 4; ++c) off = std::max({off, std::abs(d[c].x), std::abs(d[c].y), std::abs(d[c].z)});
+  return off < 1e-6f ? Mat4(1.f) : m;
+}
+
 // Skinned meshes go to extra ROOT nodes without a transform: glTF ignores the
 // transform of a skinned mesh node (as asekit does) and the validator warns
 // when such a node is not a root or has one.
@@ -726,6 +751,16 @@ void Builder::skins() {
       }
       joints.push_back(static_cast<int>(nodes_.size() - 1));
     }
+    // Other readers (VTK, so f3d) bound and clip a skinned mesh by its
+    // un-skinned POSITIONs: where the rest frames are not the bind pose
+    // (tiny.x holds a walk frame) those lie away from what is drawn and
+    // whole limbs fall outside the clipping range. Moving the vertices by the
+    // rest skinning matrix of the most-weighted joint, and its inverse into
+    // every inverse bind matrix, keeps the skinning exact and puts the
+    // un-skinned mesh where the skinned one is drawn.
+    const Mat4 rebind = rest_rebind(sk);
+    const Mat4 unbind = glm::inverse(rebind);
+    for (Mat4& m : ibm) m = m * unbind;
     Json skin = {{"joints", joints},
                  {"inverseBindMatrices",
                   add_accessor(add_view(ibm.data(), ibm.size() * sizeof(Mat4), 0), kFloat, ibm.size(), "MAT4")}};
@@ -734,8 +769,14 @@ void Builder::skins() {
       skin["skeleton"] = w != skeleton_root_of_.end() ? w->second : root;
     }
     if (owner != kNone) skin["name"] = scene_.nodes[static_cast<std::size_t>(owner)].name;
+    if (rebind != Mat4(1.f)) {
+      Json rb = Json::array();
+      for (int c = 0; c < 16; ++c) rb.push_back(num(rebind[c / 4][c % 4]));
+      skin["extras"] = {{"asekit", {{"rebind", std::move(rb)}}}};
+    }
     skins_.push_back(std::move(skin));
-    const int k = mesh(sk.mesh, false, true);
+    const bool moved = rebind != Mat4(1.f);
+    const int k = moved ? mesh(sk.mesh, false, true, &rebind, -2 - static_cast<int>(si)) : mesh(sk.mesh, false, true);
     if (k < 0) continue;
     Json node = {{"name", (owner != kNone ? scene_.nodes[static_cast<std::size_t>(owner)].name : std::string("mesh")) +
                               ".skinned"},

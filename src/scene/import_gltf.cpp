@@ -1148,6 +1148,23 @@ std::pair<std::int32_t, std::int32_t> Importer::build_mesh(std::uint64_t gm, std
   const Json& gmesh = array("meshes")[static_cast<std::size_t>(gm)];
   const std::string mpath = "/meshes/" + std::to_string(gm);
   const Json* prims = member(gmesh, "primitives");
+  // asekit's exports move a skinned mesh by its skin's extras.asekit.rebind
+  // (and its inverse into the inverse bind matrices) for other readers' sake:
+  // undone here, so the rest mesh and the offsets come back as they were.
+  Mat4 rebind(1.f);
+  if (gskin >= 0)
+    if (const Json* ax = asekit_extras(array("skins")[static_cast<std::size_t>(gskin)]))
+      if (const Json* rb = member(*ax, "rebind"); rb && rb->is_array() && rb->size() == 16) {
+        Mat4 m(1.f);
+        bool ok = true;
+        for (int c = 0; c < 16; ++c) {
+          ok = ok && (*rb)[static_cast<std::size_t>(c)].is_number();
+          if (ok) m[c / 4][c % 4] = (*rb)[static_cast<std::size_t>(c)].get<float>();
+        }
+        if (ok && finite(m) && std::abs(glm::determinant(glm::mat3(m))) > 1e-12f) rebind = m;
+      }
+  const Mat4 unbind = glm::inverse(rebind);
+  const glm::mat3 unbind_n = glm::transpose(glm::mat3(rebind));
   if (!prims || !prims->is_array()) {
     error("gltf.mesh", mpath + "/primitives", "missing or not an array");
     return result;
@@ -1223,6 +1240,11 @@ std::pair<std::int32_t, std::int32_t> Importer::build_mesh(std::uint64_t gm, std
       error("gltf.accessor", ppath + "/attributes/POSITION", "not VEC3; primitive dropped");
       continue;
     }
+    if (rebind != Mat4(1.f))
+      for (std::size_t v = 0; v + 2 < pos.size(); v += 3) {
+        const Vec3 q = transform_point(unbind, Vec3(pos[v], pos[v + 1], pos[v + 2]));
+        pos[v] = q.x, pos[v + 1] = q.y, pos[v + 2] = q.z;
+      }
     if (n > std::numeric_limits<std::uint32_t>::max() / 2) continue;
     std::vector<std::uint32_t> idx;
     if (const Json* ij = member(p, "indices")) {
@@ -1297,6 +1319,11 @@ std::pair<std::int32_t, std::int32_t> Importer::build_mesh(std::uint64_t gm, std
         error("gltf.accessor", ppath + "/attributes/NORMAL", "unusable (not VEC3 or count differs); primitive dropped");
         continue;
       }
+      if (rebind != Mat4(1.f))
+        for (std::size_t v = 0; v + 2 < nor.size(); v += 3) {
+          const Vec3 q = glm::normalize(unbind_n * Vec3(nor[v], nor[v + 1], nor[v + 2]));
+          if (std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z)) nor[v] = q.x, nor[v + 1] = q.y, nor[v + 2] = q.z;
+        }
     }
     const std::string group = attrs->dump(-1, ' ', false, Json::error_handler_t::replace) + "|" +
                               (member(p, "targets") ? member(p, "targets")->dump(-1, ' ', false, Json::error_handler_t::replace) : "");
@@ -1513,6 +1540,7 @@ std::pair<std::int32_t, std::int32_t> Importer::build_mesh(std::uint64_t gm, std
       if (node != kNone && !ibm.empty()) {
         for (int c = 0; c < 4; ++c)
           for (int r = 0; r < 4; ++r) m[c][r] = ibm[k * 16 + static_cast<std::size_t>(c * 4 + r)];
+        m = m * rebind;
         if (!finite(m)) m = Mat4(1.f);
       }
       if (node == kNone && rest == kNone) rest = static_cast<std::int32_t>(k);

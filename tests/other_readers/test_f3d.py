@@ -1,0 +1,109 @@
+#!/usr/bin/env python3
+"""Skinned exports drawn by another glTF reader: f3d (VTK's glTF importer) under
+Xvfb. For each skinned corpus model, `asekit convert` writes the GLB and an OBJ
+of the same static pose (asekit skins it on the CPU); f3d draws both with one
+camera fitted to the OBJ's bounds, and the figure's silhouettes must agree
+(intersection over union of the alpha masks >= 0.9). VTK bounds and clips a
+skinned mesh by its un-skinned positions, so an export whose un-skinned mesh
+lies away from the drawn pose loses whole limbs (tiny.x: head, arm, leg).
+
+Usage: test_f3d.py ASEKIT CORPUS_DIR. Without f3d or xvfb-run it skips
+(exit 77) unless CI=true, where it fails."""
+import os, shutil, struct, subprocess, sys, tempfile, zlib
+
+MODELS = ["directx-sdk/Media/Tiny/tiny.x", "directx-sdk/Direct3D/MultiAnimation/tiny_4anim.x",
+          "assimp/models/X/test.x", "blitz3d/zenith/scare/models/pistol/pistol.x"]
+SIZE = 160
+MIN_IOU = 0.9
+
+
+def png_alpha(path):
+    """Alpha mask (list of rows of bools) of an 8-bit RGBA, non-interlaced PNG."""
+    d = open(path, "rb").read()
+    i, idat = 8, b""
+    while i < len(d):
+        n, kind = struct.unpack(">I4s", d[i:i + 8])
+        if kind == b"IHDR":
+            w, h, depth, ctype = struct.unpack(">IIBB", d[i + 8:i + 18])
+        if kind == b"IDAT":
+            idat += d[i + 8:i + 8 + n]
+        i += 12 + n
+    assert depth == 8 and ctype == 6, "expected RGBA8 from f3d --no-background"
+    raw, bpp, pos = zlib.decompress(idat), 4, 0
+    prev, rows = bytearray(w * 4), []
+    for _ in range(h):
+        f, line = raw[pos], bytearray(raw[pos + 1:pos + 1 + w * bpp])
+        pos += 1 + w * bpp
+        for x in range(len(line)):
+            a = line[x - bpp] if x >= bpp else 0
+            b, c = prev[x], (prev[x - bpp] if x >= bpp else 0)
+            if f == 1: line[x] = (line[x] + a) & 255
+            elif f == 2: line[x] = (line[x] + b) & 255
+            elif f == 3: line[x] = (line[x] + (a + b) // 2) & 255
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append([line[x * 4 + 3] > 0 for x in range(w)])
+        prev = line
+    return rows
+
+
+def obj_bounds(path):
+    lo, hi = [1e30] * 3, [-1e30] * 3
+    for line in open(path):
+        if line.startswith("v "):
+            v = [float(t) for t in line.split()[1:4]]
+            lo = [min(a, b) for a, b in zip(lo, v)]
+            hi = [max(a, b) for a, b in zip(hi, v)]
+    return lo, hi
+
+
+def render(f3d_args, model, out):
+    cmd = ["xvfb-run", "-a", "f3d", "--no-background", "--resolution=%d,%d" % (SIZE, SIZE), "--output=" + out]
+    subprocess.run(cmd + f3d_args + [model], check=True, timeout=120, capture_output=True)
+    return png_alpha(out)
+
+
+def main():
+    asekit, corpus = sys.argv[1], sys.argv[2]
+    ci = os.environ.get("CI") == "true"
+    missing = [t for t in ("f3d", "xvfb-run") if shutil.which(t) is None]
+    if missing:
+        print("missing:", " ".join(missing))
+        return 1 if ci else 77
+    failures, checked = [], 0
+    with tempfile.TemporaryDirectory(prefix="asekit_f3d_") as tmp:
+        for rel in MODELS:
+            src = os.path.join(corpus, rel)
+            if not os.path.exists(src):
+                if ci:
+                    failures.append(rel + ": missing from the corpus")
+                continue
+            stem = os.path.join(tmp, os.path.basename(rel).replace(".", "_"))
+            for ext in (".glb", ".obj"):
+                subprocess.run([asekit, "convert", src, "-o", stem + ext], check=True, capture_output=True)
+            lo, hi = obj_bounds(stem + ".obj")
+            c = [(a + b) / 2 for a, b in zip(lo, hi)]
+            r = max(1e-6, max(b - a for a, b in zip(lo, hi)))
+            camera = ["--camera-focal-point=%g,%g,%g" % tuple(c), "--camera-view-up=0,1,0",
+                      "--camera-position=%g,%g,%g" % (c[0], c[1], c[2] + 3 * r), "--camera-view-angle=30"]
+            glb = render(camera, stem + ".glb", stem + "_glb.png")
+            ref = render(camera, stem + ".obj", stem + "_obj.png")
+            both = sum(a and b for ra, rb in zip(glb, ref) for a, b in zip(ra, rb))
+            either = sum(a or b for ra, rb in zip(glb, ref) for a, b in zip(ra, rb))
+            iou = both / either if either else 0.0
+            checked += 1
+            print("%-50s f3d silhouette IoU %.3f (%d / %d px)" % (rel, iou, both, either))
+            if iou < MIN_IOU:
+                failures.append("%s: IoU %.3f < %.2f" % (rel, iou, MIN_IOU))
+    for f in failures:
+        print("FAIL:", f)
+    if checked == 0:
+        print("no model checked")
+        return 1
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
