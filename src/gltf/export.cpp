@@ -128,6 +128,24 @@ Trs decompose_trs(const Mat4& m) {
   return out;
 }
 
+// A local as the stretch chain's parts: local = T · R · V · diag(s) · Vᵀ
+// (core/math.h polar_decompose), V the frame closest to `prefer`.
+struct Chain {
+  Vec3 t{0.f};
+  Quat r{1.f, 0.f, 0.f, 0.f}, v{1.f, 0.f, 0.f, 0.f};
+  Vec3 s{1.f};
+};
+Chain decompose_chain(const Mat4& m, const Quat& prefer) {
+  Chain c;
+  c.t = finite3(Vec3(m[3])) ? Vec3(m[3]) : Vec3(0.f);
+  const Polar p = polar_decompose(glm::mat3(m), glm::mat3_cast(prefer));
+  c.r = glm::normalize(glm::quat_cast(p.rotation));
+  c.v = glm::normalize(glm::quat_cast(p.axes));
+  if (glm::dot(c.v, prefer) < 0.f) c.v = -c.v;
+  c.s = p.scale;
+  return c;
+}
+
 class Builder {
  public:
   Builder(const Scene& s, const ExportOptions& o) : scene_(s), opt_(o) {}
@@ -182,6 +200,7 @@ class Builder {
   void settings_channels(const Clip& clip, const std::vector<double>& times, const std::function<int()>& input,
                          Json& samplers, Json& channels);
   Json node_json(std::int32_t i);
+  bool needs_chain(std::int32_t i) const;
 
   const Scene& scene_;
   const ExportOptions& opt_;
@@ -208,6 +227,17 @@ class Builder {
   // locals (identity for almost every node). See node_json().
   std::vector<Mat4> shear_;
   std::vector<bool> baked_;
+  // Animated nodes with a stretch axis (or shear) TRS cannot hold: the node
+  // keeps T·R, a child ".stretch" (role "stretch") carries V·S and its child
+  // ".unstretch" (role "unstretch") Vᵀ, with the mesh and children; their
+  // glTF indices (−1: no chain). docs/gltf.md "Stretch axes".
+  std::vector<int> stretch_mid_, stretch_tip_;
+  std::vector<Json> chain_nodes_;
+  int tip(std::int32_t i) const {
+    return i >= 0 && static_cast<std::size_t>(i) < stretch_tip_.size() && stretch_tip_[static_cast<std::size_t>(i)] >= 0
+               ? stretch_tip_[static_cast<std::size_t>(i)]
+               : i;
+  }
   Mat4 effective_local(std::size_t i, const Mat4& local) const {
     const std::int32_t p = scene_.nodes[i].parent;
     return p >= 0 && static_cast<std::size_t>(p) < shear_.size() ? shear_[static_cast<std::size_t>(p)] * local : local;
@@ -554,6 +584,22 @@ void put_trs(Json& j, const Trs& t) {
   if (t.s != Vec3(1.f)) j["scale"] = vec({t.s.x, t.s.y, t.s.z});
 }
 
+// An animated node needs the stretch chain when a track carries a scale
+// axis, or its rest local has shear TRS cannot hold (beyond rounding).
+bool Builder::needs_chain(std::int32_t i) const {
+  const auto ui = static_cast<std::size_t>(i);
+  const Mat4 eff = effective_local(ui, scene_.nodes[ui].local);
+  if (!(std::abs(det3(eff)) > 1e-20f)) return false;
+  const Trs trs = decompose_trs(eff);
+  const glm::mat3 e3(eff);
+  const float scale_sum = glm::length(e3[0]) + glm::length(e3[1]) + glm::length(e3[2]);
+  if (trs.residual > kTrsResidual * std::max(1.f, scale_sum)) return true;
+  for (const Clip& c : scene_.animation.clips)
+    for (const NodeTracks& t : c.tracks)
+      if (t.node == i && !t.scale_axis.empty()) return true;
+  return false;
+}
+
 Json Builder::node_json(std::int32_t i) {
   const Node& n = scene_.nodes[static_cast<std::size_t>(i)];
   Json j = {{"name", n.name}};
@@ -594,7 +640,7 @@ Json Builder::node_json(std::int32_t i) {
       if (k >= 0) {
         j["mesh"] = k;
         if (morph_targets_[static_cast<std::size_t>(n.mesh)] > 0 && morph_node_[static_cast<std::size_t>(n.mesh)] < 0)
-          morph_node_[static_cast<std::size_t>(n.mesh)] = i;
+          morph_node_[static_cast<std::size_t>(n.mesh)] = tip(i);
       }
     }
   }
@@ -607,6 +653,23 @@ Json Builder::node_json(std::int32_t i) {
     }
   }
   if (!children_[static_cast<std::size_t>(i)].empty()) j["children"] = children_[static_cast<std::size_t>(i)];
+  if (stretch_tip_[static_cast<std::size_t>(i)] >= 0) {
+    const Chain c = decompose_chain(effective_local(static_cast<std::size_t>(i), n.local), Quat(1.f, 0.f, 0.f, 0.f));
+    Json tip_node = {{"name", n.name + ".unstretch"}, {"extras", {{"asekit", {{"role", "unstretch"}}}}}};
+    const Quat vt = glm::conjugate(c.v);
+    if (vt != Quat(1.f, 0.f, 0.f, 0.f)) tip_node["rotation"] = vec({vt.x, vt.y, vt.z, vt.w});
+    for (const char* key : {"mesh", "children"})
+      if (j.contains(key)) tip_node[key] = j[key], j.erase(key);
+    Json mid = {{"name", n.name + ".stretch"},
+                {"children", Json::array({stretch_tip_[static_cast<std::size_t>(i)]})},
+                {"extras", {{"asekit", {{"role", "stretch"}}}}}};
+    put_trs(mid, Trs{Vec3(0.f), c.v, c.s, 0.f});
+    j.erase("translation"), j.erase("rotation"), j.erase("scale");
+    put_trs(j, Trs{c.t, c.r, Vec3(1.f), 0.f});
+    j["children"] = Json::array({stretch_mid_[static_cast<std::size_t>(i)]});
+    chain_nodes_.push_back(std::move(mid));
+    chain_nodes_.push_back(std::move(tip_node));
+  }
   return j;
 }
 
@@ -659,7 +722,7 @@ void Builder::cameras_and_lights() {
       continue;
     }
     nodes_.push_back(std::move(child));
-    nodes_[i]["children"].push_back(nodes_.size() - 1);
+    nodes_[static_cast<std::size_t>(tip(static_cast<std::int32_t>(i)))]["children"].push_back(nodes_.size() - 1);
   }
 }
 
@@ -730,7 +793,7 @@ void Builder::skins() {
     std::vector<Mat4> ibm(sk.offsets);
     for (std::size_t k = 0; k < sk.joints.size(); ++k) {
       if (sk.joints[k] != kNone) {
-        joints.push_back(sk.joints[k]);
+        joints.push_back(tip(sk.joints[k]));
         // glTF's joint world lacks the joint's baked shear: put it back here.
         if (sk.joints[k] >= 0 && static_cast<std::size_t>(sk.joints[k]) < shear_.size())
           ibm[k] = shear_[static_cast<std::size_t>(sk.joints[k])] * ibm[k];
@@ -879,13 +942,20 @@ void Builder::animations() {
 
     const std::size_t nt = times.size();
     std::vector<Vec3> tv(animated.size() * nt), sv(animated.size() * nt);
-    std::vector<Quat> rv(animated.size() * nt);
+    std::vector<Quat> rv(animated.size() * nt), av(animated.size() * nt);
     for (std::size_t k = 0; k < nt; ++k) {
       anim::PoseJob job{&scene_, &clip, &bindings, times[k], cache, locals, worlds};
       if (!job.Run()) break;
       for (std::size_t a = 0; a < animated.size(); ++a) {
         const std::size_t ni = static_cast<std::size_t>(animated[a]);
-        const Trs trs = decompose_trs(effective_local(ni, locals[ni]));
+        Trs trs;
+        if (stretch_tip_[ni] >= 0) {
+          const Chain c = decompose_chain(effective_local(ni, locals[ni]), k > 0 ? av[a * nt + k - 1] : Quat(1.f, 0.f, 0.f, 0.f));
+          trs = Trs{c.t, c.r, c.s, 0.f};
+          av[a * nt + k] = c.v;
+        } else {
+          trs = decompose_trs(effective_local(ni, locals[ni]));
+        }
         tv[a * nt + k] = trs.t;
         sv[a * nt + k] = trs.s;
         Quat q = trs.r;
@@ -912,8 +982,25 @@ void Builder::animations() {
       samplers.push_back({{"input", in}, {"interpolation", "LINEAR"}, {"output", out}});
       channels.push_back({{"sampler", samplers.size() - 1}, {"target", {{"node", node}, {"path", path}}}});
     };
+    const auto quat_channel = [&](int node, const std::vector<Quat>& values, std::size_t a, bool conjugate) {
+      std::vector<float> q(nt * 4);
+      for (std::size_t k = 0; k < nt; ++k) {
+        const Quat r = conjugate ? glm::conjugate(values[a * nt + k]) : values[a * nt + k];
+        q[k * 4] = r.x, q[k * 4 + 1] = r.y, q[k * 4 + 2] = r.z, q[k * 4 + 3] = r.w;
+      }
+      add_channel(node, "rotation", q.data(), q.size() * 4, nt, "VEC4", get_input());
+    };
     for (std::size_t a = 0; a < animated.size(); ++a) {
       const int node = animated[a];
+      if (const int mid = stretch_mid_[static_cast<std::size_t>(node)]; mid >= 0) {
+        // The stretch chain: every part animated, on the clip's one time input.
+        add_channel(node, "translation", &tv[a * nt], nt * 12, nt, "VEC3", get_input());
+        quat_channel(node, rv, a, false);
+        add_channel(mid, "scale", &sv[a * nt], nt * 12, nt, "VEC3", get_input());
+        quat_channel(mid, av, a, false);
+        quat_channel(stretch_tip_[static_cast<std::size_t>(node)], av, a, true);
+        continue;
+      }
       const Trs rest = decompose_trs(
           effective_local(static_cast<std::size_t>(node), scene_.nodes[static_cast<std::size_t>(node)].local));
       const auto constant3 = [&](const std::vector<Vec3>& v, const Vec3& r) {
@@ -1067,14 +1154,21 @@ ExportResult Builder::run() {
     const float scale_sum = glm::length(e3[0]) + glm::length(e3[1]) + glm::length(e3[2]);
     if (!(trs.residual > kTrsResidual * std::max(1.f, scale_sum))) continue;
     const Mat4 approx = glm::translate(Mat4(1.f), trs.t) * glm::mat4_cast(trs.r) * glm::scale(Mat4(1.f), trs.s);
-    if (animated[i] || !(std::abs(glm::determinant(glm::mat3(approx))) > 1e-20f)) {
+    if (animated[i]) continue;  // a stretch chain (below)
+    if (!(std::abs(glm::determinant(glm::mat3(approx))) > 1e-20f)) {
       warn("node \"" + printable(scene_.nodes[i].name) + "\": sheared transform written as its nearest TRS");
       continue;
     }
     shear_[i] = glm::inverse(approx) * eff;
     baked_[i] = true;
   }
+  stretch_mid_.assign(scene_.nodes.size(), -1);
+  stretch_tip_.assign(scene_.nodes.size(), -1);
+  int next = static_cast<int>(scene_.nodes.size());
+  for (std::size_t i = 0; i < scene_.nodes.size(); ++i)
+    if (animated[i] && needs_chain(static_cast<std::int32_t>(i))) stretch_mid_[i] = next++, stretch_tip_[i] = next++;
   for (std::size_t i = 0; i < scene_.nodes.size(); ++i) nodes_.push_back(node_json(static_cast<std::int32_t>(i)));
+  for (Json& c : chain_nodes_) nodes_.push_back(std::move(c));
   for (std::int32_t r : scene_.roots)
     if (r >= 0 && static_cast<std::size_t>(r) < scene_.nodes.size()) roots_.push_back(r);
   cameras_and_lights();

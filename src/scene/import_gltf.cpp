@@ -46,7 +46,7 @@ constexpr std::size_t kMaxMorphTargets = 1024;
 constexpr int kMaxTexcoords = 8;
 constexpr float kTinyLength2 = 1e-30f;
 
-enum class Kind : std::uint8_t { kNone, kCamera, kLight, kSkinnedMesh, kRestJoint, kSkeletonRoot };
+enum class Kind : std::uint8_t { kNone, kCamera, kLight, kSkinnedMesh, kRestJoint, kSkeletonRoot, kStretch, kUnstretch };
 
 std::string show(const std::string& s) { return "'" + printable(s) + "'"; }
 
@@ -433,6 +433,10 @@ class Importer {
   std::vector<Kind> role_;
   std::vector<std::int32_t> scene_of_;  // glTF node → Scene node (kNone: folded)
   std::vector<std::int64_t> source_node_;
+  // asekit's stretch chains (node → ".stretch" → ".unstretch", docs/gltf.md):
+  // per glTF node, the chain's top node (kNone: not in a chain).
+  std::vector<std::int32_t> chain_top_;
+  std::vector<std::int32_t> chain_stretch_;  // per glTF top node: its ".stretch" node (kNone: none)
   std::vector<NodeTrs> trs_;
   std::vector<Mat4> glocal_, gworld_;   // glTF axes
   std::vector<std::int32_t> mesh_of_node_;  // Scene mesh shown by each glTF node (morph weights)
@@ -1007,6 +1011,8 @@ void Importer::read_nodes() {
       else if (role == "skinned_mesh") role_[i] = Kind::kSkinnedMesh;
       else if (role == "rest_joint") role_[i] = Kind::kRestJoint;
       else if (role == "skeleton_root") role_[i] = Kind::kSkeletonRoot;
+      else if (role == "stretch") role_[i] = Kind::kStretch;
+      else if (role == "unstretch") role_[i] = Kind::kUnstretch;
       std::uint64_t src = 0;
       if (as_uint(member(*ax, "source_node"), src) && src < gcount_) source_node_[i] = static_cast<std::int64_t>(src);
     }
@@ -1095,10 +1101,35 @@ void Importer::build_hierarchy() {
         fold = gparent_[i] == kNone && !member(n, "mesh") && !member(n, "camera") && !member(n, "skin") &&
                glocal_[i] == Mat4(1.f);
         break;
+      case Kind::kStretch:  // only rotation and scale, one child: the ".unstretch"
+        fold = gparent_[i] != kNone && kids[i].size() == 1 && !member(n, "mesh") && !member(n, "translation") &&
+               !member(n, "matrix") && role_[static_cast<std::size_t>(kids[i][0])] == Kind::kUnstretch;
+        break;
+      case Kind::kUnstretch:
+        fold = gparent_[i] != kNone && role_[static_cast<std::size_t>(gparent_[i])] == Kind::kStretch &&
+               !member(n, "translation") && !member(n, "scale") && !member(n, "matrix");
+        break;
       case Kind::kNone: break;
     }
     if (!fold) role_[i] = Kind::kNone;
   }
+  // A chain folds only whole: both parts, under a node of its own.
+  chain_top_.assign(gcount_, kNone);
+  chain_stretch_.assign(gcount_, kNone);
+  for (std::size_t i = 0; i < gcount_; ++i) {
+    if (role_[i] != Kind::kStretch) continue;
+    const auto tip = static_cast<std::size_t>(kids[i][0]);
+    const auto head = static_cast<std::size_t>(gparent_[i]);
+    if (role_[tip] != Kind::kUnstretch || role_[head] != Kind::kNone) {
+      role_[i] = Kind::kNone;
+      if (role_[tip] == Kind::kUnstretch) role_[tip] = Kind::kNone;
+      continue;
+    }
+    chain_top_[i] = chain_top_[tip] = static_cast<std::int32_t>(head);
+    chain_stretch_[head] = static_cast<std::int32_t>(i);
+  }
+  for (std::size_t i = 0; i < gcount_; ++i)
+    if (role_[i] == Kind::kUnstretch && chain_top_[i] == kNone) role_[i] = Kind::kNone;
   for (std::size_t i = 0; i < gcount_; ++i) {
     if (role_[i] != Kind::kNone) continue;
     scene_of_[i] = static_cast<std::int32_t>(scene_.nodes.size());
@@ -1108,9 +1139,18 @@ void Importer::build_hierarchy() {
     node.local = cm(glocal_[i]);
     scene_.nodes.push_back(std::move(node));
   }
+  // A folded chain is its top node: local = top · stretch · unstretch, and
+  // what hangs below the chain hangs below the top.
+  for (std::size_t i = 0; i < gcount_; ++i) {
+    if (role_[i] != Kind::kStretch) continue;
+    const auto head = static_cast<std::size_t>(chain_top_[i]);
+    const auto tip = static_cast<std::size_t>(kids[i][0]);
+    scene_of_[i] = scene_of_[tip] = scene_of_[head];
+    scene_.nodes[static_cast<std::size_t>(scene_of_[head])].local = cm(glocal_[head] * glocal_[i] * glocal_[tip]);
+  }
   explicit_kind_.assign(scene_.nodes.size(), false);
   for (std::size_t i = 0; i < gcount_; ++i) {
-    if (scene_of_[i] == kNone) continue;
+    if (scene_of_[i] == kNone || chain_top_[i] != kNone) continue;
     Node& node = scene_.nodes[static_cast<std::size_t>(scene_of_[i])];
     if (gparent_[i] != kNone) node.parent = scene_of_[static_cast<std::size_t>(gparent_[i])];
     if (const Json* ax = asekit_extras(nodes[i])) {
@@ -1906,19 +1946,30 @@ void Importer::import_animations() {
         }
         continue;
       }
+      // A stretch chain's parts animate one node: ".stretch" carries the
+      // scale and its axis, ".unstretch" only that axis's inverse.
+      const Kind part = role_[static_cast<std::size_t>(gnode)];
+      if (part == Kind::kUnstretch) continue;
+      const std::size_t gtop =
+          part == Kind::kStretch ? static_cast<std::size_t>(chain_top_[static_cast<std::size_t>(gnode)]) : static_cast<std::size_t>(gnode);
       auto [it, inserted] = track_of.try_emplace(node, clip.tracks.size());
       if (inserted) {
         NodeTracks t;
         t.node = node;
-        const NodeTrs& trs = trs_[static_cast<std::size_t>(gnode)];
+        const NodeTrs& trs = trs_[gtop];
         if (trs.from_matrix) {
-          const TransformParts p = decompose(to_max_matrix(Axes::kGL, glocal_[static_cast<std::size_t>(gnode)]));
+          const TransformParts p = decompose(to_max_matrix(Axes::kGL, glocal_[gtop]));
           t.rest_position = p.position, t.rest_rotation = p.rotation, t.rest_scale = p.scale;
           warning("gltf.animation", cpath, "animated node has a matrix (glTF requires TRS); rest values decomposed");
         } else {
           t.rest_position = max_point(trs.t);
           t.rest_rotation = max_rotation(trs.r);
           t.rest_scale = max_scale(trs.s);
+        }
+        if (const std::int32_t mid = chain_stretch_[gtop]; mid != kNone) {
+          const NodeTrs& m = trs_[static_cast<std::size_t>(mid)];
+          t.rest_scale = max_scale(m.s);
+          t.rest_scale_axis = max_rotation(m.r);
         }
         clip.tracks.push_back(std::move(t));
       }
@@ -1939,7 +1990,9 @@ void Importer::import_animations() {
           q.times_s.push_back(static_cast<float>(st[k] + start));
           q.values.push_back(r);
         }
-        t.rotation = std::move(q);
+        (part == Kind::kStretch ? t.scale_axis : t.rotation) = std::move(q);
+      } else if (part == Kind::kStretch && tpath == "translation") {
+        continue;
       } else {
         Vec3Track tr;
         tr.interp = mode;

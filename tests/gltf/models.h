@@ -28,6 +28,7 @@ inline std::vector<std::string> gltf_test_models() {
   out.push_back(source("samples/desk_lamp.ase"));
   out.push_back(fixture("anim/mesh_anim.ase"));      // MESH_ANIMATION → morph targets
   out.push_back(fixture("anim/settings_anim.ase"));  // camera / light settings, a shape
+  out.push_back(fixture("anim/stretch_axis.ase"));   // stretch axes: rotation tracks, mirrored, animated axis
   return out;
 }
 

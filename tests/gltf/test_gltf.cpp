@@ -145,6 +145,22 @@ struct NodeTrs {
   }
 };
 
+// The node that carries node i's mesh and full world: the end of asekit's
+// stretch chain (i → ".stretch" → ".unstretch", docs/gltf.md) when i has one.
+int chain_tip(const Json& doc, int i) {
+  const auto role = [&](int k) {
+    const Json& n = doc["nodes"][static_cast<std::size_t>(k)];
+    return n.contains("extras") ? n["extras"]["asekit"].value("role", "") : std::string();
+  };
+  const Json& n = doc["nodes"][static_cast<std::size_t>(i)];
+  if (!n.contains("children") || n["children"].size() != 1) return i;
+  const int mid = n["children"][0].get<int>();
+  const Json& m = doc["nodes"][static_cast<std::size_t>(mid)];
+  if (role(mid) != "stretch" || !m.contains("children") || m["children"].size() != 1) return i;
+  const int tip = m["children"][0].get<int>();
+  return role(tip) == "unstretch" ? tip : i;
+}
+
 std::vector<NodeTrs> rest_trs(const Gltf& g) {
   std::vector<NodeTrs> out;
   for (const Json& n : g.doc["nodes"]) {
@@ -273,6 +289,7 @@ void check_round_trip(const asekit::Scene& s, const std::string& file, Stats& st
         mats.push_back(sm.material >= 0 ? s.materials[static_cast<std::size_t>(sm.material)].name : "");
       }
     if (tris == 0 || m.positions.empty()) continue;
+    if (m.skin < 0) shown = &nodes[static_cast<std::size_t>(chain_tip(g.doc, static_cast<int>(i)))];
     ASSERT_TRUE(shown && shown->contains("mesh")) << file << " node " << n.name;
     const Json& gm = g.doc["meshes"][(*shown)["mesh"].get<int>()];
     std::size_t gtris = 0;
@@ -325,7 +342,7 @@ void check_round_trip(const asekit::Scene& s, const std::string& file, Stats& st
           }
           continue;
         }
-        Mat4 a = worlds[i], b = gw[i];
+        Mat4 a = worlds[i], b = gw[static_cast<std::size_t>(chain_tip(g.doc, static_cast<int>(i)))];
         a[3] /= extent, b[3] /= extent;  // translation relative to the scene's size
         const float d = max_diff(a, b);
         stats.worst_matrix = std::max(stats.worst_matrix, d);

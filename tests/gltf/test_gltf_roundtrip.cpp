@@ -35,7 +35,7 @@ namespace {
 
 constexpr float kMatrixTol = 2e-3f;  // docs/gltf.md "Animation"
 constexpr float kSkinTol = 2e-3f;
-constexpr float kShearResidual = 1e-4f;  // as the exporter: nodes above this are baked (not comparable alone)
+constexpr float kShearResidual = 1e-4f;  // as the exporter: static nodes above this are baked (not comparable alone)
 
 struct TempDir {
   fs::path path;
@@ -137,8 +137,15 @@ void compare(const Scene& a, const Scene& b, Worst& w) {
   // Poses.
   float extent = 1.f;
   if (!a.world_bounds().empty()) extent = std::max(extent, glm::length(a.world_bounds().max - a.world_bounds().min));
+  // Static sheared nodes have their shear baked into their mesh (their own
+  // world is not comparable); animated ones are exported exactly (stretch chains).
+  std::vector<bool> animated(a.nodes.size(), false);
+  for (const asekit::Clip& c : a.animation.clips)
+    for (const asekit::NodeTracks& t : c.tracks)
+      if (t.node >= 0 && static_cast<std::size_t>(t.node) < animated.size()) animated[static_cast<std::size_t>(t.node)] = true;
   std::vector<bool> sheared(a.nodes.size(), false);
   for (std::size_t i = 0; i < a.nodes.size(); ++i) {
+    if (animated[i]) continue;
     const glm::mat3 l(a.nodes[i].local);
     glm::mat3 n(glm::normalize(l[0]), glm::normalize(l[1]), glm::normalize(l[2]));
     const float skew = std::max({std::abs(glm::dot(n[0], n[1])), std::abs(glm::dot(n[1], n[2])), std::abs(glm::dot(n[0], n[2]))});
