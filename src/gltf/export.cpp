@@ -29,6 +29,13 @@ using Json = nlohmann::ordered_json;
 
 constexpr int kFloat = 5126, kUByte = 5121, kUShort = 5123, kUInt = 5125;
 constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
+// The animation sample budget (node samples for the whole export): at least
+// this many, else this many per key of the input.
+constexpr std::size_t kMinSampleBudget = std::size_t{1} << 20;
+constexpr std::size_t kSamplesPerKey = 256;
+// GLB stores its lengths as 32-bit (glTF 2.0 "GLB File Format Specification").
+constexpr std::size_t kMaxGlbBytes = 0xFFFFFFFFu;
+
 // Below this a local's upper 3x3 is taken as exactly T·R·S (shear-free).
 constexpr float kTrsResidual = 1e-4f;
 
@@ -121,6 +128,24 @@ Trs decompose_trs(const Mat4& m) {
   return out;
 }
 
+// A local as the stretch chain's parts: local = T · R · V · diag(s) · Vᵀ
+// (core/math.h polar_decompose), V the frame closest to `prefer`.
+struct Chain {
+  Vec3 t{0.f};
+  Quat r{1.f, 0.f, 0.f, 0.f}, v{1.f, 0.f, 0.f, 0.f};
+  Vec3 s{1.f};
+};
+Chain decompose_chain(const Mat4& m, const Quat& prefer) {
+  Chain c;
+  c.t = finite3(Vec3(m[3])) ? Vec3(m[3]) : Vec3(0.f);
+  const Polar p = polar_decompose(glm::mat3(m), glm::mat3_cast(prefer));
+  c.r = glm::normalize(glm::quat_cast(p.rotation));
+  c.v = glm::normalize(glm::quat_cast(p.axes));
+  if (glm::dot(c.v, prefer) < 0.f) c.v = -c.v;
+  c.s = p.scale;
+  return c;
+}
+
 class Builder {
  public:
   Builder(const Scene& s, const ExportOptions& o) : scene_(s), opt_(o) {}
@@ -170,10 +195,12 @@ class Builder {
   void cameras_and_lights();
   void skins();
   int skeleton_root(std::int32_t root);
+  Mat4 rest_rebind(const Skin& sk) const;
   void animations();
   void settings_channels(const Clip& clip, const std::vector<double>& times, const std::function<int()>& input,
                          Json& samplers, Json& channels);
   Json node_json(std::int32_t i);
+  bool needs_chain(std::int32_t i) const;
 
   const Scene& scene_;
   const ExportOptions& opt_;
@@ -200,6 +227,17 @@ class Builder {
   // locals (identity for almost every node). See node_json().
   std::vector<Mat4> shear_;
   std::vector<bool> baked_;
+  // Animated nodes with a stretch axis (or shear) TRS cannot hold: the node
+  // keeps T·R, a child ".stretch" (role "stretch") carries V·S and its child
+  // ".unstretch" (role "unstretch") Vᵀ, with the mesh and children; their
+  // glTF indices (−1: no chain). docs/gltf.md "Stretch axes".
+  std::vector<int> stretch_mid_, stretch_tip_;
+  std::vector<Json> chain_nodes_;
+  int tip(std::int32_t i) const {
+    return i >= 0 && static_cast<std::size_t>(i) < stretch_tip_.size() && stretch_tip_[static_cast<std::size_t>(i)] >= 0
+               ? stretch_tip_[static_cast<std::size_t>(i)]
+               : i;
+  }
   Mat4 effective_local(std::size_t i, const Mat4& local) const {
     const std::int32_t p = scene_.nodes[i].parent;
     return p >= 0 && static_cast<std::size_t>(p) < shear_.size() ? shear_[static_cast<std::size_t>(p)] * local : local;
@@ -546,6 +584,22 @@ void put_trs(Json& j, const Trs& t) {
   if (t.s != Vec3(1.f)) j["scale"] = vec({t.s.x, t.s.y, t.s.z});
 }
 
+// An animated node needs the stretch chain when a track carries a scale
+// axis, or its rest local has shear TRS cannot hold (beyond rounding).
+bool Builder::needs_chain(std::int32_t i) const {
+  const auto ui = static_cast<std::size_t>(i);
+  const Mat4 eff = effective_local(ui, scene_.nodes[ui].local);
+  if (!(std::abs(det3(eff)) > 1e-20f)) return false;
+  const Trs trs = decompose_trs(eff);
+  const glm::mat3 e3(eff);
+  const float scale_sum = glm::length(e3[0]) + glm::length(e3[1]) + glm::length(e3[2]);
+  if (trs.residual > kTrsResidual * std::max(1.f, scale_sum)) return true;
+  for (const Clip& c : scene_.animation.clips)
+    for (const NodeTracks& t : c.tracks)
+      if (t.node == i && !t.scale_axis.empty()) return true;
+  return false;
+}
+
 Json Builder::node_json(std::int32_t i) {
   const Node& n = scene_.nodes[static_cast<std::size_t>(i)];
   Json j = {{"name", n.name}};
@@ -586,7 +640,7 @@ Json Builder::node_json(std::int32_t i) {
       if (k >= 0) {
         j["mesh"] = k;
         if (morph_targets_[static_cast<std::size_t>(n.mesh)] > 0 && morph_node_[static_cast<std::size_t>(n.mesh)] < 0)
-          morph_node_[static_cast<std::size_t>(n.mesh)] = i;
+          morph_node_[static_cast<std::size_t>(n.mesh)] = tip(i);
       }
     }
   }
@@ -599,6 +653,23 @@ Json Builder::node_json(std::int32_t i) {
     }
   }
   if (!children_[static_cast<std::size_t>(i)].empty()) j["children"] = children_[static_cast<std::size_t>(i)];
+  if (stretch_tip_[static_cast<std::size_t>(i)] >= 0) {
+    const Chain c = decompose_chain(effective_local(static_cast<std::size_t>(i), n.local), Quat(1.f, 0.f, 0.f, 0.f));
+    Json tip_node = {{"name", n.name + ".unstretch"}, {"extras", {{"asekit", {{"role", "unstretch"}}}}}};
+    const Quat vt = glm::conjugate(c.v);
+    if (vt != Quat(1.f, 0.f, 0.f, 0.f)) tip_node["rotation"] = vec({vt.x, vt.y, vt.z, vt.w});
+    for (const char* key : {"mesh", "children"})
+      if (j.contains(key)) tip_node[key] = j[key], j.erase(key);
+    Json mid = {{"name", n.name + ".stretch"},
+                {"children", Json::array({stretch_tip_[static_cast<std::size_t>(i)]})},
+                {"extras", {{"asekit", {{"role", "stretch"}}}}}};
+    put_trs(mid, Trs{Vec3(0.f), c.v, c.s, 0.f});
+    j.erase("translation"), j.erase("rotation"), j.erase("scale");
+    put_trs(j, Trs{c.t, c.r, Vec3(1.f), 0.f});
+    j["children"] = Json::array({stretch_mid_[static_cast<std::size_t>(i)]});
+    chain_nodes_.push_back(std::move(mid));
+    chain_nodes_.push_back(std::move(tip_node));
+  }
   return j;
 }
 
@@ -651,7 +722,7 @@ void Builder::cameras_and_lights() {
       continue;
     }
     nodes_.push_back(std::move(child));
-    nodes_[i]["children"].push_back(nodes_.size() - 1);
+    nodes_[static_cast<std::size_t>(tip(static_cast<std::int32_t>(i)))]["children"].push_back(nodes_.size() - 1);
   }
 }
 
@@ -667,6 +738,30 @@ int Builder::skeleton_root(std::int32_t root) {
   std::replace(roots_.begin(), roots_.end(), static_cast<int>(root), k);
   skeleton_root_of_[root] = k;
   return k;
+}
+
+// The rest skinning matrix (joint world · inverse bind) of the joint with
+// the largest total weight, when it is finite, invertible and keeps the
+// winding; the identity otherwise (and for a mesh already at its bind pose).
+Mat4 Builder::rest_rebind(const Skin& sk) const {
+  std::vector<double> total(sk.joints.size(), 0.0);
+  for (std::size_t v = 0; v < sk.joint_indices.size() && v < sk.joint_weights.size(); ++v)
+    for (int i = 0; i < 4; ++i)
+      if (sk.joint_indices[v][i] < total.size()) total[sk.joint_indices[v][i]] += sk.joint_weights[v][i];
+  const auto best = std::max_element(total.begin(), total.end());
+  if (best == total.end()) return Mat4(1.f);
+  const std::int32_t joint = sk.joints[static_cast<std::size_t>(best - total.begin())];
+  if (joint < 0 || static_cast<std::size_t>(joint) >= scene_.nodes.size()) return Mat4(1.f);
+  const Mat4 m = scene_.nodes[static_cast<std::size_t>(joint)].world * sk.offsets[static_cast<std::size_t>(best - total.begin())];
+  const float det = glm::determinant(glm::mat3(m));
+  for (int c = 0; c < 4; ++c)
+    if (!std::isfinite(m[c].x) || !std::isfinite(m[c].y) || !std::isfinite(m[c].z) || !std::isfinite(m[c].w))
+      return Mat4(1.f);
+  if (!(det > 1e-6f) || std::abs(m[0][3]) + std::abs(m[1][3]) + std::abs(m[2][3]) > 0.f) return Mat4(1.f);
+  Mat4 d = m - Mat4(1.f);
+  float off = 0.f;
+  for (int c = 0; c < 4; ++c) off = std::max({off, std::abs(d[c].x), std::abs(d[c].y), std::abs(d[c].z)});
+  return off < 1e-6f ? Mat4(1.f) : m;
 }
 
 // Skinned meshes go to extra ROOT nodes without a transform: glTF ignores the
@@ -698,7 +793,7 @@ void Builder::skins() {
     std::vector<Mat4> ibm(sk.offsets);
     for (std::size_t k = 0; k < sk.joints.size(); ++k) {
       if (sk.joints[k] != kNone) {
-        joints.push_back(sk.joints[k]);
+        joints.push_back(tip(sk.joints[k]));
         // glTF's joint world lacks the joint's baked shear: put it back here.
         if (sk.joints[k] >= 0 && static_cast<std::size_t>(sk.joints[k]) < shear_.size())
           ibm[k] = shear_[static_cast<std::size_t>(sk.joints[k])] * ibm[k];
@@ -719,6 +814,16 @@ void Builder::skins() {
       }
       joints.push_back(static_cast<int>(nodes_.size() - 1));
     }
+    // Other readers (VTK, so f3d) bound and clip a skinned mesh by its
+    // un-skinned POSITIONs: where the rest frames are not the bind pose
+    // (tiny.x holds a walk frame) those lie away from what is drawn and
+    // whole limbs fall outside the clipping range. Moving the vertices by the
+    // rest skinning matrix of the most-weighted joint, and its inverse into
+    // every inverse bind matrix, keeps the skinning exact and puts the
+    // un-skinned mesh where the skinned one is drawn.
+    const Mat4 rebind = rest_rebind(sk);
+    const Mat4 unbind = glm::inverse(rebind);
+    for (Mat4& m : ibm) m = m * unbind;
     Json skin = {{"joints", joints},
                  {"inverseBindMatrices",
                   add_accessor(add_view(ibm.data(), ibm.size() * sizeof(Mat4), 0), kFloat, ibm.size(), "MAT4")}};
@@ -727,8 +832,14 @@ void Builder::skins() {
       skin["skeleton"] = w != skeleton_root_of_.end() ? w->second : root;
     }
     if (owner != kNone) skin["name"] = scene_.nodes[static_cast<std::size_t>(owner)].name;
+    if (rebind != Mat4(1.f)) {
+      Json rb = Json::array();
+      for (int c = 0; c < 16; ++c) rb.push_back(num(rebind[c / 4][c % 4]));
+      skin["extras"] = {{"asekit", {{"rebind", std::move(rb)}}}};
+    }
     skins_.push_back(std::move(skin));
-    const int k = mesh(sk.mesh, false, true);
+    const bool moved = rebind != Mat4(1.f);
+    const int k = moved ? mesh(sk.mesh, false, true, &rebind, -2 - static_cast<int>(si)) : mesh(sk.mesh, false, true);
     if (k < 0) continue;
     Json node = {{"name", (owner != kNone ? scene_.nodes[static_cast<std::size_t>(owner)].name : std::string("mesh")) +
                               ".skinned"},
@@ -742,25 +853,56 @@ void Builder::skins() {
 
 // ---- animation ---------------------------------------------------------------
 
-void collect_times(const std::vector<float>& t, std::vector<double>& out) { out.insert(out.end(), t.begin(), t.end()); }
+// Key times, plus for sampled tracks the start of the last step before each
+// wide gap (the value holds until there: anim's sampled_u), so LINEAR output
+// at these times alone reproduces the track.
+template <class Track>
+void collect_times(const Track& tr, std::vector<double>& out) {
+  out.insert(out.end(), tr.times_s.begin(), tr.times_s.end());
+  if (tr.interp != Interp::kSampled || !(tr.step_s > 0.f)) return;
+  for (std::size_t k = 1; k < tr.times_s.size(); ++k)
+    if (tr.times_s[k] - tr.times_s[k - 1] > 1.5f * tr.step_s) out.push_back(double(tr.times_s[k]) - tr.step_s);
+}
+
+// The uniform sample grid costs (samples × animated nodes) for each clip; the
+// whole export shares one budget proportional to the input (its key count),
+// so a file with a few keys far apart cannot ask for gigabytes.
+std::size_t sample_budget(const Scene& scene) {
+  std::size_t keys = 0;
+  for (const Clip& c : scene.animation.clips)
+    for (const NodeTracks& t : c.tracks)
+      keys += t.position.times_s.size() + t.rotation.times_s.size() + t.scale.times_s.size() +
+              t.scale_axis.times_s.size();
+  return std::max<std::size_t>(kMinSampleBudget, kSamplesPerKey * keys);
+}
+
+// Whether a track's keys alone, played LINEAR, miss its curve: only such
+// channels need the uniform grid (linear / sampled keys are exact at the keys).
+bool needs_grid(const NodeTracks& t) {
+  const auto curved = [](Interp i) { return i == Interp::kTcb || i == Interp::kBezier; };
+  return curved(t.position.interp) || curved(t.rotation.interp) || curved(t.scale.interp) || !t.scale_axis.empty();
+}
 
 void Builder::animations() {
   const double rate = opt_.sample_rate > 0.0 ? opt_.sample_rate
                       : scene_.time.frames_per_second > 0.0 ? scene_.time.frames_per_second
                                                             : 30.0;
+  std::size_t budget = sample_budget(scene_);
   std::vector<Mat4> locals(scene_.nodes.size()), worlds(scene_.nodes.size());
   for (std::size_t ci = 0; ci < scene_.animation.clips.size(); ++ci) {
     const Clip& clip = scene_.animation.clips[ci];
     const double t0 = std::isfinite(clip.start_s) ? clip.start_s : 0.0;
     const double t1 = std::isfinite(clip.end_s) && clip.end_s > t0 ? clip.end_s : t0;
     // Sample times: every key inside the clip (linear keys are then exact)
-    // plus a uniform grid for the curves between (TCB, Bezier, steps).
+    // plus a uniform grid for the curves between (TCB, Bezier, scale axes).
     std::vector<double> times = {t0, t1};
+    bool grid_wanted = false;
     for (const NodeTracks& tr : clip.tracks) {
-      collect_times(tr.position.times_s, times);
-      collect_times(tr.rotation.times_s, times);
-      collect_times(tr.scale.times_s, times);
-      collect_times(tr.scale_axis.times_s, times);
+      collect_times(tr.position, times);
+      collect_times(tr.rotation, times);
+      collect_times(tr.scale, times);
+      collect_times(tr.scale_axis, times);
+      grid_wanted = grid_wanted || needs_grid(tr);
       // Held keys jump: a sample just before each key keeps the step sharp.
       if (tr.position.interp == Interp::kStep || tr.rotation.interp == Interp::kStep ||
           tr.scale.interp == Interp::kStep) {
@@ -769,9 +911,21 @@ void Builder::animations() {
         for (float k : tr.scale.times_s) times.push_back(double(k) - 1e-4);
       }
     }
+    for (const SettingsTrack& st : clip.settings)
+      for (const SettingsKey& k : st.keys) times.push_back(k.time_s);
     const double span = t1 - t0;
-    const std::size_t grid = static_cast<std::size_t>(std::min(1e6, std::floor(span * rate)));
-    for (std::size_t k = 1; k < grid; ++k) times.push_back(t0 + double(k) / rate);
+    std::size_t grid = grid_wanted ? static_cast<std::size_t>(std::min(1e9, std::floor(span * rate))) : 0;
+    const std::size_t per_sample = std::max<std::size_t>(1, clip.tracks.size());
+    const std::size_t affordable = budget / per_sample > times.size() ? budget / per_sample - times.size() : 0;
+    double step = 1.0 / rate;
+    if (grid > affordable) {
+      warn("clip \"" + printable(clip.name) + "\": resampling grid limited to " + std::to_string(affordable) +
+           " samples (input-proportional budget); curves between keys are coarser");
+      grid = affordable;
+      step = grid > 0 ? span / static_cast<double>(grid) : span;
+    }
+    budget -= std::min(budget, (times.size() + grid) * per_sample);
+    for (std::size_t k = 1; k < grid; ++k) times.push_back(t0 + double(k) * step);
     std::erase_if(times, [&](double t) { return !(t >= t0 && t <= t1); });
     std::sort(times.begin(), times.end());
     // Merge times closer than float precision of the output.
@@ -788,13 +942,20 @@ void Builder::animations() {
 
     const std::size_t nt = times.size();
     std::vector<Vec3> tv(animated.size() * nt), sv(animated.size() * nt);
-    std::vector<Quat> rv(animated.size() * nt);
+    std::vector<Quat> rv(animated.size() * nt), av(animated.size() * nt);
     for (std::size_t k = 0; k < nt; ++k) {
       anim::PoseJob job{&scene_, &clip, &bindings, times[k], cache, locals, worlds};
       if (!job.Run()) break;
       for (std::size_t a = 0; a < animated.size(); ++a) {
         const std::size_t ni = static_cast<std::size_t>(animated[a]);
-        const Trs trs = decompose_trs(effective_local(ni, locals[ni]));
+        Trs trs;
+        if (stretch_tip_[ni] >= 0) {
+          const Chain c = decompose_chain(effective_local(ni, locals[ni]), k > 0 ? av[a * nt + k - 1] : Quat(1.f, 0.f, 0.f, 0.f));
+          trs = Trs{c.t, c.r, c.s, 0.f};
+          av[a * nt + k] = c.v;
+        } else {
+          trs = decompose_trs(effective_local(ni, locals[ni]));
+        }
         tv[a * nt + k] = trs.t;
         sv[a * nt + k] = trs.s;
         Quat q = trs.r;
@@ -821,8 +982,25 @@ void Builder::animations() {
       samplers.push_back({{"input", in}, {"interpolation", "LINEAR"}, {"output", out}});
       channels.push_back({{"sampler", samplers.size() - 1}, {"target", {{"node", node}, {"path", path}}}});
     };
+    const auto quat_channel = [&](int node, const std::vector<Quat>& values, std::size_t a, bool conjugate) {
+      std::vector<float> q(nt * 4);
+      for (std::size_t k = 0; k < nt; ++k) {
+        const Quat r = conjugate ? glm::conjugate(values[a * nt + k]) : values[a * nt + k];
+        q[k * 4] = r.x, q[k * 4 + 1] = r.y, q[k * 4 + 2] = r.z, q[k * 4 + 3] = r.w;
+      }
+      add_channel(node, "rotation", q.data(), q.size() * 4, nt, "VEC4", get_input());
+    };
     for (std::size_t a = 0; a < animated.size(); ++a) {
       const int node = animated[a];
+      if (const int mid = stretch_mid_[static_cast<std::size_t>(node)]; mid >= 0) {
+        // The stretch chain: every part animated, on the clip's one time input.
+        add_channel(node, "translation", &tv[a * nt], nt * 12, nt, "VEC3", get_input());
+        quat_channel(node, rv, a, false);
+        add_channel(mid, "scale", &sv[a * nt], nt * 12, nt, "VEC3", get_input());
+        quat_channel(mid, av, a, false);
+        quat_channel(stretch_tip_[static_cast<std::size_t>(node)], av, a, true);
+        continue;
+      }
       const Trs rest = decompose_trs(
           effective_local(static_cast<std::size_t>(node), scene_.nodes[static_cast<std::size_t>(node)].local));
       const auto constant3 = [&](const std::vector<Vec3>& v, const Vec3& r) {
@@ -976,14 +1154,21 @@ ExportResult Builder::run() {
     const float scale_sum = glm::length(e3[0]) + glm::length(e3[1]) + glm::length(e3[2]);
     if (!(trs.residual > kTrsResidual * std::max(1.f, scale_sum))) continue;
     const Mat4 approx = glm::translate(Mat4(1.f), trs.t) * glm::mat4_cast(trs.r) * glm::scale(Mat4(1.f), trs.s);
-    if (animated[i] || !(std::abs(glm::determinant(glm::mat3(approx))) > 1e-20f)) {
+    if (animated[i]) continue;  // a stretch chain (below)
+    if (!(std::abs(glm::determinant(glm::mat3(approx))) > 1e-20f)) {
       warn("node \"" + printable(scene_.nodes[i].name) + "\": sheared transform written as its nearest TRS");
       continue;
     }
     shear_[i] = glm::inverse(approx) * eff;
     baked_[i] = true;
   }
+  stretch_mid_.assign(scene_.nodes.size(), -1);
+  stretch_tip_.assign(scene_.nodes.size(), -1);
+  int next = static_cast<int>(scene_.nodes.size());
+  for (std::size_t i = 0; i < scene_.nodes.size(); ++i)
+    if (animated[i] && needs_chain(static_cast<std::int32_t>(i))) stretch_mid_[i] = next++, stretch_tip_[i] = next++;
   for (std::size_t i = 0; i < scene_.nodes.size(); ++i) nodes_.push_back(node_json(static_cast<std::int32_t>(i)));
+  for (Json& c : chain_nodes_) nodes_.push_back(std::move(c));
   for (std::int32_t r : scene_.roots)
     if (r >= 0 && static_cast<std::size_t>(r) < scene_.nodes.size()) roots_.push_back(r);
   cameras_and_lights();
@@ -1037,6 +1222,12 @@ ExportResult Builder::run() {
       glb.append(reinterpret_cast<const char*>(&x), 4);  // glTF is little-endian, as are asekit's targets
     };
     const std::size_t total = 12 + 8 + json.size() + (bin_.empty() ? 0 : 8 + bin_.size());
+    if (total > std::min(kMaxGlbBytes, opt_.max_glb_bytes)) {
+      result_.error = "the GLB would be " + std::to_string(total) +
+                      " bytes, over the format's 4 GiB limit (its lengths are 32-bit); write .gltf instead";
+      result_.files.clear();
+      return std::move(result_);
+    }
     glb.reserve(total);
     u32(0x46546C67u);  // "glTF"
     u32(2);
