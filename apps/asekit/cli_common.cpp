@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fmt/format.h>
 
 #include "asekit/scene/load.h"
@@ -21,12 +22,20 @@ void add_input_options(CLI::App& cmd, InputOptions& in, bool with_axes) {
   cmd.add_flag("--strict", in.strict, "Exit with 1 if any error diagnostic was reported");
 }
 
+const CLI::Validator kFinite(
+    [](std::string& text) {
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      return std::isfinite(v) ? std::string() : "not a finite number: " + text;
+    },
+    "FINITE");
+
 void add_time_options(CLI::App& cmd, TimeArgs& t, bool with_tick) {
-  CLI::Option* f = cmd.add_option("--frame", t.frame, "Frame number (fractional allowed)");
-  CLI::Option* s = cmd.add_option("--time", t.time_s, "Time in seconds on the clip's timeline");
+  CLI::Option* f = cmd.add_option("--frame", t.frame, "Frame number (fractional allowed)")->check(kFinite);
+  CLI::Option* s = cmd.add_option("--time", t.time_s, "Time in seconds on the clip's timeline")->check(kFinite);
   f->excludes(s);
   if (with_tick) {
-    CLI::Option* k = cmd.add_option("--tick", t.tick, "Time in ticks (ASE: frames * ticks per frame)");
+    CLI::Option* k = cmd.add_option("--tick", t.tick, "Time in ticks (ASE: frames * ticks per frame)")->check(kFinite);
     k->excludes(f)->excludes(s);
   }
   cmd.add_option("--clip", t.clip, "Clip (animation set) name; default: the first");

@@ -44,8 +44,11 @@ struct TimeArgs {
   std::string clip;  // empty: the first clip
   bool given() const { return frame || time_s || tick; }
 };
+// Refuses NaN and infinities in a number option: a usage error (exit 2), the
+// same for every command and every time option.
+extern const CLI::Validator kFinite;
 // Adds --frame, --time (and --tick when with_tick) as mutually exclusive
-// options, plus --clip.
+// options (finite numbers), plus --clip.
 void add_time_options(CLI::App& cmd, TimeArgs& t, bool with_tick);
 // Picks the clip (nullptr when the scene has none) and the time in seconds.
 // Returns false, with a message on stderr, for an unknown --clip name.

@@ -202,8 +202,8 @@ void register_render(CLI::App& root, RunFn& run) {
   CLI::App* cmd = root.add_subcommand("render", "Render a model to PNG without a display (headless OpenGL)");
   add_input_options(*cmd, args->in, false);
   cmd->add_option("-o,--output", args->output, "Output PNG (with --frames: must contain {frame})")->required();
-  auto* f = cmd->add_option("--frame", args->frame, "Frame to render (fractional allowed; default: the clip's first)");
-  auto* t = cmd->add_option("--time", args->time_s, "Time in seconds on the clip's timeline");
+  auto* f = cmd->add_option("--frame", args->frame, "Frame to render (fractional allowed; default: the clip's first)")->check(kFinite);
+  auto* t = cmd->add_option("--time", args->time_s, "Time in seconds on the clip's timeline")->check(kFinite);
   auto* fr = cmd->add_option("--frames", args->frames, "Sequence A:B[:STEP] of frames, {frame} in OUT (zero-padded to 4)");
   auto* cs = cmd->add_option("--contact-sheet", args->contact_sheet, "One PNG with N frames of the animation in a grid");
   f->excludes(t);

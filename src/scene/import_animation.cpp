@@ -66,7 +66,7 @@ class AnimImporter {
   bool convert_track(const ase::Track& tr, NodeTracks& nt);
   void import_settings(const ase::Object& obj, std::int32_t node, Clip& clip);
 
-  float seconds(std::int32_t tick) const {
+  float seconds(std::int64_t tick) const {
     return static_cast<float>(static_cast<double>(tick) / ticks_per_second_);
   }
 
@@ -74,7 +74,7 @@ class AnimImporter {
   Scene& scene_;
   Diagnostics& diags_;
   double ticks_per_second_ = 4800.0;
-  std::int32_t start_tick_ = 0;
+  std::int64_t start_tick_ = 0;             // 64-bit: SCENE_FIRSTFRAME · TICKSPERFRAME may pass 2^31
   float step_s_ = 0.f;
   std::vector<std::int32_t> object_node_;  // object → node
   std::vector<std::int32_t> object_target_;  // object → its ".Target" node or -1
@@ -88,7 +88,7 @@ void AnimImporter::run() {
   const double fps = s.frame_speed > 0 ? s.frame_speed : 30.0;
   const int tpf = s.ticks_per_frame > 0 ? s.ticks_per_frame : 160;
   ticks_per_second_ = fps * tpf;
-  start_tick_ = s.first_frame * tpf;
+  start_tick_ = static_cast<std::int64_t>(s.first_frame) * tpf;
 
   Clip clip;
   clip.name = s.filename;

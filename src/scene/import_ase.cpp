@@ -406,9 +406,13 @@ std::string Importer::resolve(const std::string& path, SourceLoc loc) {
   if (path.empty()) return {};
   auto it = resolved_.find(path);
   if (it != resolved_.end()) return it->second;
-  std::string found = resolve_texture(path, model_dir_, opt_.search_paths);
+  std::string refused;
+  std::string found = resolve_texture(path, model_dir_, opt_.search_paths, &refused);
   const bool none = path == "None" || path == "none" || path == "NONE";
-  if (found.empty() && !none) {
+  if (found.empty() && !refused.empty()) {
+    diags_.warning("scene.texture-outside", loc,
+                   "texture " + show(path) + " leads outside the allowed folders (" + show(refused) + "); refused");
+  } else if (found.empty() && !none) {
     diags_.warning("scene.texture-not-found", loc, "texture " + show(path) + " not found; kept as written");
   }
   resolved_.emplace(path, found);
@@ -427,15 +431,17 @@ std::int32_t Importer::leaf_material(std::int32_t mat, std::int32_t mtlid, Sourc
     if (m.submaterials.empty()) break;
     const auto count = static_cast<std::int64_t>(m.submaterials.size());
     bool contiguous = true;
-    int max_slot = -1;
+    std::int64_t max_slot = -1;
     for (std::size_t i = 0; i < m.submaterial_slots.size(); ++i) {
       contiguous &= m.submaterial_slots[i] == static_cast<int>(i);
-      max_slot = std::max(max_slot, m.submaterial_slots[i]);
+      max_slot = std::max<std::int64_t>(max_slot, m.submaterial_slots[i]);
     }
     const ase::Material* src = doc_materials_[static_cast<std::size_t>(cur)];
     std::int64_t slots = count;
     if (!contiguous) {
-      slots = std::max<std::int64_t>(max_slot + 1, src->has_numsubmtls ? src->declared_submaterials : 0);
+      // 64-bit: SUBMATERIAL 2147483647 + 1 must not wrap. At least one slot:
+      // children all numbered below 0 (and no NUMSUBMTLS) leave slot 0 empty.
+      slots = std::max<std::int64_t>({max_slot + 1, src->has_numsubmtls ? src->declared_submaterials : 0, 1});
     }
     const std::int64_t slot = ((static_cast<std::int64_t>(mtlid) % slots) + slots) % slots;
     std::int32_t next = kNone;

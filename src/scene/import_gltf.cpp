@@ -594,16 +594,11 @@ void Importer::load_buffers() {
         } else {
           const fs::path p = fs::path(model_dir_) / fs::path(decoded);
           std::error_code ec;
-          const fs::path canon_dir = fs::weakly_canonical(model_dir_, ec);
-          const fs::path canon = fs::weakly_canonical(p, ec);
-          // The folder itself as a prefix with its separator ("/a/model/" does not admit "/a/model2/").
-          std::string cd = canon_dir.string();
-          if (cd.empty() || cd.back() != '/') cd.push_back('/');
-          const std::string cf = canon.string();
-          if (ec || cf.compare(0, cd.size(), cd) != 0) {
-            warning("gltf.uri-refused", path + "/uri", "URI " + show(uri) + " leads outside the model's folder; refused");
-          } else if (!fs::is_regular_file(p, ec)) {
+          if (!fs::exists(p, ec)) {
             error("gltf.buffer-missing", path + "/uri", "buffer file " + show(p.string()) + " not found");
+          } else if (!inside_folders(p.string(), {model_dir_})) {
+            warning("gltf.uri-refused", path + "/uri",
+                    "URI " + show(uri) + " leads outside the model's folder or is not a regular file; refused");
           } else {
             std::string err;
             files_.emplace_back();
@@ -852,8 +847,17 @@ const ImageData& Importer::image(std::uint64_t index) {
     return img;
   }
   if (!opt_.resolve_textures) return img;
-  img.resolved = resolve_texture(decoded, model_dir_.empty() ? "." : model_dir_, opt_.search_paths);
-  if (img.resolved.empty()) warning("scene.texture-not-found", path + "/uri", "image " + show(uri) + " not found");
+  // As for buffers: without the model's path only the search folders are tried.
+  std::string refused;
+  img.resolved = resolve_texture(decoded, model_dir_, opt_.search_paths, &refused);
+  if (!img.resolved.empty()) return img;
+  if (!refused.empty())
+    warning("scene.texture-outside", path + "/uri",
+            "image " + show(uri) + " leads outside the allowed folders (" + show(refused) + "); refused");
+  else if (model_dir_.empty())
+    warning("gltf.external", path + "/uri", "external image " + show(uri) + " not read: the model's path is not known");
+  else
+    warning("scene.texture-not-found", path + "/uri", "image " + show(uri) + " not found");
   return img;
 }
 
@@ -2082,6 +2086,9 @@ Scene Importer::run() {
                                                    "weights applied) is kept");
   import_time();
   finish_nodes();
+  for (std::size_t i = 0; i < files_.size(); ++i)
+    if (files_[i].truncated())
+      error("gltf.buffer-truncated", "/buffers", "an external buffer shrank while it was read; its data is not the file's");
   return std::move(scene_);
 }
 

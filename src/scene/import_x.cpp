@@ -131,10 +131,16 @@ void Importer::import_time() {
 
 std::string Importer::resolve(const std::string& path, const x::Location& loc) {
   if (!opt_.resolve_textures || path.empty()) return {};
-  std::string found = resolve_texture(path, model_dir_.empty() ? "." : model_dir_, opt_.search_paths);
-  if (found.empty() && warned_paths_.insert(path).second)
-    report(diags_, Severity::kWarning, "scene.texture-not-found", loc,
-           "texture " + show(path) + " not found; kept as written");
+  std::string refused;
+  std::string found = resolve_texture(path, model_dir_, opt_.search_paths, &refused);
+  if (found.empty() && warned_paths_.insert(path).second) {
+    if (!refused.empty())
+      report(diags_, Severity::kWarning, "scene.texture-outside", loc,
+             "texture " + show(path) + " leads outside the allowed folders (" + show(refused) + "); refused");
+    else
+      report(diags_, Severity::kWarning, "scene.texture-not-found", loc,
+             "texture " + show(path) + " not found; kept as written");
+  }
   return found;
 }
 

@@ -61,18 +61,27 @@ bool load_model_file(const std::string& path, const ImportOptions& options, Scen
   ImportOptions opt = options;
   if (opt.model_path.empty()) opt.model_path = path;
   if (opt.axes_from_format) opt.axes = native_axes(format);
+  bool truncated = false;
   if (format == ModelFormat::kAse) {
     // Pages already parsed are released as the parser goes, so resident memory
     // tracks the document, not the file.
     const ase::Document doc = ase::parse(bytes.view(), diags, {}, &drop_before_cb, &bytes);
+    truncated = bytes.truncated();
     bytes = FileBytes();  // the document owns its data
     out = import_ase(doc, opt, diags);
   } else if (format == ModelFormat::kX) {
     const x::Document doc = x::parse(bytes.view(), diags);
+    truncated = bytes.truncated();
     bytes = FileBytes();
     out = import_x(doc, opt, diags);
   } else {
     out = import_gltf(bytes.view(), opt, diags);
+    truncated = bytes.truncated();
+  }
+  if (truncated) {
+    diags.error("scene.truncated", SourceLoc{},
+                "'" + printable(path) + "' shrank while it was read; what was read past its new end is not the file");
+    return false;
   }
   return true;
 }

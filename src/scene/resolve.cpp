@@ -1,6 +1,7 @@
 // Texture path resolution (asekit/scene/resolve.h).
 #include "asekit/scene/resolve.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <optional>
 #include <string_view>
@@ -82,8 +83,23 @@ std::string find_below(const fs::path& base, const std::vector<std::string>& par
 
 }  // namespace
 
+bool inside_folders(const std::string& file, const std::vector<std::string>& folders) {
+  std::error_code ec;
+  const fs::path canon = fs::canonical(file, ec);
+  if (ec || !fs::is_regular_file(canon, ec)) return false;
+  for (const std::string& folder : folders) {
+    if (folder.empty()) continue;
+    const fs::path dir = fs::canonical(folder, ec);
+    if (ec) continue;
+    // Component-wise, so "/a/model" does not admit "/a/model2/x".
+    auto [d, f] = std::mismatch(dir.begin(), dir.end(), canon.begin(), canon.end());
+    if (d == dir.end() && f != canon.end()) return true;
+  }
+  return false;
+}
+
 std::string resolve_texture(const std::string& written_path, const std::string& model_dir,
-                            const std::vector<std::string>& search_dirs) {
+                            const std::vector<std::string>& search_dirs, std::string* refused) {
   if (written_path.empty() || iequals_ascii(written_path, "none")) return {};
   std::vector<std::string> parts = split_components(written_path);
   // Components that could leave the folder, or that name nothing, end the
@@ -99,6 +115,12 @@ std::string resolve_texture(const std::string& written_path, const std::string& 
   for (const std::string& d : search_dirs) {
     if (!d.empty()) dirs.push_back(d);
   }
+  // Every candidate goes through the one containment check.
+  auto accept = [&](const std::string& candidate) {
+    if (inside_folders(candidate, dirs)) return true;
+    if (refused && refused->empty()) *refused = candidate;
+    return false;
+  };
 
   // 1. The relative path as written, inside the model's folder.
   if (!model_dir.empty() && !is_absolute_like(written_path) && usable_from == 0) {
@@ -108,14 +130,14 @@ std::string resolve_texture(const std::string& written_path, const std::string& 
       normalised += parts[i];
     }
     const fs::path p = fs::path(model_dir) / normalised;
-    if (file_at(p)) return p.string();
+    if (file_at(p) && accept(p.string())) return p.string();
   }
   // 2. Tails, longest first, per folder (the model's folder wins over search folders).
   for (const std::string& d : dirs) {
     if (!dir_at(d)) continue;
     for (std::size_t first = usable_from; first < parts.size(); ++first) {
       std::string found = find_below(fs::path(d), parts, first);
-      if (!found.empty()) return found;
+      if (!found.empty() && accept(found)) return found;
     }
   }
   return {};

@@ -950,6 +950,9 @@ bool looks_like_x(std::string_view bytes) {
   return digits(bytes.substr(4, 4)) >= 0 && (f == "txt " || f == "bin " || f == "tzip" || f == "bzip");
 }
 
+constexpr std::uint64_t kInflateFloor = 64u << 20;
+constexpr std::uint64_t kInflateRatio = 32;
+
 bool inflate_mszip(std::string_view body, std::string& out, Diagnostics& diags) {
   out.clear();
   if (body.size() < 4) {
@@ -957,6 +960,10 @@ bool inflate_mszip(std::string_view body, std::string& out, Diagnostics& diags) 
     return false;
   }
   const std::uint32_t total = le32(body.data());
+  // Never more than the file declares, nor more than a budget proportional to
+  // the compressed bytes (real files inflate 3.6x to 13x): the rest is a bomb.
+  const std::uint64_t limit =
+      std::min<std::uint64_t>(total >= 16 ? total - 16u : 0u, kInflateFloor + kInflateRatio * body.size());
   z_stream zs{};
   if (inflateInit2(&zs, -MAX_WBITS) != Z_OK) {
     diags.report_at_byte(Severity::kError, "x.inflate", 16, "zlib could not be initialised");
@@ -979,6 +986,14 @@ bool inflate_mszip(std::string_view body, std::string& out, Diagnostics& diags) 
     if (packed < 2 || body.size() - pos < packed || body[pos] != 'C' || body[pos + 1] != 'K') {
       diags.report_at_byte(Severity::kError, "x.inflate", at,
                            fmt::format("chunk {}: bad size or missing 'CK' signature", index));
+      ok = false;
+      break;
+    }
+    if (out.size() + raw_size > limit) {
+      diags.report_at_byte(Severity::kError, "x.inflate-size", at,
+                           fmt::format("chunk {} would inflate past {} bytes (the declared size {} less the header, "
+                                       "at most 64 MiB + {} x the compressed size); the rest is dropped",
+                                       index, limit, total, kInflateRatio));
       ok = false;
       break;
     }
@@ -1009,8 +1024,7 @@ bool inflate_mszip(std::string_view body, std::string& out, Diagnostics& diags) 
   inflateEnd(&zs);
   // Fewer bytes than declared means lost chunks (a truncated file): an error.
   if (ok && static_cast<std::uint64_t>(total) != out.size() + 16)
-    diags.report_at_byte(static_cast<std::uint64_t>(total) > out.size() + 16 ? Severity::kError : Severity::kWarning,
-                         "x.inflate-size", 16,
+    diags.report_at_byte(Severity::kError, "x.inflate-size", 16,
                          fmt::format("compressed file declares {} bytes, {} inflated (+16 header)", total, out.size()));
   return ok;
 }

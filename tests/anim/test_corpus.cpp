@@ -122,7 +122,9 @@ TEST(AnimCorpus, FirstFrameReproducesNodeTm) {
 }
 
 TEST(AnimCorpus, InterpolationIsContinuous) {
-  for (const std::string& path : animated_corpus_files()) {
+  const auto files = animated_corpus_files();
+  ASSERT_GE(files.size(), 8u) << "expected the corpus' animated files under " << ASEKIT_CORPUS_DIR;
+  for (const std::string& path : files) {
     const Scene s = load(path);
     const Poser poser(s);
     const double fps = s.time.frames_per_second;

@@ -190,5 +190,38 @@ TEST(LectureFormulas, LocalFromWorld) {
   expect_mat_near(w[1], s.nodes[1].world, kExact);
 }
 
+// SCENE_FIRSTFRAME 2000000000 · 160 ticks per frame passes 2^31: the start tick
+// must not wrap (UBSan) into a negative time that would put a held key before
+// the keys written (at ticks 0 and 160, both before the start).
+TEST(ImportAnimation, HugeFirstFrameDoesNotWrapTheStartTick) {
+  Fixture f;
+  f.doc.has_scene = true;
+  f.doc.scene.first_frame = 2000000000;
+  f.doc.scene.last_frame = 2000000010;
+  ase::Object o;
+  o.name = "N";
+  ase::NodeTm tm;
+  tm.node_name = "N";
+  for (int i = 0; i < 4; ++i) tm.row[i] = Vec3(Mat4(1.f)[i]);
+  o.tms.push_back(tm);
+  ase::TmAnimation a;
+  a.node_name = "N";
+  a.tracks = {track(ase::Channel::kPosition, ase::Controller::kSampled, 3, {0, 160}, {1, 2, 3, 4, 5, 6})};
+  o.tm_animations.push_back(a);
+  f.doc.objects.push_back(o);
+  Node n;
+  n.name = "N";
+  f.scene.nodes.push_back(n);
+  f.scene.order = {0};
+  f.scene.roots = {0};
+  import_ase_animation(f.doc, f.scene, f.diags);
+  ASSERT_EQ(f.scene.animation.clips.size(), 1u);
+  const Clip& clip = f.scene.animation.clips[0];
+  EXPECT_DOUBLE_EQ(clip.start_s, 2000000000.0 / 30.0);
+  ASSERT_EQ(clip.tracks.size(), 1u);
+  ASSERT_EQ(clip.tracks[0].position.times_s.size(), 2u);
+  EXPECT_GE(clip.tracks[0].position.times_s.front(), 0.f);
+}
+
 }  // namespace
 }  // namespace asekit::anim

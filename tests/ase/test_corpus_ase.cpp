@@ -69,7 +69,7 @@ std::vector<LineCounts> scan_counts(std::string_view text) {
 
 TEST(AseCorpus, EveryFileParsesAndCountsMatch) {
   const auto files = corpus_ase_files();
-  if (files.empty()) GTEST_SKIP() << "no corpus at " << asekit::test::corpus("");
+  ASSERT_GE(files.size(), 20u) << "no corpus at " << asekit::test::corpus("");
   std::size_t objects = 0, vertices = 0, faces = 0;
   for (const auto& path : files) {
     SCOPED_TRACE(path);

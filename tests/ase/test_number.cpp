@@ -20,14 +20,17 @@ std::uint32_t bits(float f) {
   std::memcpy(&u, &f, sizeof u);
   return u;
 }
-void expect_same(const std::string& s) {
+// False when the fast path declined (from_chars decides those); callers
+// assert that it accepted what it must, so a path that declines everything fails.
+bool expect_same(const std::string& s) {
   float fast = 0.f, ref = 0.f;
-  if (!parse_fixed_point_fast(s, fast)) return;  // outside the fast path: from_chars decides
+  if (!parse_fixed_point_fast(s, fast)) return false;
   const char* b = s.data() + (s[0] == '+' ? 1 : 0);
   auto [p, ec] = std::from_chars(b, s.data() + s.size(), ref);
-  ASSERT_EQ(ec, std::errc()) << s;
-  ASSERT_EQ(p, s.data() + s.size()) << s;
-  ASSERT_EQ(bits(fast), bits(ref)) << s;
+  EXPECT_EQ(ec, std::errc()) << s;
+  EXPECT_EQ(p, s.data() + s.size()) << s;
+  EXPECT_EQ(bits(fast), bits(ref)) << s;
+  return true;
 }
 }  // namespace
 
@@ -39,18 +42,20 @@ TEST(FixedPoint, AgreesWithFromCharsOnExporterNumbers) {
     const long long m = static_cast<long long>(rng() % 20000000) - 10000000;
     const double x = static_cast<double>(m) / std::pow(10.0, decimals);
     std::snprintf(buf, sizeof buf, "%.*f", decimals, x);
-    expect_same(buf);
+    // Below 2^24 with at most 7 decimals: always the fast path's to read.
+    EXPECT_TRUE(expect_same(buf)) << buf;
   }
 }
 
 TEST(FixedPoint, EdgesAndRefusals) {
   for (const char* s : {"0", "-0", "0.0000", "-0.0000", "1.0000", "16777216", "1677721.6", "0.0000000001",
-                        "-24.7863", "+3.5", "9999999.9", "0.1", "0.3", "0.7"}) {
-    expect_same(s);
+                        "-24.7863", "+3.5", "0.1", "0.3", "0.7"}) {
+    EXPECT_TRUE(expect_same(s)) << s;
   }
   float v = 0.f;
   EXPECT_TRUE(parse_fixed_point_fast("-24.7863", v));
   EXPECT_FALSE(parse_fixed_point_fast("16777217", v));   // beyond 2^24: from_chars
+  EXPECT_FALSE(parse_fixed_point_fast("9999999.9", v));  // 99999999 digits: beyond 2^24 too
   EXPECT_FALSE(parse_fixed_point_fast("1e-08", v));
   EXPECT_FALSE(parse_fixed_point_fast("nan", v));
   EXPECT_FALSE(parse_fixed_point_fast("1.2.3", v));
@@ -65,23 +70,25 @@ TEST(FixedPoint, EdgesAndRefusals) {
 // The eight-bytes-at-a-time readers must stop where the byte loops stop, with
 // the same value, whenever they answer (they may decline anything).
 namespace {
+// True when the short reader answered (and agreed); false when it declined.
 template <class Short, class Loop, class T>
-void expect_short_agrees(const std::string& s, Short short_read, Loop loop_read, T) {
+bool expect_short_agrees(const std::string& s, Short short_read, Loop loop_read, T) {
   std::string buf = s + std::string(16, '\n');  // nine readable bytes at least
   const char* a = buf.data();
   const char* b = buf.data();
   T fast{}, ref{};
   if (!short_read(a, fast)) {
-    ASSERT_EQ(a, buf.data()) << s;  // declined: nothing consumed
-    return;
+    EXPECT_EQ(a, buf.data()) << s;  // declined: nothing consumed
+    return false;
   }
-  ASSERT_TRUE(loop_read(b, buf.data() + buf.size(), ref)) << s;
-  ASSERT_EQ(a, b) << s;
+  EXPECT_TRUE(loop_read(b, buf.data() + buf.size(), ref)) << s;
+  EXPECT_EQ(a, b) << s;
   if constexpr (std::is_same_v<T, float>) {
-    ASSERT_EQ(bits(fast), bits(ref)) << s;
+    EXPECT_EQ(bits(fast), bits(ref)) << s;
   } else {
-    ASSERT_EQ(fast, ref) << s;
+    EXPECT_EQ(fast, ref) << s;
   }
+  return true;
 }
 }  // namespace
 
@@ -92,6 +99,7 @@ TEST(FixedPoint, ShortReadersAgreeWithByteLoops) {
   using asekit::ase::scan_short_int;
   const char alphabet[] = "0123456789.-+\t :,e*\"\x80";
   std::mt19937 rng(777);
+  int random_fixed = 0, random_int = 0;
   for (int i = 0; i < 300000; ++i) {
     std::string s;
     const int n = static_cast<int>(rng() % 12);
@@ -100,12 +108,19 @@ TEST(FixedPoint, ShortReadersAgreeWithByteLoops) {
       const auto r = rng() % 32;
       s += r < 20 ? static_cast<char>('0' + r % 10) : alphabet[r % (sizeof alphabet - 1)];
     }
+    random_fixed += expect_short_agrees(s, scan_short_fixed_point, scan_fixed_point, 0.f);
+    random_int += expect_short_agrees(s, scan_short_int, scan_int, std::int64_t{0});
+  }
+  // Mostly digits: a good share of the random strings are numbers to answer.
+  EXPECT_GT(random_fixed, 10000);
+  EXPECT_GT(random_int, 10000);
+  for (const char* s : {"123.4567", "0000000.1", "-", ".", "1.2.3"}) {
     expect_short_agrees(s, scan_short_fixed_point, scan_fixed_point, 0.f);
     expect_short_agrees(s, scan_short_int, scan_int, std::int64_t{0});
   }
-  for (const char* s : {"0.9256\t", "-0.0014\t", "19.4919\n", "-24.7863 ", "1057\t", "5.\t", ".5 ", "-0.0000\n",
-                        "1234567\t", "123.4567", "0000000.1", "-", ".", "1.2.3"}) {
-    expect_short_agrees(s, scan_short_fixed_point, scan_fixed_point, 0.f);
-    expect_short_agrees(s, scan_short_int, scan_int, std::int64_t{0});
-  }
+  // What exporters write, then a separator: the short readers must answer.
+  for (const char* s : {"0.9256\t", "-0.0014\t", "19.4919\n", "-24.7863 ", "5.\t", "-0.0000\n", "1234567\t"})
+    EXPECT_TRUE(expect_short_agrees(s, scan_short_fixed_point, scan_fixed_point, 0.f)) << s;
+  for (const char* s : {"1057\t", "1234567\t", "-12 "})
+    EXPECT_TRUE(expect_short_agrees(s, scan_short_int, scan_int, std::int64_t{0})) << s;
 }

@@ -425,7 +425,7 @@ TEST(GltfCorpus, EveryModelConvertsValidatesAndRoundTrips) {
     }
   }
   EXPECT_GE(loaded, 30u);
-  if (!have_validator()) GTEST_SKIP() << "gltf-validator not installed (scripts/test.sh installs it)";
+  if (!have_validator()) ASEKIT_SKIP_UNLESS_CI("gltf-validator not installed (scripts/test.sh installs it)");
   const Json report = validate(outputs);
   ASSERT_TRUE(report.is_array()) << "validator did not run";
   ASSERT_EQ(report.size(), outputs.size());
@@ -550,7 +550,7 @@ TEST(GltfExport, EmbeddedImageUvTransformShapeAndExtras) {
   const Json& line_mat = doc["materials"][lines[0]["material"].get<int>()];
   EXPECT_TRUE(line_mat["extensions"].contains("KHR_materials_unlit"));
   EXPECT_EQ(line_mat["pbrMetallicRoughness"]["baseColorFactor"], Json::parse("[1.0, 0.5, 0.0, 1.0]"));
-  if (!have_validator()) GTEST_SKIP() << "gltf-validator not installed";
+  if (!have_validator()) ASEKIT_SKIP_UNLESS_CI("gltf-validator not installed");
   const Json report = validate({out});
   ASSERT_TRUE(report.is_array() && report.size() == 1u);
   EXPECT_EQ(report[0]["numErrors"].get<int>(), 0) << report.dump(1);
@@ -665,7 +665,7 @@ TEST(GltfExport, RestJointStaysPutWhileTheSkeletonMoves) {
   const std::size_t top = skin["skeleton"];
   EXPECT_EQ(g.doc["nodes"][top]["extras"]["asekit"]["role"], "skeleton_root");
   EXPECT_LE(max_diff(w[top], Mat4(1.f)), 1e-6f);
-  if (!have_validator()) GTEST_SKIP() << "gltf-validator not installed";
+  if (!have_validator()) ASEKIT_SKIP_UNLESS_CI("gltf-validator not installed");
   const Json report = validate({out});
   ASSERT_TRUE(report.is_array() && report.size() == 1u);
   EXPECT_EQ(report[0]["numErrors"].get<int>(), 0) << report.dump(1);
@@ -675,7 +675,7 @@ TEST(GltfExport, RestJointStaysPutWhileTheSkeletonMoves) {
 // tiny.x's skin is a DDS file: decoded and re-encoded as PNG (glTF core has no DDS).
 TEST(GltfExport, DdsTextureBecomesPng) {
   asekit::Scene s;
-  if (!load(asekit::test::corpus("directx-sdk/Media/Tiny/tiny.x"), s)) GTEST_SKIP() << "corpus file missing";
+  if (!load(asekit::test::corpus("directx-sdk/Media/Tiny/tiny.x"), s)) ASEKIT_SKIP_UNLESS_CI("corpus file missing");
   asekit::gltf::ExportOptions opt;
   opt.read_file = asekit::test::read_whole;
   const auto r = asekit::gltf::export_gltf(s, opt);

@@ -101,12 +101,14 @@ TEST(SceneCorpus, EveryFileImportsWithInvariants) {
 
 // World · local position = the file's MESH_VERTEX, per render vertex.
 TEST(SceneCorpus, WorldPositionsAreFileVertices) {
+  std::size_t checked = 0;
   for (const std::string& path : corpus_files()) {
     if (is_invalid(path)) continue;
     SCOPED_TRACE(path);
     Diagnostics d(path);
     Scene s;
     if (!load(path, s, d)) continue;
+    ++checked;
     // The document is not exposed by load_ase_file; rebuild it via the parser.
     Diagnostics pd(path);
     std::string error;
@@ -131,6 +133,7 @@ TEST(SceneCorpus, WorldPositionsAreFileVertices) {
       }
     }
   }
+  EXPECT_GE(checked, 20u) << "an empty corpus checks nothing";
 }
 
 TEST(SceneCorpus, LecturePyramid) {
@@ -226,7 +229,7 @@ TEST(SceneCorpus, MotionCaptureNormalsAgreeInLocalSpace) {
   ASSERT_TRUE(bytes.open(path, &error));
   Diagnostics pd;
   const ase::Document doc = ase::parse(bytes.view(), pd);
-  std::size_t meshes = 0;
+  std::size_t meshes = 0, world_disagrees = 0;
   for (const ase::Object& obj : doc.objects) {
     if (!obj.mesh || !obj.mesh->has_normals) continue;
     const std::int32_t ni = s.find_node(obj.name);
@@ -248,9 +251,12 @@ TEST(SceneCorpus, MotionCaptureNormalsAgreeInLocalSpace) {
     ASSERT_GT(n, 0u);
     ++meshes;
     EXPECT_GT(sum_local / static_cast<double>(n), 0.95) << obj.name;
-    (void)sum_world;  // as-is in world space they disagree on most meshes (the facts page)
+    // As-is in world space they disagree on most meshes (the facts page): the
+    // local reading is the one that holds, not one that holds anyway.
+    if (sum_world / static_cast<double>(n) < 0.95) ++world_disagrees;
   }
   EXPECT_GE(meshes, 20u);
+  EXPECT_GT(world_disagrees * 2, meshes) << world_disagrees << " of " << meshes;
 }
 
 // janctf1support1.ase "Cylinder39" has a negative-determinant NODE_TM.

@@ -7,7 +7,7 @@ Runs the viewer in a virtual X server with --screenshot/--exit-after-frames and
 checks the PNG (exists, the window's size, not one flat colour), the exit codes
 for bad and missing files, and keyboard input through --script (the same
 handler GLFW's key callback calls) via the --state-json report.
-Exits 77 (CTest: skipped) only when xvfb-run is not installed.
+Exits 77 (CTest: skipped) only when xvfb-run is not installed, 1 then under CI=true.
 """
 import json
 import os
@@ -24,6 +24,9 @@ failures = []
 
 xvfb = shutil.which("xvfb-run")
 if not xvfb:
+    if os.environ.get("CI") == "true":  # under CI a missing tool fails the run
+        print("FAIL: xvfb-run not found (apt-get install xvfb xauth, or scripts/install-deps.sh)")
+        sys.exit(1)
     print("SKIP: xvfb-run not found (apt-get install xvfb xauth, or scripts/install-deps.sh)")
     sys.exit(77)
 

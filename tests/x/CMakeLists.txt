@@ -1,4 +1,5 @@
 # X parser, X import and skinning: unit tests, fixtures, corpus invariants, robustness.
+find_package(ZLIB REQUIRED)
 asekit_test(test_x
   SOURCES test_x_parser.cpp test_x_robustness.cpp test_x_corpus.cpp test_skinning.cpp test_x_fast_path.cpp
-  DEPS asekit_x asekit_scene asekit_anim)
+  DEPS asekit_x asekit_scene asekit_anim ZLIB::ZLIB)

@@ -241,6 +241,30 @@ std::vector<Vec3> skin_positions(const Scene& s, const Skin& skin, std::span<con
 
 float extent(const Mesh& m) { return glm::length(m.bounds.max - m.bounds.min); }
 
+// The worlds of the skeleton's pose at bind, evaluated by PoseJob: each joint's
+// local becomes inverse(parent's bind world) · its bind world (the inverse of
+// its offset); other nodes keep their rest locals and follow their parents.
+std::vector<Mat4> bind_pose_worlds(const Scene& s, const Skin& skin) {
+  std::vector<Mat4> bind(s.nodes.size());
+  std::vector<std::int32_t> joint_of(s.nodes.size(), -1);
+  for (std::size_t j = 0; j < skin.joints.size(); ++j)
+    if (skin.joints[j] != kNone) joint_of[static_cast<std::size_t>(skin.joints[j])] = static_cast<std::int32_t>(j);
+  Scene posed = s;
+  posed.animation.clips.clear();
+  for (const std::int32_t n : s.order) {
+    const auto i = static_cast<std::size_t>(n);
+    const std::int32_t parent = s.nodes[i].parent;
+    const Mat4 parent_world = parent == kNone ? Mat4(1.f) : bind[static_cast<std::size_t>(parent)];
+    if (joint_of[i] >= 0) {
+      bind[i] = glm::inverse(skin.offsets[static_cast<std::size_t>(joint_of[i])]);
+      posed.nodes[i].local = glm::inverse(parent_world) * bind[i];
+    } else {
+      bind[i] = parent_world * s.nodes[i].local;
+    }
+  }
+  return rest_worlds(posed);
+}
+
 TEST(XCorpus, BindPoseSkinningReturnsTheMesh) {
   struct Case {
     const char* path;
@@ -261,12 +285,10 @@ TEST(XCorpus, BindPoseSkinningReturnsTheMesh) {
       const float tol = kBindPositionRel * std::max(extent(m), 1.f);
       const bool holds = anim::bind_pose_residual(skin, rest) < kBindPoseResidual * std::max(extent(m), 1.f);
       EXPECT_EQ(holds, c.frames_hold_bind_pose);
-      std::vector<Mat4> worlds = rest;
-      if (!holds) {
-        // Put every bone at the inverse of its offset: the bind pose by definition.
-        for (std::size_t j = 0; j < skin.joints.size(); ++j)
-          if (skin.joints[j] != kNone) worlds[skin.joints[j]] = glm::inverse(skin.offsets[j]);
-      }
+      // The skeleton posed at bind through the pose pipeline (not a palette
+      // set to identity): the real palette must then give back the mesh.
+      const std::vector<Mat4> worlds = holds ? rest : bind_pose_worlds(s, skin);
+      EXPECT_LT(anim::bind_pose_residual(skin, worlds), kBindPoseResidual * std::max(extent(m), 1.f));
       const std::vector<Vec3> out = skin_positions(s, skin, worlds);
       float worst = 0.f;
       for (std::size_t r = 0; r < out.size(); ++r) worst = std::max(worst, glm::length(out[r] - m.positions[r]));

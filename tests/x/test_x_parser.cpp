@@ -1,8 +1,10 @@
 // X parser unit tests: header, encodings, lenient syntax, templates, references,
 // diagnostics positions, and the four encodings of one fixture agreeing.
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "asekit/x/parser.h"
 #include "x_test_util.h"
@@ -220,6 +222,53 @@ TEST(XMszip, ChunksNeedThePreviousChunkAsDictionary) {
   EXPECT_FALSE(x::inflate_mszip(std::string_view(bad).substr(16), out, d2));
   EXPECT_EQ(out, text.substr(16, 256));
   EXPECT_TRUE(has_code(d2, "x.inflate"));
+}
+
+// An MSZIP body of `chunks` chunks, each `raw` zero bytes deflated on its own,
+// declaring `total` bytes (header included).
+std::string zero_bomb(std::uint32_t total, int chunks, std::uint16_t raw) {
+  std::string body(4, '\0');
+  std::memcpy(body.data(), &total, 4);
+  const std::string zeros(raw, '\0');
+  z_stream zs{};
+  deflateInit2(&zs, 9, Z_DEFLATED, -MAX_WBITS, 9, Z_DEFAULT_STRATEGY);
+  std::string packed(deflateBound(&zs, raw), '\0');
+  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(zeros.data()));
+  zs.avail_in = raw;
+  zs.next_out = reinterpret_cast<Bytef*>(packed.data());
+  zs.avail_out = static_cast<uInt>(packed.size());
+  deflate(&zs, Z_FINISH);
+  packed.resize(zs.total_out);
+  deflateEnd(&zs);
+  const auto size = static_cast<std::uint16_t>(packed.size() + 2);
+  for (int c = 0; c < chunks; ++c) {
+    body.append(reinterpret_cast<const char*>(&raw), 2).append(reinterpret_cast<const char*>(&size), 2);
+    body += "CK" + packed;
+  }
+  return body;
+}
+
+TEST(XMszip, StopsAtTheDeclaredSize) {
+  // 64 chunks of 32 KiB each declared as one chunk: the rest is a bomb.
+  const std::string body = zero_bomb(16 + 32768, 64, 32768);
+  std::string out;
+  Diagnostics d("bomb");
+  EXPECT_FALSE(x::inflate_mszip(body, out, d));
+  EXPECT_EQ(out.size(), 32768u);
+  EXPECT_TRUE(has_code(d, "x.inflate-size")) << diag_text(d);
+  EXPECT_GT(d.error_count(), 0u);
+}
+
+TEST(XMszip, StopsAtABudgetOfTheInput) {
+  // A declared size of 4 GiB does not admit more than 64 MiB + 32 x the
+  // compressed bytes (parser.h); these chunks would make about 98 MB.
+  const std::string body = zero_bomb(0xFFFFFFFFu, 1500, 65535);
+  std::string out;
+  Diagnostics d("bomb");
+  EXPECT_FALSE(x::inflate_mszip(body, out, d));
+  EXPECT_LE(out.size(), (64u << 20) + 32u * body.size());
+  EXPECT_LT(out.size(), 1500u * 65535u);
+  EXPECT_TRUE(has_code(d, "x.inflate-size")) << diag_text(d);
 }
 
 TEST(XParser, LenientSeparatorsAndReferences) {

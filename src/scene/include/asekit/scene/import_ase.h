@@ -23,9 +23,10 @@
 //     MATERIAL_REF. When the SUBMATERIAL numbers are 0..n-1 in file order (every
 //     real file seen), the child is m mod n in file order. When the numbering has
 //     gaps, Max's rule is followed: slot s = m mod N, N = max(NUMSUBMTLS, highest
-//     SUBMATERIAL number + 1), and the child written as SUBMATERIAL s is used; an
-//     empty slot gives those faces no material (kNone) with one warning
-//     "scene.empty-submaterial" per material. A chosen child that is itself
+//     SUBMATERIAL number + 1, at least 1), and the child written as SUBMATERIAL s
+//     is used (a negative number is never selected); an empty slot gives those
+//     faces no material (kNone) with one warning "scene.empty-submaterial" per
+//     material. A chosen child that is itself
 //     multi/sub-object is resolved again with the same m. Faces of one material
 //     form one Submesh; submeshes are ordered by Scene::materials index (kNone
 //     first), faces keep file order inside a submesh. MATERIAL_REF past the

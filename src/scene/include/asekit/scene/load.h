@@ -3,7 +3,9 @@
 // load_model_file() maps the file once, detects the format by CONTENT (never by
 // extension, docs/cli.md), parses it and imports it into a Scene. It returns
 // false — with an error diagnostic "scene.open" or "scene.format" — only when
-// the file cannot be read or is not a model asekit knows; parse and import
+// the file cannot be read (a FIFO, device or socket is refused: "scene.open")
+// or is not a model asekit knows, or — "scene.truncated" — when the file shrank
+// while it was read (the Scene then holds what was imported); parse and import
 // errors do not make it fail: what could be kept is returned with diagnostics.
 // load_ase_file() / load_x_file() / load_gltf_file() (import_ase.h, import_x.h,
 // here) are the same with the format fixed: they fail on a file of another format.

@@ -10,8 +10,17 @@
 //      search folder in turn (a folder earlier in the list wins over a longer
 //      tail in a later one), matching every component case-insensitively
 //      (ASCII); components after the last "..", "." or drive ("d:") only;
-// and returns the first regular file found. It never looks outside the folders
-// it was given (no "..", no absolute paths). Empty result = not found.
+// and returns the first regular file found that passes inside_folders() with
+// the model's folder and the search folders. It never looks outside the folders
+// it was given (no "..", no absolute paths, no symlink leading out). Empty
+// result = not found; `refused` (optional) then receives the first candidate
+// that existed but led outside (for a diagnostic).
+//
+// inside_folders() is the one containment check for every file a model names
+// (ASE / X textures, glTF buffers and images): true when `file` is a regular
+// file whose canonical path (every symlink, of the file or of a folder on the
+// way, resolved) lies below the canonical path of one of `folders`. A path or
+// folder that cannot be resolved admits nothing; empty folders are ignored.
 // Thread safety: reentrant; touches only the file system (stat / readdir).
 #pragma once
 
@@ -21,6 +30,8 @@
 namespace asekit {
 
 std::string resolve_texture(const std::string& written_path, const std::string& model_dir,
-                            const std::vector<std::string>& search_dirs);
+                            const std::vector<std::string>& search_dirs, std::string* refused = nullptr);
+
+bool inside_folders(const std::string& file, const std::vector<std::string>& folders);
 
 }  // namespace asekit

@@ -21,7 +21,10 @@
 //   - extra values after a known object's members: warning "x.extra-data";
 //   - unbalanced braces / truncated file: error "x.unbalanced";
 //   - corrupt compressed data: error "x.inflate"; what inflated is parsed;
-//     fewer inflated bytes than the header declares: error "x.inflate-size".
+//     fewer inflated bytes than the header declares: error "x.inflate-size";
+//     a chunk that would take the output past the declared size (or past
+//     64 MiB + 32 x the compressed bytes; real files inflate 3.6x to 13x):
+//     error "x.inflate-size", inflating stops there (no decompression bomb).
 // Separators are lenient: `,` and `;` are interchangeable and may repeat or be
 // missing between values, as real exporters write them. Template names compare
 // case-insensitively. Cross-object checks (indices, references) are import's job.
@@ -45,8 +48,8 @@ bool looks_like_x(std::string_view bytes);
 
 // MSZIP body → inflated bytes (exposed for tests and tools). `body` starts at
 // the DWORD total size right after the 16-byte header. Returns false (with a
-// diagnostic "x.inflate") when a chunk is corrupt; `out` then holds what
-// inflated before it.
+// diagnostic "x.inflate") when a chunk is corrupt, or ("x.inflate-size") when
+// it would inflate past the limit above; `out` then holds what inflated before it.
 bool inflate_mszip(std::string_view body, std::string& out, Diagnostics& diags);
 
 }  // namespace asekit::x
