@@ -3,3 +3,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME cli COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py
          $<TARGET_FILE:asekit_cli> ${CMAKE_SOURCE_DIR} ${ASEKIT_CORPUS_DIR})
 set_tests_properties(cli PROPERTIES TIMEOUT 300)
+# Hostile inputs (tests/fixtures/hostile/make_hostile.py): no crash, hang or escape.
+add_test(NAME cli_robust COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_robust.py
+         $<TARGET_FILE:asekit_cli> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli_robust PROPERTIES TIMEOUT 300)

@@ -81,7 +81,8 @@ lines = [l for l in err.splitlines() if ': error: ' in l]
 check('pyramid: errors at lines 19 and 20 with columns',
       any(re.search(r'lecture_pyramid\.ase:19:\d+: error: ', l) for l in lines) and
       any(re.search(r'lecture_pyramid\.ase:20:\d+: error: ', l) for l in lines), err)
-check('pyramid: the face count mismatch is reported', any('7' in l and '6' in l for l in lines), err)
+check('pyramid: the face count mismatch is reported',
+      any(re.search(r'lecture_pyramid\.ase:\d+:\d+: error: .*\b6 entries\b.*\bdeclares 7\b', l) for l in lines), err)
 rc, _, _ = run('info', PYRAMID, '--strict')
 check('--strict turns errors into exit 1', rc == 1)
 rc, out, _ = run('info', PYRAMID, '--json')
