@@ -664,6 +664,51 @@ TEST(ImportGltf, ExternalBufferAndImageRefusals) {
   }
 }
 
+// Images and buffers go through the one containment check: a symlink (file or
+// folder) leading out is refused, and without the model's path neither is read
+// from the working folder (images used to resolve against ".").
+TEST(ImportGltf, SymlinksAndUnknownModelPathRefuseAlike) {
+  TempDir dir;
+  fs::create_directories(dir.path / "model");
+  fs::create_directories(dir.path / "outside");
+  Doc d;
+  triangle_mesh(d);
+  d.node({{"mesh", 0}});
+  write(dir.path / "outside" / "mesh.bin", d.bin);
+  write(dir.path / "outside" / "secret.png", "png");
+  write(dir.path / "model" / "tex.png", "png");
+  fs::create_symlink(dir.path / "outside" / "mesh.bin", dir.path / "model" / "mesh.bin");
+  fs::create_symlink(dir.path / "outside" / "secret.png", dir.path / "model" / "secret.png");
+  fs::create_directory_symlink(dir.path / "outside", dir.path / "model" / "out");
+  Json j = d.j;
+  j["images"] = Json::array({{{"uri", "secret.png"}}, {{"uri", "out/secret.png"}}, {{"uri", "tex.png"}}});
+  j["textures"] = Json::array({{{"source", 0}}, {{"source", 1}}, {{"source", 2}}});
+  j["materials"] = Json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}},
+                                {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 1}}}}}},
+                                {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 2}}}}}}});
+  for (const char* uri : {"mesh.bin", "out/mesh.bin"}) {
+    j["buffers"] = Json::array({{{"byteLength", d.bin.size()}, {"uri", uri}}});
+    Diagnostics diags;
+    const Scene s = import(j.dump(), diags, Axes::kGL, (dir.path / "model" / "m.gltf").string());
+    EXPECT_TRUE(has_code(diags, "gltf.uri-refused")) << uri << "\n" << dump(diags);
+    EXPECT_TRUE(s.meshes.empty()) << uri;
+    ASSERT_EQ(s.materials.size(), 3u);
+    EXPECT_TRUE(s.materials[0].maps[0].resolved.empty());
+    EXPECT_TRUE(s.materials[1].maps[0].resolved.empty());
+    EXPECT_EQ(fs::path(s.materials[2].maps[0].resolved).filename(), "tex.png");
+    EXPECT_TRUE(has_code(diags, "scene.texture-outside")) << dump(diags);
+  }
+  // From memory, run inside the model's folder: nothing is read from ".".
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir.path / "model");
+  Diagnostics diags;
+  const Scene s = import(j.dump(), diags, Axes::kGL, {});
+  fs::current_path(cwd);
+  ASSERT_EQ(s.materials.size(), 3u);
+  EXPECT_TRUE(s.materials[2].maps[0].resolved.empty()) << s.materials[2].maps[0].resolved;
+  EXPECT_TRUE(has_code(diags, "gltf.external")) << dump(diags);
+}
+
 // ---- malformed input: diagnostics, never a crash -----------------------------
 
 TEST(ImportGltfMalformed, TruncatedGlbAtEveryOffset) {
