@@ -5,8 +5,9 @@ target_link_libraries(fuzz_ase PRIVATE asekit_ase asekit_scene)
 target_link_options(fuzz_ase PRIVATE -fsanitize=fuzzer)
 asekit_warnings(fuzz_ase)
 
+find_package(ZLIB REQUIRED)
 add_executable(fuzz_x fuzz_x.cpp)
-target_link_libraries(fuzz_x PRIVATE asekit_x asekit_scene asekit_anim)
+target_link_libraries(fuzz_x PRIVATE asekit_x asekit_scene asekit_anim ZLIB::ZLIB)
 target_link_options(fuzz_x PRIVATE -fsanitize=fuzzer)
 asekit_warnings(fuzz_x)
 

@@ -30,6 +30,9 @@ if [[ "${ASEKIT_SKIP_SANITIZE:-0}" != 1 ]]; then
     ctest --test-dir build-asan --output-on-failure -j "$jobs"
 fi
 
+# fuzz/run.sh seeds each target with the corpus, the fixtures and the hostile
+# reproducers (tests/fixtures/hostile/), with keyword dictionaries for ASE and X
+# and inputs up to 1 MiB; fuzz_gltf's seeds carry their buffers and images.
 step "Fuzzing fuzz_ase for ${ASEKIT_FUZZ_SECONDS:-60} s"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DASEKIT_BUILD_FUZZ=ON -DASEKIT_BUILD_TESTS=OFF >/dev/null
