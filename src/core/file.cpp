@@ -32,14 +32,18 @@ struct Guard {
 constexpr int kGuards = 64;
 Guard g_guards[kGuards];
 struct sigaction g_previous {};
+std::size_t g_page = kPage;  // the system's page size, read when the handler is installed
 
 void on_sigbus(int sig, siginfo_t* info, void* context) {
   char* const addr = static_cast<char*>(info->si_addr);
-  for (Guard& g : g_guards) {
+  // Only a fault on a page past the end of the file (not a raise() or kill()).
+  const int guards = info->si_code == BUS_ADRERR ? kGuards : 0;
+  for (int i = 0; i < guards; ++i) {
+    Guard& g = g_guards[i];
     char* const b = g.begin.load(std::memory_order_acquire);
     const std::size_t n = g.length.load(std::memory_order_acquire);
     if (!b || addr < b || addr >= b + n) continue;
-    char* const page = b + static_cast<std::size_t>(addr - b) / kPage * kPage;
+    char* const page = b + static_cast<std::size_t>(addr - b) / g_page * g_page;
     // mmap is a plain system call on Linux, safe here in practice.
     if (mmap(page, static_cast<std::size_t>(b + n - page), PROT_READ, MAP_PRIVATE | MAP_ANONYMOUS | MAP_FIXED, -1,
              0) == MAP_FAILED)
@@ -62,6 +66,7 @@ void on_sigbus(int sig, siginfo_t* info, void* context) {
 int guard_mapping(char* p, std::size_t length) {
   static std::once_flag installed;
   std::call_once(installed, [] {
+    if (const long page = sysconf(_SC_PAGESIZE); page > 0) g_page = static_cast<std::size_t>(page);
     struct sigaction sa {};
     sa.sa_sigaction = on_sigbus;
     sa.sa_flags = SA_SIGINFO;
@@ -72,7 +77,7 @@ int guard_mapping(char* p, std::size_t length) {
     bool expected = false;
     if (!g_guards[i].used.compare_exchange_strong(expected, true)) continue;
     g_guards[i].hit.store(false);
-    g_guards[i].length.store((length + kPage - 1) / kPage * kPage, std::memory_order_release);
+    g_guards[i].length.store((length + g_page - 1) / g_page * g_page, std::memory_order_release);
     g_guards[i].begin.store(p, std::memory_order_release);
     return i;
   }
