@@ -13,6 +13,7 @@
 #include <cctype>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -32,8 +33,12 @@ constexpr std::string_view kSection("\0ASEKIT-FILE:", 13);
 
 // scratch/model (the model's folder) and scratch/outside, made once per process.
 const fs::path& model_dir() {
+  static const fs::path root = fs::temp_directory_path() / ("asekit_fuzz_gltf_" + std::to_string(::getpid()));
   static const fs::path dir = [] {
-    const fs::path root = fs::temp_directory_path() / ("asekit_fuzz_gltf_" + std::to_string(::getpid()));
+    std::atexit([] {
+      std::error_code ec;
+      fs::remove_all(root, ec);
+    });
     fs::create_directories(root / "model");
     fs::create_directories(root / "outside");
     std::ofstream(root / "outside" / "secret.bin") << "outside";
