@@ -969,6 +969,15 @@ bool inflate_mszip(std::string_view body, std::string& out, Diagnostics& diags) 
     diags.report_at_byte(Severity::kError, "x.inflate", 16, "zlib could not be initialised");
     return false;
   }
+  // One allocation for what the chunk headers promise (within the limit), so
+  // growing the output never holds two copies of it.
+  std::uint64_t promised = 0;
+  for (std::size_t at = 4; body.size() - at >= 4 && promised < limit;) {
+    promised += le16(body.data() + at);
+    at += 4 + std::size_t{le16(body.data() + at + 2)};
+    if (at > body.size()) break;
+  }
+  out.reserve(static_cast<std::size_t>(std::min(promised, limit)));
   std::vector<unsigned char> chunk(65536);
   std::size_t pos = 4, prev_start = 0, prev_len = 0;
   bool ok = true;
