@@ -950,6 +950,9 @@ bool looks_like_x(std::string_view bytes) {
   return digits(bytes.substr(4, 4)) >= 0 && (f == "txt " || f == "bin " || f == "tzip" || f == "bzip");
 }
 
+constexpr std::uint64_t kInflateFloor = 64u << 20;
+constexpr std::uint64_t kInflateRatio = 32;
+
 bool inflate_mszip(std::string_view body, std::string& out, Diagnostics& diags) {
   out.clear();
   if (body.size() < 4) {
@@ -957,11 +960,24 @@ bool inflate_mszip(std::string_view body, std::string& out, Diagnostics& diags) 
     return false;
   }
   const std::uint32_t total = le32(body.data());
+  // Never more than the file declares, nor more than a budget proportional to
+  // the compressed bytes (real files inflate 3.6x to 13x): the rest is a bomb.
+  const std::uint64_t limit =
+      std::min<std::uint64_t>(total >= 16 ? total - 16u : 0u, kInflateFloor + kInflateRatio * body.size());
   z_stream zs{};
   if (inflateInit2(&zs, -MAX_WBITS) != Z_OK) {
     diags.report_at_byte(Severity::kError, "x.inflate", 16, "zlib could not be initialised");
     return false;
   }
+  // One allocation for what the chunk headers promise (within the limit), so
+  // growing the output never holds two copies of it.
+  std::uint64_t promised = 0;
+  for (std::size_t at = 4; body.size() - at >= 4 && promised < limit;) {
+    promised += le16(body.data() + at);
+    at += 4 + std::size_t{le16(body.data() + at + 2)};
+    if (at > body.size()) break;
+  }
+  out.reserve(static_cast<std::size_t>(std::min(promised, limit)));
   std::vector<unsigned char> chunk(65536);
   std::size_t pos = 4, prev_start = 0, prev_len = 0;
   bool ok = true;
@@ -979,6 +995,14 @@ bool inflate_mszip(std::string_view body, std::string& out, Diagnostics& diags) 
     if (packed < 2 || body.size() - pos < packed || body[pos] != 'C' || body[pos + 1] != 'K') {
       diags.report_at_byte(Severity::kError, "x.inflate", at,
                            fmt::format("chunk {}: bad size or missing 'CK' signature", index));
+      ok = false;
+      break;
+    }
+    if (out.size() + raw_size > limit) {
+      diags.report_at_byte(Severity::kError, "x.inflate-size", at,
+                           fmt::format("chunk {} would inflate past {} bytes (the declared size {} less the header, "
+                                       "at most 64 MiB + {} x the compressed size); the rest is dropped",
+                                       index, limit, total, kInflateRatio));
       ok = false;
       break;
     }
@@ -1009,8 +1033,7 @@ bool inflate_mszip(std::string_view body, std::string& out, Diagnostics& diags) 
   inflateEnd(&zs);
   // Fewer bytes than declared means lost chunks (a truncated file): an error.
   if (ok && static_cast<std::uint64_t>(total) != out.size() + 16)
-    diags.report_at_byte(static_cast<std::uint64_t>(total) > out.size() + 16 ? Severity::kError : Severity::kWarning,
-                         "x.inflate-size", 16,
+    diags.report_at_byte(Severity::kError, "x.inflate-size", 16,
                          fmt::format("compressed file declares {} bytes, {} inflated (+16 header)", total, out.size()));
   return ok;
 }
