@@ -27,6 +27,7 @@ struct RenderArgs {
   std::string camera = "auto";
   std::string clip;
   std::string show_weights;  // bone (node) name: colour skinned meshes by its weights
+  bool hit_volumes = false;  // a character's hit volumes as wireframes
   bool wireframe = false, skeleton = false, no_grid = false, world_axes = false, bounds = false,
        normals = false, no_gizmos = false, no_shading = false;
   std::string background;
@@ -84,6 +85,43 @@ bool write(const std::string& path, const image::Image& img) {
   return true;
 }
 
+// A character: its clip poses the model, attachments are drawn on their bones
+// (their own first clip looping on the same time), hit volumes as wireframes.
+bool pose_character(const LoadedInput& m, const RenderArgs& a, render::RenderOptions& ro) {
+  const std::int32_t clip = a.clip.empty() ? 0 : m.clips->find_clip(a.clip);
+  if (clip < 0 || static_cast<std::size_t>(clip) >= m.clips->clips().size()) {
+    std::fprintf(stderr, "error: no clip named '%s'\n", printable(a.clip).c_str());
+    return false;
+  }
+  const auto c = static_cast<std::size_t>(clip);
+  auto set = m.clips;
+  auto locals = std::make_shared<std::vector<Mat4>>(set->node_count());
+  ro.pose = [set, c, locals](double t, std::span<Mat4> worlds) { return set->sample(c, t, *locals, worlds); };
+  ro.range = std::make_pair(0.0, set->clips()[c].duration_s());
+  for (const character::LoadedAttachment& at : m.character->attachments) {
+    render::RenderOptions::Attached ra;
+    ra.scene = at.model;
+    ra.place = [at](std::span<const Mat4> worlds) { return character::attachment_world(at, worlds); };
+    auto own = at.clips;
+    auto own_locals = std::make_shared<std::vector<Mat4>>(own->node_count());
+    ra.pose = [own, own_locals](double t, std::span<Mat4> worlds) {
+      const double d = own->clips().empty() ? 0.0 : own->clips()[0].duration_s();
+      return !own->clips().empty() && own->sample(0, d > 0.0 ? std::fmod(std::max(t, 0.0), d) : 0.0, *own_locals, worlds);
+    };
+    ro.attached.push_back(std::move(ra));
+  }
+  if (a.hit_volumes) {
+    auto character = m.character;
+    ro.lines = [character](std::span<const Mat4> worlds, std::vector<std::pair<Vec3, Vec3>>& out) {
+      for (const character::LoadedHitVolume& h : character->hit_volumes) {
+        const Mat4& bone = worlds[static_cast<std::size_t>(h.bone)];
+        character::hit_volume_lines(character::pose_hit_volume(character->doc.hit_volumes[h.index], bone), out);
+      }
+    };
+  }
+  return true;
+}
+
 int run_render(RenderArgs a) {
   render::RenderOptions ro;
   int w = 0, h = 0;
@@ -133,10 +171,12 @@ int run_render(RenderArgs a) {
 
   // Rendering needs right-handed Y up.
   a.in.axes = "gl";
-  Loaded m = load_model(a.in);
+  LoadedInput m = load_input(a.in);
   if (!m.ok) return exit_code(m, a.in);
-  auto scene = std::make_shared<const Scene>(std::move(m.scene));
-  if (!a.clip.empty()) {
+  std::shared_ptr<const Scene> scene = m.scene;
+  if (m.character) {
+    if (!pose_character(m, a, ro)) return kExitUsage;
+  } else if (!a.clip.empty()) {
     bool found = false;
     for (std::size_t i = 0; i < scene->animation.clips.size(); ++i) {
       if (scene->animation.clips[i].name == a.clip) {
@@ -148,6 +188,10 @@ int run_render(RenderArgs a) {
       std::fprintf(stderr, "error: no clip named '%s'\n", printable(a.clip).c_str());
       return kExitUsage;
     }
+  }
+  if (a.hit_volumes && !m.character) {
+    std::fprintf(stderr, "error: --hit-volumes needs a character file\n");
+    return kExitUsage;
   }
   if (!a.show_weights.empty()) {
     ro.weight_joint = scene->find_node(a.show_weights);
@@ -212,10 +256,11 @@ void register_render(CLI::App& root, RunFn& run) {
   cmd->add_option("--columns", args->columns, "Contact sheet columns (default: about the square root of N)");
   cmd->add_option("--size", args->size, "Image size WxH in pixels (default 640x480)");
   cmd->add_option("--camera", args->camera, "auto (frames the animated model) or a camera node's name");
-  cmd->add_option("--clip", args->clip, "Clip to play (default: the first)");
+  cmd->add_option("--clip", args->clip, "Clip to play (a character's clip for a character file; default: the first)");
   cmd->add_option("--show-weights", args->show_weights,
                   "Colour skinned meshes by their weights for this bone (blue 0, green, red 1)");
   cmd->add_flag("--wireframe", args->wireframe, "Draw mesh edges over the shaded model");
+  cmd->add_flag("--hit-volumes", args->hit_volumes, "Draw a character's hit volumes as wireframes");
   cmd->add_flag("--no-shading", args->no_shading, "Edges only (with --wireframe or alone)");
   cmd->add_flag("--skeleton", args->skeleton, "Draw the node hierarchy as lines and joint markers");
   cmd->add_flag("--no-grid", args->no_grid, "No ground grid");

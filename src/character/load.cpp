@@ -262,6 +262,51 @@ WorldShape pose_hit_volume(const HitVolume& h, const Mat4& bone_world) {
   return w;
 }
 
+namespace {
+
+// A circle of `radius` around `c` in the plane spanned by unit vectors u and v.
+void circle(const Vec3& c, const Vec3& u, const Vec3& v, float radius, std::vector<std::pair<Vec3, Vec3>>& out) {
+  constexpr int kSegments = 24;
+  const auto at = [&](int i) {
+    const float a = 6.2831853f * static_cast<float>(i) / kSegments;
+    return c + radius * (std::cos(a) * u + std::sin(a) * v);
+  };
+  for (int i = 0; i < kSegments; ++i) out.emplace_back(at(i), at(i + 1));
+}
+
+}  // namespace
+
+void hit_volume_lines(const WorldShape& w, std::vector<std::pair<Vec3, Vec3>>& out) {
+  const Vec3 x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
+  if (w.shape == Shape::kBox) {
+    const auto corner = [&](int i) {
+      return w.center + ((i & 1) ? 1.f : -1.f) * w.axes[0] + ((i & 2) ? 1.f : -1.f) * w.axes[1] +
+             ((i & 4) ? 1.f : -1.f) * w.axes[2];
+    };
+    for (int i = 0; i < 8; ++i) {
+      for (int bit : {1, 2, 4}) {
+        if (!(i & bit)) out.emplace_back(corner(i), corner(i | bit));
+      }
+    }
+    return;
+  }
+  if (w.shape == Shape::kSphere) {
+    circle(w.center, x, y, w.radius, out);
+    circle(w.center, y, z, w.radius, out);
+    circle(w.center, z, x, w.radius, out);
+    return;
+  }
+  const Vec3 d = w.b - w.a;
+  const float len = glm::length(d);
+  const Vec3 axis = len > 1e-12f ? d / len : y;
+  Vec3 u = glm::cross(axis, std::abs(axis.x) < 0.9f ? x : y);
+  u = glm::normalize(u);
+  const Vec3 v = glm::cross(axis, u);
+  circle(w.a, u, v, w.radius, out);
+  circle(w.b, u, v, w.radius, out);
+  for (const Vec3& side : {u, -u, v, -v}) out.emplace_back(w.a + w.radius * side, w.b + w.radius * side);
+}
+
 bool load_character(const std::string& path, const LoadOptions& options, LoadedCharacter& out, Diagnostics& diags) {
   out = LoadedCharacter{};
   out.path = path;

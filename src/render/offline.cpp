@@ -41,6 +41,10 @@ std::unique_ptr<HeadlessRenderer> HeadlessRenderer::create(std::shared_ptr<const
   if (!r->renderer_) return nullptr;
   r->gpu_ = SceneGpu::create(sc, diags, options.warn_unresolved_textures, options.palette_size);
   r->instance_ = InstanceGpu::create(*r->gpu_);
+  for (const RenderOptions::Attached& a : options.attached)
+    r->attached_gpu_.push_back(a.scene ? SceneGpu::create(*a.scene, diags, options.warn_unresolved_textures,
+                                                          options.palette_size)
+                                       : nullptr);
   if (options.clip_index < sc.animation.clips.size()) r->clip_ = &sc.animation.clips[options.clip_index];
   r->bindings_ = std::make_unique<anim::PoseBindings>(anim::PoseBindings::build(sc, r->clip_));
   r->cache_.assign(r->bindings_->cache_size(), 0);
@@ -64,14 +68,17 @@ HeadlessRenderer::~HeadlessRenderer() {
   // GL objects are deleted while their context is current.
   if (context_) context_->make_current();
   instance_.reset();
+  attached_gpu_.clear();
   gpu_.reset();
   renderer_.reset();
 }
 
 double HeadlessRenderer::start_s() const {
+  if (options_.range) return options_.range->first;
   return clip_ ? clip_->start_s : scene_->time.frame_to_seconds(scene_->time.first_frame);
 }
 double HeadlessRenderer::end_s() const {
+  if (options_.range) return options_.range->second;
   return clip_ ? clip_->end_s : scene_->time.frame_to_seconds(scene_->time.last_frame);
 }
 const FrameStats& HeadlessRenderer::stats() const { return renderer_->stats(); }
@@ -80,7 +87,7 @@ image::Image HeadlessRenderer::render(double time_s) {
   const Scene& sc = *scene_;
   context_->make_current();
   anim::PoseJob job{&sc, clip_, bindings_.get(), time_s, cache_, locals_, worlds_};
-  if (!job.Run()) {
+  if (options_.pose ? !options_.pose(time_s, worlds_) : !job.Run()) {
     for (std::size_t i = 0; i < sc.nodes.size(); ++i) worlds_[i] = sc.nodes[i].world;
   }
   FrameSettings fs;
@@ -96,12 +103,29 @@ image::Image HeadlessRenderer::render(double time_s) {
   fs.overlays = options_.overlays;
   fs.weight_joint = options_.weight_joint;
   fs.scene_box = bounds_;
-  DrawInstance di;
-  di.model = gpu_.get();
-  di.worlds = worlds_;
-  di.time_s = time_s;
-  di.dynamic = instance_.get();
-  renderer_->render(*context_, fs, std::span<const DrawInstance>(&di, 1));
+  if (options_.lines) options_.lines(worlds_, fs.lines);
+  std::vector<DrawInstance> draws(1);
+  draws[0].model = gpu_.get();
+  draws[0].worlds = worlds_;
+  draws[0].time_s = time_s;
+  draws[0].dynamic = instance_.get();
+  std::vector<std::vector<Mat4>> attached_worlds(attached_gpu_.size());
+  for (std::size_t i = 0; i < attached_gpu_.size(); ++i) {
+    if (!attached_gpu_[i]) continue;
+    const Scene& as = attached_gpu_[i]->scene();
+    for (const Node& n : as.nodes) attached_worlds[i].push_back(n.world);
+    if (options_.attached[i].pose && !options_.attached[i].pose(time_s, attached_worlds[i])) {
+      for (std::size_t k = 0; k < as.nodes.size(); ++k) attached_worlds[i][k] = as.nodes[k].world;
+    }
+    DrawInstance di;
+    di.model = attached_gpu_[i].get();
+    di.worlds = attached_worlds[i];
+    di.placement = options_.attached[i].place(worlds_);
+    di.time_s = time_s;
+    di.skinning = false;
+    draws.push_back(di);
+  }
+  renderer_->render(*context_, fs, draws);
   return context_->read_pixels();
 }
 

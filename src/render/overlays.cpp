@@ -46,6 +46,7 @@ float nice_step(float x) {
 void build_overlays(const FrameSettings& s, std::span<const DrawInstance> instances, const Bounds& box,
                     LineBatch& out) {
   out.clear();
+  for (const auto& [a, b] : s.lines) line(out.depth_tested, a, b, s.lines_color);
   const Overlays& o = s.overlays;
   const Vec3 size = box.empty() ? Vec3(2.f) : box.max - box.min;
   const float radius = std::max(1e-3f, glm::length(size) * 0.5f);

@@ -122,4 +122,9 @@ Mat4 attachment_world(const LoadedAttachment& a, std::span<const Mat4> worlds);
 // A hit volume posed with its bone.
 WorldShape pose_hit_volume(const HitVolume& h, const Mat4& bone_world);
 
+// A wireframe of a world shape as line segments appended to `out`: a box's 12
+// edges; a sphere's three great circles (24 segments each) in the world axes'
+// planes; a capsule's end circles and four side lines. What the renderer draws.
+void hit_volume_lines(const WorldShape& w, std::vector<std::pair<Vec3, Vec3>>& out);
+
 }  // namespace asekit::character

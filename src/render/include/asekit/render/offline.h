@@ -10,8 +10,11 @@
 // Thread safety: one thread; the object's GL context is current on it.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
+#include <span>
+#include <utility>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -40,6 +43,24 @@ struct RenderOptions {
   std::int32_t weight_joint = kNone;
   // GPU skinning palette size (SceneGpu::create); smaller skins are split.
   std::uint32_t palette_size = kPaletteCapacity;
+
+  // A caller that poses the model itself (a character's clips): writes one
+  // world per Scene node at time t (then `range` is the time range, and the
+  // camera frames the model's first clip's animated bounds, or its bind pose).
+  // Returns false to draw the bind pose. Empty: clip_index's PoseJob.
+  std::function<bool(double time_s, std::span<Mat4> worlds)> pose;
+  std::optional<std::pair<double, double>> range;
+  // Models drawn along (a character's attachments): each scene is uploaded
+  // once; per frame `place` gives its placement from the model's worlds, and
+  // `pose` (optional; else the bind worlds) its own worlds at the time.
+  struct Attached {
+    std::shared_ptr<const Scene> scene;
+    std::function<Mat4(std::span<const Mat4> worlds)> place;
+    std::function<bool(double time_s, std::span<Mat4> worlds)> pose;
+  };
+  std::vector<Attached> attached;
+  // Line segments per frame from the model's worlds (hit volumes), appended to `out`.
+  std::function<void(std::span<const Mat4> worlds, std::vector<std::pair<Vec3, Vec3>>& out)> lines;
 };
 
 class HeadlessRenderer {
@@ -75,6 +96,7 @@ class HeadlessRenderer {
   std::unique_ptr<Renderer> renderer_;
   std::unique_ptr<SceneGpu> gpu_;
   std::unique_ptr<InstanceGpu> instance_;
+  std::vector<std::unique_ptr<SceneGpu>> attached_gpu_;
   std::unique_ptr<anim::PoseBindings> bindings_;
   std::vector<std::uint32_t> cache_;
   std::vector<Mat4> locals_, worlds_;

@@ -20,6 +20,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "asekit/core/diagnostics.h"
@@ -57,6 +58,10 @@ struct FrameSettings {
   // Box the grid and gizmo sizes scale to (e.g. animated_bounds). Empty: the
   // instances' current posed bounds.
   Bounds scene_box;
+  // More line segments to draw, world space, depth-tested, in `lines_color`
+  // (sRGB): e.g. a character's hit volumes as wireframes.
+  std::vector<std::pair<Vec3, Vec3>> lines;
+  Vec4 lines_color{1.f, 0.85f, 0.2f, 1.f};
 };
 
 // One model instance to draw. `worlds` has one matrix per Scene node (as
