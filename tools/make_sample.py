@@ -1,5 +1,8 @@
 #!/usr/bin/env python3
-"""Writes asekit's bundled sample: samples/desk_lamp.ase and its texture.
+"""Writes asekit's bundled sample: samples/desk_lamp.ase and its texture, and the
+lamp as a character (docs/character.md): samples/desk_lamp.character.json with
+two clips, an event, a mask, a transition, an attachment (samples/bulb.ase, a
+small box written here too) and a hit volume.
 
 The sample is authored here (not taken from anywhere) so that it exercises
 what real 3ds Max exports do:
@@ -451,6 +454,64 @@ def panel_pixel(x, y):
     return c
 
 
+def write_bulb(outdir):
+    """A small box with its pivot at the origin: the lamp's bulb, attached to the Shade."""
+    ident = mat_identity()
+    out = ['*3DSMAX_ASCIIEXPORT\t200',
+           '*COMMENT "AsciiExport Version  2,00 - written by asekit tools/make_sample.py"',
+           '*SCENE {', '\t*SCENE_FILENAME "bulb.max"', '\t*SCENE_FIRSTFRAME 0', '\t*SCENE_LASTFRAME 0',
+           '\t*SCENE_FRAMESPEED %d' % FPS, '\t*SCENE_TICKSPERFRAME %d' % TPF, '}',
+           '*GEOMOBJECT {', '\t*NODE_NAME "Bulb"']
+    write_node_tm(out, 'Bulb', ident, '\t')
+    write_mesh(out, 'box', (4, 4, 4), (0, 0, -2), ident)
+    out.append('\t*WIREFRAME_COLOR 1.0000\t0.9000\t0.5000')
+    out.append('}')
+    with open(os.path.join(outdir, 'bulb.ase'), 'w', newline='\r\n') as f:
+        f.write('\n'.join(out) + '\n')
+
+
+# The character: frames 0..30 raise the arm (looping), 30..60 spin the shade
+# (one-shot); a "click" event when the shade turns on at frame 15.
+CHARACTER = """{
+  "asekit_character": 1,
+  "name": "Desk lamp",
+  "model": "desk_lamp.ase",
+  "root_bone": "Base",
+  "clips": [
+    {
+      "name": "raise",
+      "start_frame": 0,
+      "end_frame": 30,
+      "loop": true,
+      "events": [
+        {"frame": 15, "name": "click", "bone": "Shade", "data": {"light": "on"}}
+      ]
+    },
+    {
+      "name": "spin",
+      "start_frame": 30,
+      "end_frame": 60,
+      "loop": false,
+      "speed": 0.5
+    }
+  ],
+  "masks": [
+    {"name": "head", "include": ["Forearm"], "exclude": []}
+  ],
+  "transitions": [
+    {"from": "raise", "to": "spin", "duration_s": 0.25}
+  ],
+  "attachments": [
+    {"name": "bulb", "model": "bulb.ase", "bone": "Shade", "translation": [0, 0, -3], "rotation_deg": [0, 0, 45], "scale": 1}
+  ],
+  "hit_volumes": [
+    {"name": "shade", "bone": "Shade", "shape": "sphere", "center": [0, 0, 0], "radius": 9},
+    {"name": "base", "bone": "Base", "shape": "box", "center": [0, 0, 4], "half_extents": [12, 12, 4], "rotation_deg": [0, 0, 0]}
+  ]
+}
+"""
+
+
 def main():
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     outdir = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, 'samples')
@@ -493,7 +554,10 @@ def main():
     with open(os.path.join(outdir, 'desk_lamp.ase'), 'w', newline='\r\n') as f:
         f.write('\n'.join(out) + '\n')
     write_png(os.path.join(outdir, 'textures', 'lamp_panel.png'), 64, 64, panel_pixel)
-    print('wrote', os.path.join(outdir, 'desk_lamp.ase'))
+    write_bulb(outdir)
+    with open(os.path.join(outdir, 'desk_lamp.character.json'), 'w', newline='\n') as f:
+        f.write(CHARACTER)
+    print('wrote', os.path.join(outdir, 'desk_lamp.ase'), 'bulb.ase', 'desk_lamp.character.json')
 
 
 if __name__ == '__main__':

@@ -86,9 +86,13 @@ int run_check(const CheckArgs& a) {
                  printable(a.in.path).c_str());
     return kExitLoadFailed;
   }
-  std::printf("%s: %zu errors, %zu warnings\n", printable(a.in.path).c_str(), m.diags.error_count(),
-              m.diags.warning_count());
-  return m.ok && !m.diags.has_errors() ? kExitOk : kExitLoadFailed;
+  // The character's own errors fail the check; the model files' own errors
+  // (printed above) only with --strict: the character can do nothing about them.
+  std::size_t own = 0;
+  for (const Diagnostic& d : m.diags.entries()) own += d.severity == Severity::kError && d.code.rfind("character.", 0) == 0;
+  std::printf("%s: %zu errors, %zu warnings (%zu errors in the character file)\n", printable(a.in.path).c_str(),
+              m.diags.error_count(), m.diags.warning_count(), own);
+  return m.ok && own == 0 ? exit_code(m, a.in) : kExitLoadFailed;
 }
 
 }  // namespace

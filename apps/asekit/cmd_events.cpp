@@ -27,6 +27,16 @@ double clip_time_at(const anim::ClipView& v, double play_s) {
   return w < 0.0 ? w + d : w;
 }
 
+// Clip time `delta` after clip time t: wrapped (loop) or held at the end.
+double advance(const anim::ClipView& v, double t, double delta) {
+  const double d = v.duration_s();
+  if (!(d > 0.0)) return 0.0;
+  t += delta;
+  if (!v.loop) return std::min(t, d);
+  if (t >= d) t = t - d < d ? t - d : std::fmod(t, d);
+  return t;
+}
+
 struct Fired {
   double time_s, clip_time_s;
   std::uint32_t id;
@@ -51,7 +61,9 @@ std::vector<Fired> play(const anim::ClipView& v, const EventsArgs& a) {
       n = anim::fire_events(v.event_times_s, v.duration_s(), v.loop, clip_t, dt * v.speed, starting, buf);
     }
     for (std::size_t k = 0; k < n; ++k) out.push_back({t0 + buf[k].after_s / v.speed, buf[k].clip_time_s, buf[k].id});
-    clip_t = clip_time_at(v, t0 + dt);
+    // The next step starts exactly where this one ended, so an event on a step
+    // boundary fires once, not twice (recomputing from the playback time rounds).
+    clip_t = advance(v, clip_t, dt * v.speed);
   }
   return out;
 }

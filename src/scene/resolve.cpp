@@ -162,14 +162,14 @@ std::string resolve_contained(const std::string& written, const std::string& bas
   }
   bool found_outside = false;
   for (const fs::path& d : dirs) {
-    const fs::path candidate = d / normalised;
-    if (!file_at(candidate)) continue;
-    const fs::path canon = fs::canonical(candidate, ec);
+    // weakly_canonical resolves the symlinks of the part that exists, so a
+    // missing file behind ".." is still seen to lead outside.
+    const fs::path canon = fs::weakly_canonical(d / normalised, ec);
     if (ec) continue;
-    for (const fs::path& root : roots) {
-      if (is_below(canon, root)) return canon.string();
-    }
-    found_outside = true;
+    bool inside = false;
+    for (const fs::path& root : roots) inside |= is_below(canon, root);
+    if (!inside) found_outside = true;
+    else if (file_at(canon)) return canon.string();
   }
   return fail(found_outside ? "leads outside the file's folder and the --texture-dir folders" : "file not found");
 }
