@@ -87,26 +87,34 @@ nlohmann::json mesh_json(const Scene& s, const Node& n, const Mesh& mesh) {
 }
 
 int run_mesh(const MeshArgs& a) {
-  Loaded m = load_model(a.in);
+  LoadedInput m = load_input(a.in);
   if (!m.ok) return exit_code(m, a.in);
-  const Scene& s = m.scene;
+  const Scene& s = *m.scene;
   if (!a.node.empty() && s.find_node(a.node) == kNone) {
     std::fprintf(stderr, "%s: error: no node named \"%s\"\n", printable(a.in.path).c_str(),
                  printable(a.node).c_str());
     return kExitUsage;
   }
-  // With a time, evaluate the pose once for all meshes.
+  // With a time, evaluate the pose once for all meshes (a character: its clip's pose).
   std::vector<Mat4> locals, worlds;
   double time_s = 0.0;
   if (a.time.given()) {
-    const Clip* clip = nullptr;
-    if (!resolve_time(s, a.time, clip, time_s)) return kExitUsage;
-    const anim::PoseBindings bindings = anim::PoseBindings::build(s, clip);
+    std::int32_t clip = -1;
+    double clip_t = 0.0;
+    if (!resolve_clip_time(m, a.time, clip, clip_t)) return kExitUsage;
     locals.resize(s.nodes.size());
     worlds.resize(s.nodes.size());
-    anim::PoseJob job{&s, clip, &bindings, time_s, {}, locals, worlds};
-    if (!job.Run()) {
-      std::fprintf(stderr, "%s: error: cannot evaluate the pose at %g s\n", printable(a.in.path).c_str(), time_s);
+    bool ok = true;
+    if (clip >= 0) {
+      ok = m.clips->sample(static_cast<std::size_t>(clip), clip_t, locals, worlds);
+      // Vertex animation runs on the source scene's timeline.
+      time_s = m.clips->clips()[static_cast<std::size_t>(clip)].source_time_s(clip_t);
+    } else {
+      const anim::PoseBindings rest = anim::PoseBindings::build(s, nullptr);
+      ok = anim::PoseJob{&s, nullptr, &rest, 0.0, {}, locals, worlds}.Run();
+    }
+    if (!ok) {
+      std::fprintf(stderr, "%s: error: cannot evaluate the pose at %g s\n", printable(a.in.path).c_str(), clip_t);
       return kExitLoadFailed;
     }
   }

@@ -64,6 +64,11 @@ rc2, b, _ = run('sample', os.path.join(SAMPLES, 'desk_lamp.ase'), '--time', '1.4
 check('sample --clip on a character maps onto its source range',
       rc1 == 0 and rc2 == 0 and [n['world'] for n in json.loads(a)['nodes']] == [n['world'] for n in json.loads(b)['nodes']])
 
+rc1, a, _ = run('mesh', LAMP, '--clip', 'spin', '--time', '0.4', '--json')
+rc2, b, _ = run('mesh', os.path.join(SAMPLES, 'desk_lamp.ase'), '--time', '1.4', '--json')
+check('mesh --clip on a character maps onto its source range',
+      rc1 == 0 and rc2 == 0 and json.loads(a)['meshes'] == json.loads(b)['meshes'] and json.loads(a)['meshes'])
+
 tmp = tempfile.mkdtemp(prefix='asekit_char_cli_')
 try:
     # Events against a brute-force reference: every occurrence on the unrolled
