@@ -52,22 +52,6 @@ bool resolve_time(const Scene& s, const TimeArgs& a, const Clip*& clip, double& 
   return true;
 }
 
-Loaded load_model(const InputOptions& in) {
-  Loaded m;
-  m.diags.set_file(in.path);
-  ImportOptions opt;
-  opt.model_path = in.path;
-  opt.search_paths = in.texture_dirs;
-  // Without --axes the output keeps the file's own convention (docs/cli.md):
-  // the format is only known once the bytes are read, so ask for it then.
-  const std::optional<Axes> axes = parse_axes(in.axes);
-  opt.axes = axes.value_or(Axes::kMax);
-  opt.axes_from_format = !axes;
-  m.ok = load_model_file(in.path, opt, m.scene, m.diags);
-  print_diagnostics(m.diags);
-  return m;
-}
-
 namespace {
 
 bool is_character_file(const std::string& path) {
@@ -85,6 +69,28 @@ double clip_fps(const anim::ClipSet& set, std::int32_t clip) {
 }
 
 }  // namespace
+
+Loaded load_model(const InputOptions& in) {
+  Loaded m;
+  m.diags.set_file(in.path);
+  if (is_character_file(in.path)) {
+    m.diags.error("cli.character", {}, "a character file: this command does not read characters yet "
+                                       "(info, sample, mesh, render, events and character check do)");
+    print_diagnostics(m.diags);
+    return m;
+  }
+  ImportOptions opt;
+  opt.model_path = in.path;
+  opt.search_paths = in.texture_dirs;
+  // Without --axes the output keeps the file's own convention (docs/cli.md):
+  // the format is only known once the bytes are read, so ask for it then.
+  const std::optional<Axes> axes = parse_axes(in.axes);
+  opt.axes = axes.value_or(Axes::kMax);
+  opt.axes_from_format = !axes;
+  m.ok = load_model_file(in.path, opt, m.scene, m.diags);
+  print_diagnostics(m.diags);
+  return m;
+}
 
 LoadedInput load_input(const InputOptions& in) {
   LoadedInput m;

@@ -69,6 +69,10 @@ rc2, b, _ = run('mesh', os.path.join(SAMPLES, 'desk_lamp.ase'), '--time', '1.4',
 check('mesh --clip on a character maps onto its source range',
       rc1 == 0 and rc2 == 0 and json.loads(a)['meshes'] == json.loads(b)['meshes'] and json.loads(a)['meshes'])
 
+rc, _, err = run('convert', LAMP, '-o', os.path.join(tempfile.gettempdir(), 'asekit_never.glb'))
+check('convert refuses a character file with a clear error (not yet exported)',
+      rc == 1 and 'does not read characters yet' in err, err)
+
 tmp = tempfile.mkdtemp(prefix='asekit_char_cli_')
 try:
     # Events against a brute-force reference: every occurrence on the unrolled
