@@ -9,6 +9,7 @@
 #include "asekit/anim/skinning.h"
 #include "asekit/anim/vertex_anim.h"
 #include "cli_common.h"
+#include "cli_pose.h"
 
 namespace asekit::cli {
 
@@ -18,6 +19,7 @@ struct MeshArgs {
   InputOptions in;
   std::string node;
   TimeArgs time;
+  PoseArgs pose;
   bool json = false;
 };
 
@@ -98,14 +100,20 @@ int run_mesh(const MeshArgs& a) {
   // With a time, evaluate the pose once for all meshes (a character: its clip's pose).
   std::vector<Mat4> locals, worlds;
   double time_s = 0.0;
-  if (a.time.given()) {
+  if (a.time.given() || a.pose.given()) {
     std::int32_t clip = -1;
     double clip_t = 0.0;
     if (!resolve_clip_time(m, a.time, clip, clip_t)) return kExitUsage;
+    bool bad_pose = false;
+    std::optional<PoseRecipe> recipe = make_recipe(m, clip, a.pose, bad_pose);
+    if (bad_pose) return kExitUsage;
     locals.resize(s.nodes.size());
     worlds.resize(s.nodes.size());
     bool ok = true;
-    if (clip >= 0) {
+    if (recipe) {
+      ok = recipe->evaluate(clip_t, locals, worlds);
+      time_s = clip_t + recipe->base_start_s();
+    } else if (clip >= 0) {
       ok = m.clips->sample(static_cast<std::size_t>(clip), clip_t, locals, worlds);
       // Vertex animation runs on the source scene's timeline.
       time_s = m.clips->clips()[static_cast<std::size_t>(clip)].source_time_s(clip_t);
@@ -154,6 +162,7 @@ void register_mesh(CLI::App& root, RunFn& run) {
   add_input_options(*cmd, args->in, true);
   cmd->add_option("--node", args->node, "Only the mesh of this node");
   add_time_options(*cmd, args->time, false);
+  add_pose_options(*cmd, args->pose);
   cmd->add_flag("--json", args->json, "JSON buffers (docs/cli.md)");
   cmd->callback([args, &run] { run = [args] { return run_mesh(*args); }; });
 }

@@ -8,8 +8,10 @@
 #include <cstdio>
 #include <optional>
 
+#include "asekit/anim/crowd.h"
 #include "asekit/render/offline.h"
 #include "cli_common.h"
+#include "cli_pose.h"
 
 namespace asekit::cli {
 
@@ -26,6 +28,8 @@ struct RenderArgs {
   std::string size = "640x480";
   std::string camera = "auto";
   std::string clip;
+  PoseArgs pose;
+  int crowd = 0;
   std::string show_weights;  // bone (node) name: colour skinned meshes by its weights
   bool hit_volumes = false;  // a character's hit volumes as wireframes
   bool wireframe = false, skeleton = false, no_grid = false, world_axes = false, bounds = false,
@@ -87,16 +91,20 @@ bool write(const std::string& path, const image::Image& img) {
 
 // A character: its clip poses the model, attachments are drawn on their bones
 // (their own first clip looping on the same time), hit volumes as wireframes.
-bool pose_character(const LoadedInput& m, const RenderArgs& a, render::RenderOptions& ro) {
-  const std::int32_t clip = a.clip.empty() ? 0 : m.clips->find_clip(a.clip);
+// Returns the clip's pose function for HeadlessRenderer::set_pose (empty when
+// the clip is unknown, with a message).
+render::HeadlessRenderer::PoseFn pose_character(const LoadedInput& m, const RenderArgs& a, render::RenderOptions& ro,
+                                                std::int32_t& clip) {
+  clip = a.clip.empty() ? 0 : m.clips->find_clip(a.clip);
   if (clip < 0 || static_cast<std::size_t>(clip) >= m.clips->clips().size()) {
     std::fprintf(stderr, "error: no clip named '%s'\n", printable(a.clip).c_str());
-    return false;
+    return {};
   }
   const auto c = static_cast<std::size_t>(clip);
   auto set = m.clips;
-  auto locals = std::make_shared<std::vector<Mat4>>(set->node_count());
-  ro.pose = [set, c, locals](double t, std::span<Mat4> worlds) { return set->sample(c, t, *locals, worlds); };
+  render::HeadlessRenderer::PoseFn pose = [set, c](double t, std::span<Mat4> locals, std::span<Mat4> worlds) {
+    return set->sample(c, t, locals, worlds);
+  };
   ro.range = std::make_pair(0.0, set->clips()[c].duration_s());
   for (const character::LoadedAttachment& at : m.character->attachments) {
     render::RenderOptions::Attached ra;
@@ -119,7 +127,38 @@ bool pose_character(const LoadedInput& m, const RenderArgs& a, render::RenderOpt
       }
     };
   }
-  return true;
+  return pose;
+}
+
+// `--crowd N`: N instances on a square grid, each with its own Animator playing the
+// clip from a staggered start (anim/crowd.h), updated in parallel, then advanced by
+// t seconds; drawn as N GPU-skinned instances.
+image::Image render_crowd(render::HeadlessRenderer& r, const std::shared_ptr<const Scene>& scene, std::size_t clip,
+                          int count, double t) {
+  auto set = anim::ClipSet::from_scene(scene);
+  std::vector<anim::Animator> crowd;
+  crowd.reserve(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) crowd.emplace_back(set, 0);
+  anim::stagger(crowd, clip < set->clips().size() ? clip : 0);
+  anim::update_parallel(crowd, t);
+  const Bounds& one = r.bounds();
+  const Vec3 size = one.empty() ? Vec3(1.f) : one.max - one.min;
+  const float spacing = 1.25f * std::max({size.x, size.z, 1e-3f});  // rendering is Y up
+  const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(count))));
+  std::vector<render::DrawInstance> draws(static_cast<std::size_t>(count));
+  Bounds box;
+  for (int i = 0; i < count; ++i) {
+    const float half = static_cast<float>(cols - 1) / 2.f;
+    const Vec3 offset(spacing * (static_cast<float>(i % cols) - half), 0.f,
+                      spacing * (static_cast<float>(i / cols) - half));
+    render::DrawInstance& d = draws[static_cast<std::size_t>(i)];
+    d.model = &r.gpu();
+    d.worlds = crowd[static_cast<std::size_t>(i)].worlds();
+    d.placement = glm::translate(Mat4(1.f), offset);
+    d.time_s = t;
+    if (!one.empty()) box.add(one.min + offset), box.add(one.max + offset);
+  }
+  return r.render_instances(draws, box);
 }
 
 int run_render(RenderArgs a) {
@@ -174,8 +213,11 @@ int run_render(RenderArgs a) {
   LoadedInput m = load_input(a.in);
   if (!m.ok) return exit_code(m, a.in);
   std::shared_ptr<const Scene> scene = m.scene;
+  render::HeadlessRenderer::PoseFn character_pose;
+  std::int32_t character_clip = -1;
   if (m.character) {
-    if (!pose_character(m, a, ro)) return kExitUsage;
+    character_pose = pose_character(m, a, ro, character_clip);
+    if (!character_pose) return kExitUsage;
   } else if (!a.clip.empty()) {
     bool found = false;
     for (std::size_t i = 0; i < scene->animation.clips.size(); ++i) {
@@ -212,7 +254,28 @@ int run_render(RenderArgs a) {
     std::fprintf(stderr, "%s: error: %s\n", printable(a.in.path).c_str(), err.c_str());
     return err.rfind("no camera named", 0) == 0 ? kExitUsage : kExitLoadFailed;
   }
+  if (character_pose) r->set_pose(character_pose);
+  if (a.pose.given()) {
+    bool bad_pose = false;
+    const Clip* clip = ro.clip_index < scene->animation.clips.size() ? &scene->animation.clips[ro.clip_index] : nullptr;
+    // A character's time is its clip's own (0..duration); a model's the scene timeline.
+    std::optional<PoseRecipe> recipe = m.character ? make_recipe(m, character_clip, a.pose, bad_pose)
+                                                   : make_recipe(*scene, clip, a.pose, bad_pose);
+    if (bad_pose) return kExitUsage;
+    auto shared = std::make_shared<PoseRecipe>(std::move(*recipe));
+    const bool own_time = m.character != nullptr;
+    r->set_pose([shared, own_time](double time_s, std::span<Mat4> locals, std::span<Mat4> worlds) {
+      return shared->evaluate(own_time ? time_s : time_s - shared->base_start_s(), locals, worlds);
+    });
+  }
   const double fps = scene->time.frames_per_second > 0 ? scene->time.frames_per_second : 30.0;
+  if (a.crowd > 0) {
+    double t = 0.0;
+    if (a.frame) t = *a.frame / fps;
+    if (a.time_s) t = *a.time_s;
+    if (!write(a.output, render_crowd(*r, scene, ro.clip_index, a.crowd, t))) return kExitLoadFailed;
+    return exit_code(m, a.in);
+  }
 
   if (a.contact_sheet > 0) {
     std::vector<image::Image> frames;
@@ -257,6 +320,12 @@ void register_render(CLI::App& root, RunFn& run) {
   cmd->add_option("--size", args->size, "Image size WxH in pixels (default 640x480)");
   cmd->add_option("--camera", args->camera, "auto (frames the animated model) or a camera node's name");
   cmd->add_option("--clip", args->clip, "Clip to play (a character's clip for a character file; default: the first)");
+  add_pose_options(*cmd, args->pose);
+  cmd->add_option("--crowd", args->crowd,
+                  "Draw N instances on a grid, each with its own animator on a staggered clock (1..10000)")
+      ->check(CLI::Range(1, 10000))
+      ->excludes(fr)
+      ->excludes(cs);
   cmd->add_option("--show-weights", args->show_weights,
                   "Colour skinned meshes by their weights for this bone (blue 0, green, red 1)");
   cmd->add_flag("--wireframe", args->wireframe, "Draw mesh edges over the shaded model");

@@ -1,4 +1,5 @@
-// asekit sample FILE (--frame F | --time S | --tick T) [--clip NAME] [--axes A] [--json]:
+// asekit sample FILE (--frame F | --time S | --tick T) [--clip NAME] [--blend ..] [--layer ..]
+// [--transition ..] [--axes A] [--json]:
 // the evaluated pose, one entry per node in file order (docs/cli.md).
 #include <fmt/format.h>
 
@@ -9,6 +10,7 @@
 #include "asekit/anim/pose.h"
 #include "asekit/anim/time.h"
 #include "cli_common.h"
+#include "cli_pose.h"
 
 namespace asekit::cli {
 
@@ -17,6 +19,7 @@ namespace {
 struct SampleArgs {
   InputOptions in;
   TimeArgs time;
+  PoseArgs pose;
   bool json = false;
 };
 
@@ -32,12 +35,17 @@ int run_sample(const SampleArgs& a) {
   std::int32_t clip = -1;
   double clip_t = 0.0;
   if (!resolve_clip_time(m, a.time, clip, clip_t)) return kExitUsage;
+  bool bad_pose = false;
+  std::optional<PoseRecipe> recipe = make_recipe(m, clip, a.pose, bad_pose);
+  if (bad_pose) return kExitUsage;
   std::vector<Mat4> locals(s.nodes.size()), worlds(s.nodes.size());
-  if (clip >= 0 && !m.clips->sample(static_cast<std::size_t>(clip), clip_t, locals, worlds)) {
+  const bool posed = recipe ? recipe->evaluate(clip_t, locals, worlds)
+                            : clip < 0 || m.clips->sample(static_cast<std::size_t>(clip), clip_t, locals, worlds);
+  if (!posed) {
     fmt::print(stderr, "asekit sample: cannot evaluate the pose at time {}\n", clip_t);
     return kExitUsage;
   }
-  if (clip < 0) {
+  if (clip < 0 && !recipe) {
     // No clip: the rest pose.
     const anim::PoseBindings rest = anim::PoseBindings::build(s, nullptr);
     anim::PoseJob job{&s, nullptr, &rest, 0.0, {}, locals, worlds};
@@ -80,6 +88,7 @@ void register_sample(CLI::App& root, RunFn& run) {
   CLI::App* cmd = root.add_subcommand("sample", "Evaluate the pose (local and world matrices) at a time");
   add_input_options(*cmd, args->in, true);
   add_time_options(*cmd, args->time, true);
+  add_pose_options(*cmd, args->pose);
   cmd->add_flag("--json", args->json, "One JSON object (docs/cli.md)");
   cmd->callback([args, &run] {
     if (!args->time.given())

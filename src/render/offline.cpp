@@ -87,7 +87,7 @@ image::Image HeadlessRenderer::render(double time_s) {
   const Scene& sc = *scene_;
   context_->make_current();
   anim::PoseJob job{&sc, clip_, bindings_.get(), time_s, cache_, locals_, worlds_};
-  if (options_.pose ? !options_.pose(time_s, worlds_) : !job.Run()) {
+  if (pose_ ? !pose_(time_s, locals_, worlds_) : !job.Run()) {
     for (std::size_t i = 0; i < sc.nodes.size(); ++i) worlds_[i] = sc.nodes[i].world;
   }
   FrameSettings fs;
@@ -126,6 +126,21 @@ image::Image HeadlessRenderer::render(double time_s) {
     draws.push_back(di);
   }
   renderer_->render(*context_, fs, draws);
+  return context_->read_pixels();
+}
+
+image::Image HeadlessRenderer::render_instances(std::span<const DrawInstance> instances, const Bounds& box) {
+  context_->make_current();
+  FrameSettings fs;
+  OrbitCamera orbit = orbit_;
+  orbit.frame(box, static_cast<float>(context_->width()) / static_cast<float>(std::max(1, context_->height())));
+  fs.camera = orbit.view_camera(box);
+  if (options_.background) fs.background = *options_.background;
+  fs.shaded = options_.shaded;
+  fs.overlays = options_.overlays;
+  fs.weight_joint = options_.weight_joint;
+  fs.scene_box = box;
+  renderer_->render(*context_, fs, instances);
   return context_->read_pixels();
 }
 

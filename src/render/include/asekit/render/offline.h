@@ -14,9 +14,9 @@
 #include <memory>
 #include <optional>
 #include <span>
-#include <utility>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "asekit/anim/pose.h"
@@ -44,11 +44,8 @@ struct RenderOptions {
   // GPU skinning palette size (SceneGpu::create); smaller skins are split.
   std::uint32_t palette_size = kPaletteCapacity;
 
-  // A caller that poses the model itself (a character's clips): writes one
-  // world per Scene node at time t (then `range` is the time range, and the
-  // camera frames the model's first clip's animated bounds, or its bind pose).
-  // Returns false to draw the bind pose. Empty: clip_index's PoseJob.
-  std::function<bool(double time_s, std::span<Mat4> worlds)> pose;
+  // The time range start_s() / end_s() report when the caller poses the model
+  // itself (set_pose; e.g. a character clip's 0..duration). Empty: the clip's.
   std::optional<std::pair<double, double>> range;
   // Models drawn along (a character's attachments): each scene is uploaded
   // once; per frame `place` gives its placement from the model's worlds, and
@@ -72,6 +69,18 @@ class HeadlessRenderer {
   ~HeadlessRenderer();
 
   image::Image render(double time_s);
+
+  // Replaces the clip's PoseJob in render(): `pose(time_s, locals, worlds)` writes
+  // the pose (Scene::nodes.size() entries each, in the scene's axes), e.g. a blend
+  // of clips (asekit/anim/blend.h); returning false renders the bind pose. Empty:
+  // the clip again. The camera stays framed on the clip's animated bounds.
+  using PoseFn = std::function<bool(double time_s, std::span<Mat4> locals, std::span<Mat4> worlds)>;
+  void set_pose(PoseFn pose) { pose_ = std::move(pose); }
+
+  // Draws many posed instances of this scene (a crowd: each DrawInstance with its
+  // own worlds and placement; model = &gpu()) with the auto camera framed on `box`
+  // (world space, covering every instance) and this renderer's settings.
+  image::Image render_instances(std::span<const DrawInstance> instances, const Bounds& box);
 
   const Scene& scene() const { return *scene_; }
   const Clip* clip() const { return clip_; }
@@ -100,6 +109,7 @@ class HeadlessRenderer {
   std::unique_ptr<anim::PoseBindings> bindings_;
   std::vector<std::uint32_t> cache_;
   std::vector<Mat4> locals_, worlds_;
+  PoseFn pose_;
   std::int32_t camera_node_ = kNone;
   OrbitCamera orbit_;
   Bounds bounds_;
