@@ -31,6 +31,7 @@ struct RenderArgs {
   PoseArgs pose;
   int crowd = 0;
   std::string show_weights;  // bone (node) name: colour skinned meshes by its weights
+  bool hit_volumes = false;  // a character's hit volumes as wireframes
   bool wireframe = false, skeleton = false, no_grid = false, world_axes = false, bounds = false,
        normals = false, no_gizmos = false, no_shading = false;
   std::string background;
@@ -86,6 +87,47 @@ bool write(const std::string& path, const image::Image& img) {
   }
   std::printf("%s\n", path.c_str());
   return true;
+}
+
+// A character: its clip poses the model, attachments are drawn on their bones
+// (their own first clip looping on the same time), hit volumes as wireframes.
+// Returns the clip's pose function for HeadlessRenderer::set_pose (empty when
+// the clip is unknown, with a message).
+render::HeadlessRenderer::PoseFn pose_character(const LoadedInput& m, const RenderArgs& a, render::RenderOptions& ro,
+                                                std::int32_t& clip) {
+  clip = a.clip.empty() ? 0 : m.clips->find_clip(a.clip);
+  if (clip < 0 || static_cast<std::size_t>(clip) >= m.clips->clips().size()) {
+    std::fprintf(stderr, "error: no clip named '%s'\n", printable(a.clip).c_str());
+    return {};
+  }
+  const auto c = static_cast<std::size_t>(clip);
+  auto set = m.clips;
+  render::HeadlessRenderer::PoseFn pose = [set, c](double t, std::span<Mat4> locals, std::span<Mat4> worlds) {
+    return set->sample(c, t, locals, worlds);
+  };
+  ro.range = std::make_pair(0.0, set->clips()[c].duration_s());
+  for (const character::LoadedAttachment& at : m.character->attachments) {
+    render::RenderOptions::Attached ra;
+    ra.scene = at.model;
+    ra.place = [at](std::span<const Mat4> worlds) { return character::attachment_world(at, worlds); };
+    auto own = at.clips;
+    auto own_locals = std::make_shared<std::vector<Mat4>>(own->node_count());
+    ra.pose = [own, own_locals](double t, std::span<Mat4> worlds) {
+      const double d = own->clips().empty() ? 0.0 : own->clips()[0].duration_s();
+      return !own->clips().empty() && own->sample(0, d > 0.0 ? std::fmod(std::max(t, 0.0), d) : 0.0, *own_locals, worlds);
+    };
+    ro.attached.push_back(std::move(ra));
+  }
+  if (a.hit_volumes) {
+    auto character = m.character;
+    ro.lines = [character](std::span<const Mat4> worlds, std::vector<std::pair<Vec3, Vec3>>& out) {
+      for (const character::LoadedHitVolume& h : character->hit_volumes) {
+        const Mat4& bone = worlds[static_cast<std::size_t>(h.bone)];
+        character::hit_volume_lines(character::pose_hit_volume(character->doc.hit_volumes[h.index], bone), out);
+      }
+    };
+  }
+  return pose;
 }
 
 // `--crowd N`: N instances on a square grid, each with its own Animator playing the
@@ -168,10 +210,15 @@ int run_render(RenderArgs a) {
 
   // Rendering needs right-handed Y up.
   a.in.axes = "gl";
-  Loaded m = load_model(a.in);
+  LoadedInput m = load_input(a.in);
   if (!m.ok) return exit_code(m, a.in);
-  auto scene = std::make_shared<const Scene>(std::move(m.scene));
-  if (!a.clip.empty()) {
+  std::shared_ptr<const Scene> scene = m.scene;
+  render::HeadlessRenderer::PoseFn character_pose;
+  std::int32_t character_clip = -1;
+  if (m.character) {
+    character_pose = pose_character(m, a, ro, character_clip);
+    if (!character_pose) return kExitUsage;
+  } else if (!a.clip.empty()) {
     bool found = false;
     for (std::size_t i = 0; i < scene->animation.clips.size(); ++i) {
       if (scene->animation.clips[i].name == a.clip) {
@@ -183,6 +230,10 @@ int run_render(RenderArgs a) {
       std::fprintf(stderr, "error: no clip named '%s'\n", printable(a.clip).c_str());
       return kExitUsage;
     }
+  }
+  if (a.hit_volumes && !m.character) {
+    std::fprintf(stderr, "error: --hit-volumes needs a character file\n");
+    return kExitUsage;
   }
   if (!a.show_weights.empty()) {
     ro.weight_joint = scene->find_node(a.show_weights);
@@ -203,14 +254,18 @@ int run_render(RenderArgs a) {
     std::fprintf(stderr, "%s: error: %s\n", printable(a.in.path).c_str(), err.c_str());
     return err.rfind("no camera named", 0) == 0 ? kExitUsage : kExitLoadFailed;
   }
+  if (character_pose) r->set_pose(character_pose);
   if (a.pose.given()) {
     bool bad_pose = false;
     const Clip* clip = ro.clip_index < scene->animation.clips.size() ? &scene->animation.clips[ro.clip_index] : nullptr;
-    std::optional<PoseRecipe> recipe = make_recipe(*scene, clip, a.pose, bad_pose);
+    // A character's time is its clip's own (0..duration); a model's the scene timeline.
+    std::optional<PoseRecipe> recipe = m.character ? make_recipe(m, character_clip, a.pose, bad_pose)
+                                                   : make_recipe(*scene, clip, a.pose, bad_pose);
     if (bad_pose) return kExitUsage;
     auto shared = std::make_shared<PoseRecipe>(std::move(*recipe));
-    r->set_pose([shared, scene](double time_s, std::span<Mat4> locals, std::span<Mat4> worlds) {
-      return shared->evaluate(time_s - shared->base_start_s(), locals, worlds);
+    const bool own_time = m.character != nullptr;
+    r->set_pose([shared, own_time](double time_s, std::span<Mat4> locals, std::span<Mat4> worlds) {
+      return shared->evaluate(own_time ? time_s : time_s - shared->base_start_s(), locals, worlds);
     });
   }
   const double fps = scene->time.frames_per_second > 0 ? scene->time.frames_per_second : 30.0;
@@ -264,7 +319,7 @@ void register_render(CLI::App& root, RunFn& run) {
   cmd->add_option("--columns", args->columns, "Contact sheet columns (default: about the square root of N)");
   cmd->add_option("--size", args->size, "Image size WxH in pixels (default 640x480)");
   cmd->add_option("--camera", args->camera, "auto (frames the animated model) or a camera node's name");
-  cmd->add_option("--clip", args->clip, "Clip to play (default: the first)");
+  cmd->add_option("--clip", args->clip, "Clip to play (a character's clip for a character file; default: the first)");
   add_pose_options(*cmd, args->pose);
   cmd->add_option("--crowd", args->crowd,
                   "Draw N instances on a grid, each with its own animator on a staggered clock (1..10000)")
@@ -274,6 +329,7 @@ void register_render(CLI::App& root, RunFn& run) {
   cmd->add_option("--show-weights", args->show_weights,
                   "Colour skinned meshes by their weights for this bone (blue 0, green, red 1)");
   cmd->add_flag("--wireframe", args->wireframe, "Draw mesh edges over the shaded model");
+  cmd->add_flag("--hit-volumes", args->hit_volumes, "Draw a character's hit volumes as wireframes");
   cmd->add_flag("--no-shading", args->no_shading, "Edges only (with --wireframe or alone)");
   cmd->add_flag("--skeleton", args->skeleton, "Draw the node hierarchy as lines and joint markers");
   cmd->add_flag("--no-grid", args->no_grid, "No ground grid");

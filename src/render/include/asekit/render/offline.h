@@ -16,6 +16,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "asekit/anim/pose.h"
@@ -42,6 +43,21 @@ struct RenderOptions {
   std::int32_t weight_joint = kNone;
   // GPU skinning palette size (SceneGpu::create); smaller skins are split.
   std::uint32_t palette_size = kPaletteCapacity;
+
+  // The time range start_s() / end_s() report when the caller poses the model
+  // itself (set_pose; e.g. a character clip's 0..duration). Empty: the clip's.
+  std::optional<std::pair<double, double>> range;
+  // Models drawn along (a character's attachments): each scene is uploaded
+  // once; per frame `place` gives its placement from the model's worlds, and
+  // `pose` (optional; else the bind worlds) its own worlds at the time.
+  struct Attached {
+    std::shared_ptr<const Scene> scene;
+    std::function<Mat4(std::span<const Mat4> worlds)> place;
+    std::function<bool(double time_s, std::span<Mat4> worlds)> pose;
+  };
+  std::vector<Attached> attached;
+  // Line segments per frame from the model's worlds (hit volumes), appended to `out`.
+  std::function<void(std::span<const Mat4> worlds, std::vector<std::pair<Vec3, Vec3>>& out)> lines;
 };
 
 class HeadlessRenderer {
@@ -89,6 +105,7 @@ class HeadlessRenderer {
   std::unique_ptr<Renderer> renderer_;
   std::unique_ptr<SceneGpu> gpu_;
   std::unique_ptr<InstanceGpu> instance_;
+  std::vector<std::unique_ptr<SceneGpu>> attached_gpu_;
   std::unique_ptr<anim::PoseBindings> bindings_;
   std::vector<std::uint32_t> cache_;
   std::vector<Mat4> locals_, worlds_;
