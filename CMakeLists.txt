@@ -35,6 +35,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 add_subdirectory(src/core)
+add_subdirectory(src/text)
 add_subdirectory(src/ase)
 add_subdirectory(src/x)
 add_subdirectory(src/scene)
@@ -68,12 +69,12 @@ if(ASEKIT_BUILD_FUZZ)
 endif()
 
 # Install: bin/asekit, headers, and a CMake package (find_package(asekit)).
-install(TARGETS asekit asekit_core asekit_ase asekit_x asekit_scene asekit_anim asekit_image asekit_gltf asekit_obj
+install(TARGETS asekit asekit_core asekit_text asekit_ase asekit_x asekit_scene asekit_anim asekit_image asekit_gltf asekit_obj
         EXPORT asekitTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-foreach(module core ase x scene anim image gltf obj)
+foreach(module core text ase x scene anim image gltf obj)
   install(DIRECTORY src/${module}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 if(ASEKIT_BUILD_RENDER)

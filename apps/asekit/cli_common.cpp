@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "asekit/scene/load.h"
+#include "asekit/text/encoding.h"
 
 namespace asekit::cli {
 
@@ -18,6 +19,14 @@ void add_input_options(CLI::App& cmd, InputOptions& in, bool with_axes) {
   }
   cmd.add_option("--texture-dir", in.texture_dirs,
                  "Extra folder to look for textures in (repeatable)");
+  cmd.add_option("--encoding", in.encoding,
+                 "Code page of the file's names and paths (iconv name: CP949, CP932, CP936, CP1251, "
+                 "CP1252, UTF-8, ...); default: detected (docs/encodings.md)")
+      ->check(CLI::Validator(
+          [](const std::string& name) {
+            return text::is_known_encoding(name) ? std::string() : "unknown encoding '" + name + "' (iconv -l lists them)";
+          },
+          "NAME", "encoding"));
   cmd.add_flag("--strict", in.strict, "Exit with 1 if any error diagnostic was reported");
 }
 
@@ -57,6 +66,7 @@ Loaded load_model(const InputOptions& in) {
   ImportOptions opt;
   opt.model_path = in.path;
   opt.search_paths = in.texture_dirs;
+  opt.encoding = in.encoding;
   // Without --axes the output keeps the file's own convention (docs/cli.md):
   // the format is only known once the bytes are read, so ask for it then.
   const std::optional<Axes> axes = parse_axes(in.axes);

@@ -27,6 +27,7 @@ struct InputOptions {
   std::string path;
   std::string axes = "";            // empty: the format's default
   std::vector<std::string> texture_dirs;
+  std::string encoding;             // --encoding: the strings' code page; empty: detected
   bool strict = false;
 };
 void add_input_options(CLI::App& cmd, InputOptions& in, bool with_axes);

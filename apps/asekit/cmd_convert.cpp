@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "asekit/core/file.h"
+#include "asekit/core/text.h"
 #include "asekit/gltf/export.h"
 #include "asekit/obj/export.h"
 #include "cli_common.h"
@@ -41,11 +42,23 @@ std::string lower_ext(const fs::path& p) {
   return e.empty() ? e : e.substr(1);
 }
 
-// Side files (.bin, images, .mtl) are referenced by URI from the main file:
-// their stem is kept to characters that need no escaping.
+// Side files (.bin, images, .mtl) are named after the output's stem and
+// referenced from the main file (glTF percent-encodes the URI): the stem keeps
+// ASCII letters, digits, "-_." and UTF-8 characters (a Hangul or kana name
+// stays readable); anything else (spaces, controls, other bytes) becomes '_'.
 std::string uri_stem(const std::string& stem) {
   std::string s;
-  for (unsigned char c : stem) s.push_back(std::isalnum(c) || c == '-' || c == '_' || c == '.' ? static_cast<char>(c) : '_');
+  for (std::size_t i = 0; i < stem.size();) {
+    const auto c = static_cast<unsigned char>(stem[i]);
+    const std::size_t n = c < 0x80 ? 1 : utf8_sequence_length(stem, i);
+    if (n > 1 && c > 0xC2) {  // from U+00C0 on: no C1 controls or no-break space
+      s.append(stem, i, n);
+      i += n;
+      continue;
+    }
+    s.push_back(std::isalnum(c) || c == '-' || c == '_' || c == '.' ? static_cast<char>(c) : '_');
+    i += n == 0 ? 1 : n;
+  }
   return s.empty() ? std::string("model") : s;
 }
 

@@ -37,14 +37,17 @@ nlohmann::json material_json(const Scene& s, std::int32_t index) {
   const Material& m = s.materials[static_cast<std::size_t>(index)];
   nlohmann::json maps = nlohmann::json::array();
   for (const TextureMap& t : m.maps) {
-    maps.push_back({{"kind", t.kind}, {"path", printable(t.path)},
-                    {"resolved", t.resolved.empty() ? nlohmann::json(nullptr) : nlohmann::json(t.resolved)}});
+    // Scene strings are UTF-8 (docs/encodings.md); a resolved path is a file
+    // name on disk, whose bytes may not be.
+    maps.push_back({{"kind", t.kind}, {"path", t.path},
+                    {"resolved", t.resolved.empty() ? nlohmann::json(nullptr) : nlohmann::json(printable(t.resolved))},
+                    {"matched", t.resolved.empty() ? nlohmann::json(nullptr) : nlohmann::json(to_string(t.matched))}});
     if (!t.embedded.empty()) maps.back()["embedded_bytes"] = t.embedded.size();
   }
   nlohmann::json subs = nlohmann::json::array();
   for (std::int32_t c : m.submaterials) subs.push_back(material_json(s, c));
-  return {{"name", printable(m.name)},
-          {"class", printable(m.material_class)},
+  return {{"name", m.name},
+          {"class", m.material_class},
           {"diffuse", vec_json(m.diffuse)},
           {"ambient", vec_json(m.ambient)},
           {"specular", vec_json(m.specular)},
@@ -62,17 +65,20 @@ int run_info(const InfoArgs& a) {
 
   if (a.json) {
     nlohmann::json j;
-    j["file"] = a.in.path;
+    j["file"] = printable(a.in.path);
     j["format"] = to_string(s.format);
+    j["encoding"] = s.text.encoding;
+    j["encoding_guessed"] = s.text.guessed;
+    j["encoding_source"] = s.text.decided_by;
     j["time"] = {{"first_frame", s.time.first_frame}, {"last_frame", s.time.last_frame},
                  {"frames_per_second", s.time.frames_per_second},
                  {"ticks_per_frame", s.time.ticks_per_frame}};
     nlohmann::json nodes = nlohmann::json::array();
     for (std::size_t i = 0; i < s.nodes.size(); ++i) {
       const Node& n = s.nodes[i];
-      nodes.push_back({{"name", printable(n.name)},
+      nodes.push_back({{"name", n.name},
                        {"parent", n.parent == kNone ? nlohmann::json(nullptr)
-                                                    : nlohmann::json(printable(s.nodes[static_cast<std::size_t>(n.parent)].name))},
+                                                    : nlohmann::json(s.nodes[static_cast<std::size_t>(n.parent)].name)},
                        {"kind", to_string(n.kind)},
                        {"source_vertices", n.source_vertices},
                        {"source_faces", n.source_faces},
@@ -88,8 +94,8 @@ int run_info(const InfoArgs& a) {
       for (const Submesh& sm : mesh.submeshes) {
         subs.push_back({{"material", material_name(s, sm.material)}, {"triangles", sm.index_count / 3}});
       }
-      meshes.push_back({{"node", printable(n.name)},
-                        {"material", printable(material_name(s, n.material))},
+      meshes.push_back({{"node", n.name},
+                        {"material", material_name(s, n.material)},
                         {"vertices", mesh.positions.size()},
                         {"triangles", mesh.indices.size() / 3},
                         {"uv_channels", mesh.uvs.size()},
@@ -103,7 +109,7 @@ int run_info(const InfoArgs& a) {
     j["materials"] = mats;
     nlohmann::json clips = nlohmann::json::array();
     for (const Clip& c : s.animation.clips) {
-      clips.push_back({{"name", printable(c.name)}, {"start_s", c.start_s}, {"end_s", c.end_s},
+      clips.push_back({{"name", c.name}, {"start_s", c.start_s}, {"end_s", c.end_s},
                        {"animated_nodes", c.tracks.size()}});
     }
     j["clips"] = clips;
@@ -113,6 +119,8 @@ int run_info(const InfoArgs& a) {
   }
 
   fmt::print("{} ({})\n", printable(a.in.path), to_string(s.format));
+  fmt::print("encoding: {} ({}{}{})\n", s.text.encoding, s.text.guessed ? "guessed: " : "", s.text.decided_by,
+             s.text.detector.empty() ? "" : ", detector said " + printable(s.text.detector));
   fmt::print("time: frames {}..{} at {} fps, {} ticks per frame\n", s.time.first_frame,
              s.time.last_frame, s.time.frames_per_second, s.time.ticks_per_frame);
   fmt::print("nodes: {}\n", s.nodes.size());
@@ -153,7 +161,7 @@ int run_info(const InfoArgs& a) {
                  !t.embedded.empty() ? fmt::format("(embedded, {} bytes{}{})", t.embedded.size(), t.mime.empty() ? "" : ", ",
                                                    printable(t.mime))
                  : t.resolved.empty() ? std::string("(not found)")
-                                      : t.resolved);
+                                      : printable(t.resolved) + " (" + to_string(t.matched) + ")");
     }
     for (auto it = mat.submaterials.rbegin(); it != mat.submaterials.rend(); ++it) mstack.emplace_back(*it, depth + 1);
   }

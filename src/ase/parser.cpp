@@ -1537,6 +1537,7 @@ Document parse(std::string_view bytes, Diagnostics& diags, const ParseOptions& o
   const std::size_t base = transcoded ? bytes.size() : bytes.size() - decoded.text.size();
   Parser p(decoded, diags, options, transcoded ? nullptr : on_progress, user, transcoded ? 0 : base);
   Document doc = p.run();
+  doc.text_encoding = decoded.encoding;
   if (on_progress != nullptr && !transcoded) on_progress(user, bytes.size());
   return doc;
 }

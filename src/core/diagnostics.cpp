@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "asekit/core/text.h"
+
 namespace asekit {
 
 std::string_view to_string(Severity s) {
@@ -68,13 +70,20 @@ void Diagnostics::append(const Diagnostics& other) {
 std::string printable(std::string_view bytes) {
   std::string out;
   out.reserve(bytes.size());
-  for (unsigned char c : bytes) {
-    if (c >= 0x20 && c < 0x7f) {
-      out.push_back(static_cast<char>(c));
+  for (std::size_t i = 0; i < bytes.size();) {
+    const auto c = static_cast<unsigned char>(bytes[i]);
+    const std::size_t n = c < 0x80 ? 1 : utf8_sequence_length(bytes, i);
+    // C1 controls (U+0080..U+009F, C2 80..C2 9F) are escaped like C0 ones.
+    const bool keep = (c >= 0x20 && c < 0x7f) ||
+                      (n > 1 && !(c == 0xC2 && static_cast<unsigned char>(bytes[i + 1]) < 0xA0));
+    if (keep) {
+      out.append(bytes.substr(i, n));
+      i += n;
     } else {
       char buf[5];
       std::snprintf(buf, sizeof buf, "\\x%02X", c);
       out += buf;
+      ++i;
     }
   }
   return out;

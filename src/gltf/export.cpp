@@ -20,6 +20,7 @@
 #include "asekit/anim/pose.h"
 #include "asekit/anim/sampling.h"
 #include "asekit/core/diagnostics.h"
+#include "asekit/core/text.h"
 
 namespace asekit::gltf {
 
@@ -312,11 +313,13 @@ int Builder::texture(const TextureMap& map) {
       image["mimeType"] = mime;
     } else {
       const std::string name = opt_.stem + "_" + std::to_string(k) + (mime == "image/png" ? ".png" : ".jpg");
-      image["uri"] = name;  // stems are sanitised by the caller (docs/gltf.md)
+      image["uri"] = percent_encode_uri(name);  // the stem may be UTF-8 (docs/gltf.md)
       result_.files.push_back({name, std::move(png)});
     }
-    const std::size_t slash = label.find_last_of("/\\");
-    image["name"] = slash == std::string::npos ? label : label.substr(slash + 1);
+    // The name as the model wrote it (UTF-8), not the file found on disk,
+    // whose bytes may be a legacy code page.
+    const std::size_t slash = map.path.find_last_of("/\\");
+    image["name"] = slash == std::string::npos ? map.path : map.path.substr(slash + 1);
     images_.push_back(std::move(image));
     textures_.push_back({{"sampler", 0}, {"source", k}});
     result = static_cast<int>(textures_.size() - 1);
@@ -1025,10 +1028,18 @@ ExportResult Builder::run() {
   while (bin_.size() % 4 != 0) bin_.push_back('\0');
   if (!bin_.empty()) {
     Json buf = {{"byteLength", bin_.size()}};
-    if (!opt_.binary) buf["uri"] = opt_.stem + ".bin";
+    if (!opt_.binary) buf["uri"] = percent_encode_uri(opt_.stem + ".bin");
     doc["buffers"] = Json::array({buf});
   }
-  std::string json = doc.dump(-1, ' ', false, Json::error_handler_t::replace);
+  // Scene strings are UTF-8 (docs/encodings.md); should one not be, it is
+  // replaced by U+FFFD, never silently.
+  std::string json;
+  try {
+    json = doc.dump(-1, ' ', false, Json::error_handler_t::strict);
+  } catch (const Json::type_error&) {
+    warn("a string is not valid UTF-8: its bad bytes are written as U+FFFD");
+    json = doc.dump(-1, ' ', false, Json::error_handler_t::replace);
+  }
   if (opt_.binary) {
     while (json.size() % 4 != 0) json.push_back(' ');
     std::string glb;
@@ -1064,7 +1075,7 @@ ExportResult export_gltf(const Scene& scene, const ExportOptions& opt) {
   try {
     return Builder(scene, opt).run();
   } catch (const std::exception& e) {
-    // Only allocation failures can get here (JSON dumping uses `replace`).
+    // Only allocation failures can get here (invalid UTF-8 is handled at the dump).
     ExportResult r;
     r.error = std::string("glTF export failed: ") + e.what();
     return r;

@@ -11,6 +11,7 @@
 #include "asekit/anim/skinning.h"
 #include "asekit/anim/vertex_anim.h"
 #include "asekit/core/diagnostics.h"
+#include "asekit/core/text.h"
 
 namespace asekit::obj {
 
@@ -30,11 +31,20 @@ void put(std::string& out, std::uint64_t v) {
 }
 
 // OBJ / MTL names end at whitespace; file names must survive any file system.
+// UTF-8 characters from U+00C0 on (Scene names are UTF-8: Hangul, kana, "é")
+// are kept in both; other bytes and ASCII that does not fit become '_'.
 std::string safe_name(std::string_view s, bool file) {
   std::string out;
-  for (unsigned char c : s) {
-    const bool ok = file ? (std::isalnum(c) || c == '.' || c == '-' || c == '_') : (c > 32 && c < 127);
-    out.push_back(ok ? static_cast<char>(c) : '_');
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const std::size_t n = c < 0x80 ? 1 : utf8_sequence_length(s, i);
+    if (n > 1 && c > 0xC2) {
+      out.append(s.substr(i, n));
+    } else {
+      const bool ok = file ? (std::isalnum(c) || c == '.' || c == '-' || c == '_') : (c > 32 && c < 127);
+      out.push_back(ok ? static_cast<char>(c) : '_');
+    }
+    i += n == 0 ? 1 : n;
   }
   return out.empty() ? std::string("unnamed") : out;
 }
@@ -116,9 +126,12 @@ ExportResult export_obj(const Scene& scene, const ExportOptions& opt) {
           warn("texture \"" + printable(map.resolved) + "\" cannot be read: not exported");
           continue;
         }
-        const std::size_t slash = map.resolved.find_last_of("/\\");
+        // Named after the model's (UTF-8) name of the map, not the file found,
+        // whose bytes may be a legacy code page.
+        const std::string& label = map.path.empty() ? map.resolved : map.path;
+        const std::size_t slash = label.find_last_of("/\\");
         ref = opt.stem + "_" + std::to_string(copied.size()) + "_" +
-              safe_name(slash == std::string::npos ? map.resolved : map.resolved.substr(slash + 1), true);
+              safe_name(slash == std::string::npos ? label : label.substr(slash + 1), true);
         copied[map.resolved] = ref;
         res.files.push_back({ref, std::move(bytes)});
       }

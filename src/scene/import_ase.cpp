@@ -14,6 +14,7 @@
 #include "asekit/core/file.h"
 #include "asekit/scene/resolve.h"
 #include "import_animation.h"
+#include "text_import.h"
 
 namespace asekit {
 namespace {
@@ -273,7 +274,8 @@ class Importer {
   void import_time();
   void import_materials();
   TextureMap make_map(const ase::Map& map, const std::string& kind);
-  std::string resolve(const std::string& path, SourceLoc loc);
+  ResolvedTexture resolve(const std::string& path, SourceLoc loc);
+  std::vector<RawText> raw_strings() const;
   std::int32_t leaf_material(std::int32_t mat, std::int32_t mtlid, SourceLoc loc);
   void create_nodes();
   void resolve_hierarchy();
@@ -294,7 +296,8 @@ class Importer {
   Scene& scene_;
 
   std::string model_dir_;
-  std::unordered_map<std::string, std::string> resolved_;  // written path → resolved
+  text::TextDecoder text_;
+  std::unordered_map<std::string, ResolvedTexture> resolved_;  // written path → resolved
   std::vector<const ase::Material*> doc_materials_;         // parallel to Scene::materials
   std::unordered_map<std::uint64_t, std::int32_t> leaf_cache_;
   std::vector<std::int32_t> object_node_;    // object → its node
@@ -313,6 +316,7 @@ void Importer::run() {
     model_dir_ = std::filesystem::path(opt_.model_path).parent_path().string();
     if (model_dir_.empty()) model_dir_ = ".";
   }
+  text_ = prepare_text(raw_strings(), doc_.text_encoding, opt_.encoding, scene_, diags_);
   import_time();
   import_materials();
   create_nodes();
@@ -321,6 +325,36 @@ void Importer::run() {
   import_payloads();
   convert_nodes();
   import_ase_animation(doc_, scene_, diags_);
+  decode_scene_text(scene_, text_);
+}
+
+// Every string that reaches the Scene (and the parents, which name nodes).
+std::vector<RawText> Importer::raw_strings() const {
+  std::vector<RawText> out;
+  if (doc_.has_scene) out.push_back({doc_.scene.filename, "SCENE_FILENAME", doc_.scene.loc});
+  std::vector<const ase::Material*> stack;
+  for (const ase::Material& m : doc_.materials) stack.push_back(&m);
+  std::vector<const ase::Map*> maps;
+  while (!stack.empty()) {
+    const ase::Material* m = stack.back();
+    stack.pop_back();
+    out.push_back({m->name, "material name", m->loc});
+    out.push_back({m->material_class, "material class", m->loc});
+    for (const ase::Material& sub : m->submaterials) stack.push_back(&sub);
+    for (const ase::Map& map : m->maps) maps.push_back(&map);
+    while (!maps.empty()) {
+      const ase::Map* map = maps.back();
+      maps.pop_back();
+      out.push_back({map->bitmap, "texture path", map->loc});
+      for (const ase::Map& child : map->children) maps.push_back(&child);
+    }
+  }
+  for (const ase::Object& obj : doc_.objects) {
+    out.push_back({obj.name, "node name", obj.loc});
+    if (obj.has_parent) out.push_back({obj.parent, "parent name", obj.loc});
+    if (!obj.helper_class.empty()) out.push_back({obj.helper_class, "helper class", obj.loc});
+  }
+  return out;
 }
 
 void Importer::import_time() {
@@ -398,18 +432,23 @@ TextureMap Importer::make_map(const ase::Map& map, const std::string& kind) {
   t.offset = Vec2(map.u_offset, map.v_offset);
   t.tiling = Vec2(map.u_tiling, map.v_tiling);
   t.angle = map.angle;
-  if (opt_.resolve_textures) t.resolved = resolve(map.bitmap, map.loc);
+  if (opt_.resolve_textures) {
+    const ResolvedTexture r = resolve(map.bitmap, map.loc);
+    t.resolved = r.path;
+    t.matched = r.matched;
+  }
   return t;
 }
 
-std::string Importer::resolve(const std::string& path, SourceLoc loc) {
+ResolvedTexture Importer::resolve(const std::string& path, SourceLoc loc) {
   if (path.empty()) return {};
   auto it = resolved_.find(path);
   if (it != resolved_.end()) return it->second;
-  std::string found = resolve_texture(path, model_dir_, opt_.search_paths);
+  const std::string decoded = text_.decode(path).utf8;
+  ResolvedTexture found = resolve_texture_name(decoded, path, model_dir_, opt_.search_paths);
   const bool none = path == "None" || path == "none" || path == "NONE";
-  if (found.empty() && !none) {
-    diags_.warning("scene.texture-not-found", loc, "texture " + show(path) + " not found; kept as written");
+  if (found.path.empty() && !none) {
+    diags_.warning("scene.texture-not-found", loc, "texture " + show(decoded) + " not found; kept as written");
   }
   resolved_.emplace(path, found);
   return found;

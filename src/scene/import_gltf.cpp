@@ -19,6 +19,7 @@
 
 #include "asekit/core/axes.h"
 #include "asekit/core/file.h"
+#include "asekit/core/text.h"
 #include "asekit/scene/resolve.h"
 
 namespace asekit {
@@ -851,6 +852,8 @@ const ImageData& Importer::image(std::uint64_t index) {
             "URI " + show(uri) + " refused (" + why + "): only relative paths inside the model's folder are read");
     return img;
   }
+  // The Scene keeps the name the URI stands for (UTF-8, docs/encodings.md).
+  if (is_valid_utf8(decoded)) img.path = decoded;
   if (!opt_.resolve_textures) return img;
   img.resolved = resolve_texture(decoded, model_dir_.empty() ? "." : model_dir_, opt_.search_paths);
   if (img.resolved.empty()) warning("scene.texture-not-found", path + "/uri", "image " + show(uri) + " not found");
@@ -875,6 +878,7 @@ bool Importer::texture_map(const Json* info, const char* kind, const std::string
   out.kind = kind;
   out.path = img.path;
   out.resolved = img.resolved;
+  out.matched = img.resolved.empty() ? TextureMatch::kNotFound : TextureMatch::kDecodedName;
   if (!img.embedded.empty() && charge(img.embedded.size(), path)) out.embedded = img.embedded;
   out.mime = img.mime;
   std::uint64_t texcoord = 0;

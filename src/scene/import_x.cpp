@@ -13,6 +13,7 @@
 #include "asekit/core/file.h"
 #include "asekit/scene/resolve.h"
 #include "asekit/x/parser.h"
+#include "text_import.h"
 
 namespace asekit {
 namespace {
@@ -82,14 +83,16 @@ class Importer {
   void attach_meshes();
   void import_skin(std::size_t doc_mesh, std::int32_t scene_mesh);
   void import_animation();
-  std::string resolve(const std::string& path, const x::Location& loc);
+  ResolvedTexture resolve(const std::string& path, const x::Location& loc);
   std::int32_t add_material(const x::Material& m);
+  std::vector<RawText> raw_strings() const;
 
   const x::Document& doc_;
   const ImportOptions& opt_;
   Diagnostics& diags_;
   Scene scene_;
   std::string model_dir_;
+  text::TextDecoder text_;
   std::unordered_set<std::string> warned_paths_;
   NameIndex frame_names_, material_names_;
   // Per doc mesh: its Scene mesh, and the Scene material of each list entry.
@@ -105,6 +108,7 @@ Scene Importer::run() {
     model_dir_ = std::filesystem::path(opt_.model_path).parent_path().string();
     if (model_dir_.empty()) model_dir_ = ".";
   }
+  text_ = prepare_text(raw_strings(), TextEncoding::kBytes, opt_.encoding, scene_, diags_);
   import_materials();
   create_nodes();
   scene_mesh_of_.assign(doc_.meshes.size(), kNone);
@@ -114,7 +118,30 @@ Scene Importer::run() {
     if (!doc_.meshes[i].skin_weights.empty()) import_skin(i, scene_mesh_of_[i]);
   import_animation();
   import_time();
+  decode_scene_text(scene_, text_);
   return std::move(scene_);
+}
+
+// Frame, mesh, material and animation set names and TextureFilename strings:
+// everything that reaches the Scene.
+std::vector<RawText> Importer::raw_strings() const {
+  std::vector<RawText> out;
+  auto add = [&](const std::string& s, const char* what, const x::Location& at) {
+    out.push_back({s, what, at.loc, at.byte});
+  };
+  auto add_material = [&](const x::Material& m) {
+    add(m.name, "material name", m.loc);
+    for (const std::string& f : m.texture_filenames) add(f, "TextureFilename", m.loc);
+  };
+  for (const x::Frame& f : doc_.frames) add(f.name, "frame name", f.loc);
+  for (const x::Material& m : doc_.materials) add_material(m);
+  for (const x::Mesh& m : doc_.meshes) {
+    add(m.name, "mesh name", m.loc);
+    for (const x::MaterialEntry& e : m.material_list.entries)
+      if (!e.is_reference) add_material(e.material);
+  }
+  for (const x::AnimationSet& a : doc_.animation_sets) add(a.name, "animation set name", a.loc);
+  return out;
 }
 
 void Importer::import_time() {
@@ -129,12 +156,14 @@ void Importer::import_time() {
   t.last_frame = static_cast<int>(std::clamp(std::ceil(end_s * t.frames_per_second - 1e-6), 0.0, 2e9));
 }
 
-std::string Importer::resolve(const std::string& path, const x::Location& loc) {
+ResolvedTexture Importer::resolve(const std::string& path, const x::Location& loc) {
   if (!opt_.resolve_textures || path.empty()) return {};
-  std::string found = resolve_texture(path, model_dir_.empty() ? "." : model_dir_, opt_.search_paths);
-  if (found.empty() && warned_paths_.insert(path).second)
+  const std::string decoded = text_.decode(path).utf8;
+  ResolvedTexture found =
+      resolve_texture_name(decoded, path, model_dir_.empty() ? "." : model_dir_, opt_.search_paths);
+  if (found.path.empty() && warned_paths_.insert(path).second)
     report(diags_, Severity::kWarning, "scene.texture-not-found", loc,
-           "texture " + show(path) + " not found; kept as written");
+           "texture " + show(decoded) + " not found; kept as written");
   return found;
 }
 
@@ -154,7 +183,9 @@ std::int32_t Importer::add_material(const x::Material& m) {
     TextureMap t;
     t.kind = "diffuse";
     t.path = f;
-    t.resolved = resolve(f, m.loc);
+    const ResolvedTexture r = resolve(f, m.loc);
+    t.resolved = r.path;
+    t.matched = r.matched;
     out.maps.push_back(std::move(t));
   }
   const auto index = static_cast<std::int32_t>(scene_.materials.size());

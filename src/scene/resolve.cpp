@@ -6,6 +6,8 @@
 #include <string_view>
 #include <system_error>
 
+#include "asekit/core/text.h"
+
 namespace asekit {
 namespace {
 
@@ -40,9 +42,10 @@ std::optional<fs::path> find_entry(const fs::path& dir, const std::string& name,
   std::error_code ec;
   fs::directory_iterator it(dir, ec);
   if (ec) return std::nullopt;
+  const std::string folded = fold_case(name);
   for (const fs::directory_entry& e : it) {
     const std::string entry_name = e.path().filename().string();
-    if (!iequals_ascii(entry_name, name)) continue;
+    if (!iequals_ascii(entry_name, name) && fold_case(entry_name) != folded) continue;
     if (want_file ? file_at(e.path()) : dir_at(e.path())) return e.path();
   }
   return std::nullopt;
@@ -119,6 +122,19 @@ std::string resolve_texture(const std::string& written_path, const std::string& 
     }
   }
   return {};
+}
+
+ResolvedTexture resolve_texture_name(const std::string& decoded, const std::string& raw,
+                                     const std::string& model_dir, const std::vector<std::string>& search_dirs) {
+  ResolvedTexture r;
+  r.path = resolve_texture(decoded, model_dir, search_dirs);
+  if (!r.path.empty()) {
+    r.matched = TextureMatch::kDecodedName;
+  } else if (raw != decoded) {
+    r.path = resolve_texture(raw, model_dir, search_dirs);
+    if (!r.path.empty()) r.matched = TextureMatch::kRawBytes;
+  }
+  return r;
 }
 
 }  // namespace asekit

@@ -19,6 +19,15 @@ const char* to_string(NodeKind k) {
   return "unknown";
 }
 
+const char* to_string(TextureMatch m) {
+  switch (m) {
+    case TextureMatch::kNotFound: return "none";
+    case TextureMatch::kDecodedName: return "decoded-name";
+    case TextureMatch::kRawBytes: return "raw-bytes";
+  }
+  return "none";
+}
+
 const char* to_string(SourceFormat f) {
   switch (f) {
     case SourceFormat::kAse: return "ase";

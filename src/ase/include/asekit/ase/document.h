@@ -9,7 +9,8 @@
 // Lists keep the index written on each entry (`index`) and its source position,
 // so that import can match faces to texture faces and normals by index and
 // report problems at the right line. Strings keep their raw bytes (the file may
-// be Latin-1 or CP949); use asekit::printable() to show them.
+// be CP1252 or CP949; UTF-16 files are UTF-8 here, see `text_encoding`); import
+// converts them to UTF-8 (asekit/text/encoding.h, docs/encodings.md).
 //
 // Ownership: the document owns all its data (no views into the file buffer).
 // Thread safety: immutable after parse; safe to read from many threads.
@@ -22,6 +23,7 @@
 
 #include "asekit/core/diagnostics.h"
 #include "asekit/core/math.h"
+#include "asekit/core/text.h"
 
 namespace asekit::ase {
 
@@ -291,6 +293,9 @@ struct Unknown {
 
 // The whole file.
 struct Document {
+  // What the file's first bytes said (asekit/core/text.h): kBytes for 8-bit
+  // text; otherwise the strings below are already UTF-8.
+  TextEncoding text_encoding = TextEncoding::kBytes;
   int version = 0;               // 3DSMAX_ASCIIEXPORT
   bool has_version = false;
   std::vector<std::string> comments;  // COMMENT

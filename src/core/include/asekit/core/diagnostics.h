@@ -81,9 +81,10 @@ class Diagnostics {
   std::size_t suppressed_ = 0;
 };
 
-// Bytes as they may be printed on a terminal or in JSON: printable ASCII kept,
-// every other byte written as \xNN. Names and paths keep their raw bytes in the
-// data model; use this only when presenting them.
+// Bytes as they may be printed on a terminal or in JSON: printable ASCII and
+// well-formed UTF-8 sequences (other than C1 controls) kept, every other byte
+// written as \xNN. Scene strings are UTF-8 already (docs/encodings.md); raw
+// document bytes and file-system paths may not be: use this when presenting them.
 std::string printable(std::string_view bytes);
 
 }  // namespace asekit

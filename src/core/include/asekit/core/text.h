@@ -5,7 +5,11 @@
 // first; line breaks stay where they were, so line numbers are unchanged, and
 // column_map() lets a caller turn a byte column in the transcoded text back into
 // the character column of the original file. Other bytes (Latin-1, CP949, ...)
-// are kept as they are.
+// are kept as they are: asekit/text/encoding.h turns a file's strings into
+// UTF-8 at import.
+//
+// Also the UTF-8 helpers every module shares: validation, case folding for
+// file-name matching, and percent-encoding for URIs.
 #pragma once
 
 #include <cstdint>
@@ -38,5 +42,24 @@ DecodedText decode_text(std::string_view bytes);
 // Character column (1-based) in the original file for a byte at `offset` of
 // `d.text`, given the offset where its line starts.
 std::uint32_t original_column(const DecodedText& d, std::size_t line_start, std::size_t offset);
+
+// Length of the well-formed UTF-8 sequence starting at s[i] (1..4), or 0 when
+// the bytes there are not one (overlong forms, surrogates and code points past
+// U+10FFFF are not well-formed).
+std::size_t utf8_sequence_length(std::string_view s, std::size_t i);
+bool is_valid_utf8(std::string_view s);
+bool is_ascii(std::string_view s);
+
+// Appends code point `c` as UTF-8.
+void append_utf8(std::string& out, char32_t c);
+
+// Simple (one-to-one) lower-case folding of UTF-8 text with glibc's C.UTF-8
+// tables (so "É" matches "é", "Д" matches "д"); ASCII-only folding when that
+// locale is missing. Bytes that are not UTF-8 are kept as they are.
+std::string fold_case(std::string_view s);
+
+// A relative URI reference for a file name (RFC 3986, as glTF asks): unreserved
+// ASCII and '/' kept, every other byte (UTF-8 included) written as %XX.
+std::string percent_encode_uri(std::string_view name);
 
 }  // namespace asekit

@@ -14,6 +14,9 @@
 //     face, face dropped; out-of-range texture / colour indices: error at the
 //     tface, that face's UVs (colours) set to 0 and kept;
 //   - materials with texture paths resolved (asekit/scene/resolve.h);
+//   - every string converted to UTF-8 at the end, from the code page chosen
+//     once for the whole file (text_import.h, docs/encodings.md): warning
+//     "scene.encoding" for each string with bytes that do not convert;
 //   - cameras, lights, helpers, shapes; the animation (asekit/scene/animation.h);
 //   - the axis convention applied once, at the end of each conversion, through
 //     asekit/core/axes.h.
@@ -79,6 +82,9 @@ struct ImportOptions {
   bool axes_from_format = false;
   std::string model_path;                 // the file's path, for resolving textures
   std::vector<std::string> search_paths;  // extra folders for textures (never read outside these and the model's folder)
+  // The code page of the file's strings (an iconv name, e.g. "CP949"); empty:
+  // detected (docs/encodings.md). Ignored for UTF-16 / BOM files and glTF.
+  std::string encoding;
   bool resolve_textures = true;
 };
 

@@ -12,15 +12,35 @@
 //      (ASCII); components after the last "..", "." or drive ("d:") only;
 // and returns the first regular file found. It never looks outside the folders
 // it was given (no "..", no absolute paths). Empty result = not found.
+// Components match case-insensitively: ASCII always, other UTF-8 letters with
+// core/text.h fold_case() ("É" = "é"); bytes that are not UTF-8 must match as
+// they are.
+//
+// resolve_texture_name() is what importers call for a path whose bytes are in
+// a legacy code page: it tries the name converted to UTF-8 first (file names
+// on Linux are UTF-8), then the raw bytes (archives unpacked on Linux often
+// keep CP949 bytes in names), each through resolve_texture() with its rules,
+// and says which one matched (docs/encodings.md).
 // Thread safety: reentrant; touches only the file system (stat / readdir).
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "asekit/scene/scene.h"
+
 namespace asekit {
 
 std::string resolve_texture(const std::string& written_path, const std::string& model_dir,
                             const std::vector<std::string>& search_dirs);
+
+struct ResolvedTexture {
+  std::string path;                           // empty: not found
+  TextureMatch matched = TextureMatch::kNotFound;
+};
+
+// `decoded`: the path as UTF-8; `raw`: as written in the file (may equal `decoded`).
+ResolvedTexture resolve_texture_name(const std::string& decoded, const std::string& raw,
+                                     const std::string& model_dir, const std::vector<std::string>& search_dirs);
 
 }  // namespace asekit

@@ -51,11 +51,18 @@ struct TimeInfo {
   double tick_to_seconds(double tick) const { return tick / ticks_per_second(); }
 };
 
+// Which spelling of a texture path found the file (asekit/scene/resolve.h).
+enum class TextureMatch : std::uint8_t { kNotFound, kDecodedName, kRawBytes };
+const char* to_string(TextureMatch m);  // "none", "decoded-name", "raw-bytes"
+
 // A texture reference of a material.
 struct TextureMap {
   std::string kind;              // "diffuse", "bump", "opacity", ... (ase::to_string(MapKind))
-  std::string path;              // as written in the file (raw bytes)
-  std::string resolved;          // a readable file found by the resolver, else empty
+  std::string path;              // as written in the file, converted to UTF-8
+  // A readable file found by the resolver, else empty. A file-system path: its
+  // bytes are those of the folder entry (not always UTF-8, see `matched`).
+  std::string resolved;
+  TextureMatch matched = TextureMatch::kNotFound;
   // The image's bytes when the model file itself holds them (glTF data URI or
   // bufferView, `path` then names it, e.g. "embedded:3"); empty otherwise.
   // Consumers read `embedded` first, then `resolved`.
@@ -188,8 +195,21 @@ struct Node {
   std::uint32_t source_faces = 0;
 };
 
+// How the file's strings became the Scene's UTF-8 (docs/encodings.md).
+struct TextInfo {
+  std::string encoding = "UTF-8";  // the file's: "CP949", "UTF-16BE", "ASCII", ...
+  std::string decided_by = "format";  // "bom", "option", "ascii", "utf-8", "detected"; glTF: "format"
+  bool guessed = false;            // inferred (decided_by "utf-8" or "detected")
+  std::string detector;            // libuchardet's answer when detected ("UHC", "" for none)
+  std::size_t undecodable = 0;     // strings with bytes that did not convert (now U+FFFD)
+};
+
+// Every string of a Scene (names, classes, TextureMap::path, clip names) is
+// valid UTF-8; file-system paths (source_path, TextureMap::resolved) are not
+// promised to be.
 struct Scene {
   SourceFormat format = SourceFormat::kAse;
+  TextInfo text;
   std::string source_path;
   // Other files the import read besides source_path and the textures (which
   // TextureMap::resolved names): glTF's external buffers. Writers must not
