@@ -19,6 +19,7 @@ function(asekit_test name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(text)
 add_subdirectory(ase)
 add_subdirectory(scene)
 add_subdirectory(anim)
