@@ -19,7 +19,12 @@ void add_input_options(CLI::App& cmd, InputOptions& in, bool with_axes) {
   }
   cmd.add_option("--texture-dir", in.texture_dirs,
                  "Extra folder to look for textures in (repeatable)");
-  cmd.add_option("--encoding", in.encoding,
+  add_encoding_option(cmd, in.encoding);
+  cmd.add_flag("--strict", in.strict, "Exit with 1 if any error diagnostic was reported");
+}
+
+void add_encoding_option(CLI::App& cmd, std::string& encoding) {
+  cmd.add_option("--encoding", encoding,
                  "Code page of the file's names and paths (iconv name: CP949, CP932, CP936, CP1251, "
                  "CP1252, UTF-8, ...); default: detected (docs/encodings.md)")
       ->check(CLI::Validator(
@@ -27,7 +32,6 @@ void add_input_options(CLI::App& cmd, InputOptions& in, bool with_axes) {
             return text::is_known_encoding(name) ? std::string() : "unknown encoding '" + name + "' (iconv -l lists them)";
           },
           "NAME", "encoding"));
-  cmd.add_flag("--strict", in.strict, "Exit with 1 if any error diagnostic was reported");
 }
 
 void add_time_options(CLI::App& cmd, TimeArgs& t, bool with_tick) {

@@ -31,6 +31,8 @@ struct InputOptions {
   bool strict = false;
 };
 void add_input_options(CLI::App& cmd, InputOptions& in, bool with_axes);
+// --encoding NAME, checked against iconv (part of add_input_options).
+void add_encoding_option(CLI::App& cmd, std::string& encoding);
 
 struct Loaded {
   Scene scene;

@@ -13,6 +13,7 @@ void register_view(CLI::App& root, RunFn& run) {
   CLI::App* cmd = root.add_subcommand("view", "Interactive viewer (GLFW window, Dear ImGui panels)");
   cmd->add_option("FILE", o->path, "Model file (.ase or .x); a bad or missing file opens the viewer showing the error");
   cmd->add_option("--texture-dir", o->texture_dirs, "Extra folder to look for textures in (repeatable)");
+  add_encoding_option(*cmd, o->encoding);
   cmd->add_option("--frame", o->frame, "Start paused at this frame (fractional allowed)");
   cmd->add_option("--clip", o->clip, "Clip to play (default: the first)");
   cmd->add_option("--select", o->select, "Select (highlight) the node with this name at start");

@@ -136,6 +136,7 @@ void Viewer::open(const std::string& path) {
   in.path = path;
   in.axes = "gl";  // the renderer's cameras and grid assume right-handed Y up
   in.texture_dirs = opt_.texture_dirs;
+  in.encoding = opt_.encoding;
   try {
     cli::Loaded m = cli::load_model(in);
     diags_.append(m.diags);
@@ -177,6 +178,7 @@ void Viewer::open(const std::string& path) {
       file_camera_ = kNone;
       frame_model();
     }
+    glfwSetWindowTitle(ctx_->window(), ("asekit view - " + printable(std::filesystem::path(path).filename().string())).c_str());
     status(fmt::format("{} {}: {} nodes, {} meshes, {} triangles", same ? "reloaded" : "opened", printable(path),
                        sc.nodes.size(), sc.meshes.size(), model_->triangles));
   } catch (const std::exception& e) {
@@ -285,6 +287,7 @@ void Viewer::advance(double dt_s) {
 
 void Viewer::draw_frame() {
   ctx_->make_current();
+  update_fonts();
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();
   ImGui::NewFrame();

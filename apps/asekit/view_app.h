@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include <imgui.h>
+
 #include "asekit/anim/model.h"
 #include "asekit/core/diagnostics.h"
 #include "asekit/render/camera.h"
@@ -28,6 +30,7 @@ namespace asekit::view {
 struct ViewerOptions {
   std::string path;                     // empty: start without a model
   std::vector<std::string> texture_dirs;
+  std::string encoding;                 // --encoding / the open dialog's field; empty: detected
   std::optional<double> frame;          // start paused at this frame
   std::string clip;                     // empty: the first
   std::string select;                   // node selected at start (by name)
@@ -101,6 +104,9 @@ class Viewer {
   // view_input.cpp
   void fly_move(double dt_s);
 
+  // view_fonts.cpp: merges a CJK font with the glyphs the file uses (between frames).
+  void update_fonts();
+
   // view_panels.cpp
   void draw_ui();
   void ui_menu();
@@ -118,6 +124,9 @@ class Viewer {
   std::unique_ptr<render::WindowContext> ctx_;
   std::unique_ptr<render::Renderer> renderer_;
   bool imgui_ready_ = false;
+  std::vector<ImWchar> glyph_ranges_;  // what the atlas holds beyond the default font (ImGui keeps a pointer)
+  bool font_warned_ = false;           // the missing-font warning is given once
+  char encoding_field_[32] = {};       // the open dialog's encoding field
 
   std::unique_ptr<Loaded> model_;      // null when nothing is loaded
   std::string path_;                   // what open() was last given

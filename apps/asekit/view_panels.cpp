@@ -13,6 +13,8 @@
 
 #include "view_app.h"
 
+#include "asekit/text/encoding.h"
+
 namespace asekit::view {
 
 
@@ -407,6 +409,14 @@ void Viewer::ui_file_browser() {
     return;
   }
   ImGui::TextWrapped("%s", printable(browser_dir_.string()).c_str());
+  // The code page of the next file's names (docs/encodings.md); empty: detected.
+  if (encoding_field_[0] == '\0' && !opt_.encoding.empty())
+    opt_.encoding.copy(encoding_field_, sizeof encoding_field_ - 1);
+  ImGui::SetNextItemWidth(120.f);
+  if (ImGui::InputTextWithHint("Encoding", "detect", encoding_field_, sizeof encoding_field_))
+    opt_.encoding = encoding_field_;
+  ImGui::SameLine();
+  ImGui::TextDisabled(opt_.encoding.empty() || text::is_known_encoding(opt_.encoding) ? "" : "unknown: detected");
   ImGui::Separator();
   std::vector<std::filesystem::path> dirs, files;
   std::error_code ec;

@@ -3,5 +3,5 @@ asekit_test(test_gltf SOURCES test_gltf.cpp
 # The Khronos validator, installed by scripts/test.sh (npm) into <build>/node.
 target_compile_definitions(test_gltf PRIVATE ASEKIT_NODE_MODULES="${CMAKE_BINARY_DIR}/node/node_modules")
 # Scene → glTF → Scene over the corpus (the exporter and asekit_scene's importer together).
-asekit_test(test_gltf_roundtrip SOURCES test_gltf_roundtrip.cpp
+asekit_test(test_gltf_roundtrip SOURCES test_gltf_roundtrip.cpp test_gltf_encoding.cpp
   DEPS asekit_gltf asekit_scene asekit_anim nlohmann_json::nlohmann_json)

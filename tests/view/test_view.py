@@ -224,6 +224,69 @@ if rc.returncode == 0:
           "glb: the 3D view looks like the sample's (%s sampled pixels differ)"
           % (differing_pixels(pg, ps, view_box) if pg and ps else "?"))
 
+# 6d. Hangul names (tests/fixtures/encoding, CP949) in the node tree: drawn with
+# the CJK font (docs/encodings.md). The tree's region is compared with a golden
+# crop, and checked independently: it must differ clearly from the same view
+# drawn with the default font only (ASEKIT_CJK_FONT pointing nowhere: '?'
+# placeholders), and the names' row must hold glyph ink.
+NODE_BOX = (8, 190, 200, 226)  # the two rows "받침대 [mesh]" / "전등갓 [mesh]" at 640x480
+
+
+def crop(png, box):
+    w, h, ch, rows = png
+    x0, y0, x1, y1 = box
+    return (x1 - x0, y1 - y0, 3, [bytes(b for x in range(x0, x1) for b in r[x * ch:x * ch + 3]) for r in rows[y0:y1]])
+
+
+def write_png(path, img):
+    w, h, _, rows = img
+    chunk = lambda k, b: struct.pack(">I", len(b)) + k + b + struct.pack(">I", zlib.crc32(k + b))
+    raw = b"".join(b"\x00" + r for r in rows)
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
+                + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+
+
+def far_pixels(a, b, tol=48):
+    n = 0
+    for ra, rb in zip(a[3], b[3]):
+        for i in range(0, len(ra), 3):
+            if max(abs(ra[i + k] - rb[i + k]) for k in range(3)) > tol:
+                n += 1
+    return n
+
+
+hangul = os.path.join(source, "tests", "fixtures", "encoding", "hangul_cp949.ase")
+htex = os.path.join(source, "tests", "fixtures", "encoding", "textures")
+rh, ph, sh = view("hangul", [hangul, "--frame", "0", "--texture-dir", htex])
+saved = os.environ.pop("ASEKIT_CJK_FONT", None)
+os.environ["ASEKIT_CJK_FONT"] = os.path.join(out, "no-such-font.ttf")
+rn, pn, _ = view("hangul_default_font", [hangul, "--frame", "0", "--texture-dir", htex])
+del os.environ["ASEKIT_CJK_FONT"]
+if saved is not None:
+    os.environ["ASEKIT_CJK_FONT"] = saved
+check(rh is not None and rh.returncode == 0 and sh is not None and sh["loaded"], "hangul: loaded")
+check(rn is not None and "no CJK font" in rn.stderr and rn.stderr.count("no CJK font") == 1,
+      "hangul: a missing font gives one warning and the default font")
+if ph and pn:
+    got, plain = crop(ph, NODE_BOX), crop(pn, NODE_BOX)
+    write_png(os.path.join(out, "hangul_nodes.png"), got)
+    area = (NODE_BOX[2] - NODE_BOX[0]) * (NODE_BOX[3] - NODE_BOX[1])
+    ink = sum(1 for r in got[3] for i in range(0, len(r), 3) if r[i] > 150 and r[i + 1] > 150 and r[i + 2] > 150)
+    check(ink > 150, "hangul: the node rows hold glyph ink (%d bright pixels)" % ink)
+    check(far_pixels(got, plain) > 0.04 * area,
+          "hangul: the names differ clearly from the default font's placeholders (%d of %d pixels)"
+          % (far_pixels(got, plain), area))
+    golden = os.path.join(source, "tests", "golden", "view_hangul_nodes.png")
+    if os.environ.get("ASEKIT_UPDATE_GOLDEN") == "1":
+        write_png(golden, got)
+    want = read_png(golden) if os.path.exists(golden) else None
+    check(want is not None and (want[0], want[1]) == (got[0], got[1]) and far_pixels(got, want) < 0.02 * area,
+          "hangul: the node tree matches tests/golden/view_hangul_nodes.png (%s of %d pixels differ by > 48)"
+          % (far_pixels(got, want) if want and (want[0], want[1]) == (got[0], got[1]) else "?", area))
+else:
+    check(False, "hangul: both screenshots written")
+
 # 7. Without a display the viewer fails fast with exit 1 (run-sample.sh relies on it).
 env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
 try:
