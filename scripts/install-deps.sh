@@ -7,11 +7,13 @@ packages=(
   build-essential cmake ninja-build pkg-config python3 git
   libglm-dev libfmt-dev libcli11-dev nlohmann-json3-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libuchardet-dev   # code page detection of names and paths (docs/encodings.md)
   clang libclang-rt-14-dev   # libFuzzer target and the sanitizer build
   # Renderer: GL through libepoxy, headless EGL on Mesa (llvmpipe without a GPU), stb_image
   libepoxy-dev libegl-dev libgl-dev libstb-dev libgl1-mesa-dri libegl-mesa0
   # Viewer: GLFW window, Dear ImGui, Xvfb for its tests
   libglfw3-dev libimgui-dev xvfb xauth
+  fonts-nanum       # the viewer's CJK font (Hangul, kana, kanji)
 )
 if [[ "${ASEKIT_WITH_ASSIMP:-0}" == 1 ]]; then
   packages+=(libassimp-dev assimp-utils)  # only for the side-by-side benchmark
