@@ -62,11 +62,11 @@ nlohmann::json mesh_json(const Scene& s, const Node& n, const Mesh& mesh) {
   for (std::uint32_t i : mesh.indices) idx.push_back(i);
   nlohmann::json subs = nlohmann::json::array();
   for (const Submesh& sm : mesh.submeshes) {
-    subs.push_back({{"material", sm.material == kNone ? std::string() : printable(s.materials[static_cast<std::size_t>(sm.material)].name)},
+    subs.push_back({{"material", sm.material == kNone ? std::string() : s.materials[static_cast<std::size_t>(sm.material)].name},
                     {"first_index", sm.first_index}, {"index_count", sm.index_count}});
   }
-  nlohmann::json j = {{"node", printable(n.name)},
-                      {"material", n.material == kNone ? std::string() : printable(s.materials[static_cast<std::size_t>(n.material)].name)},
+  nlohmann::json j = {{"node", n.name},
+                      {"material", n.material == kNone ? std::string() : s.materials[static_cast<std::size_t>(n.material)].name},
                       {"positions", pos}, {"normals", nor}, {"uvs", uvs}, {"indices", idx},
                       {"submeshes", subs}};
   if (mesh.uvs.size() > 1) {

@@ -48,10 +48,10 @@ int run_sample(const SampleArgs& a) {
     j["frame"] = frame;
     j["tick"] = tick;
     j["axes"] = std::string(to_string(s.axes));
-    j["clip"] = clip ? nlohmann::json(printable(clip->name)) : nlohmann::json(nullptr);
+    j["clip"] = clip ? nlohmann::json(clip->name) : nlohmann::json(nullptr);
     nlohmann::json nodes = nlohmann::json::array();
     for (std::size_t i = 0; i < s.nodes.size(); ++i)
-      nodes.push_back({{"name", printable(s.nodes[i].name)}, {"local", matrix_json(locals[i])},
+      nodes.push_back({{"name", s.nodes[i].name}, {"local", matrix_json(locals[i])},
                        {"world", matrix_json(worlds[i])}});
     j["nodes"] = nodes;
     print_json(j);

@@ -105,6 +105,7 @@ void Viewer::shutdown() {
 void Viewer::status(std::string message) {
   std::fprintf(stderr, "asekit view: %s\n", message.c_str());
   status_ = std::move(message);
+  fonts_dirty_ = true;
   status_until_s_ = now_s_ + 4.0;
 }
 

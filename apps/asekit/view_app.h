@@ -126,6 +126,7 @@ class Viewer {
   bool imgui_ready_ = false;
   std::vector<ImWchar> glyph_ranges_;  // what the atlas holds beyond the default font (ImGui keeps a pointer)
   bool font_warned_ = false;           // the missing-font warning is given once
+  bool fonts_dirty_ = true;            // a file was opened or a message shown since update_fonts()
   char encoding_field_[32] = {};       // the open dialog's encoding field
 
   std::unique_ptr<Loaded> model_;      // null when nothing is loaded

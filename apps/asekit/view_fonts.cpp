@@ -34,6 +34,8 @@ std::string cjk_font_path() {
 }  // namespace
 
 void Viewer::update_fonts() {
+  if (!fonts_dirty_) return;
+  fonts_dirty_ = false;
   ImFontAtlas& atlas = *ImGui::GetIO().Fonts;
   ImFontGlyphRangesBuilder b;
   auto add = [&](const std::string& s) { b.AddText(s.c_str(), s.c_str() + s.size()); };

@@ -30,7 +30,6 @@ constexpr double kSingularRelative = 1e-12;
 constexpr std::size_t kMaxExactMasks = 64;
 constexpr float kTinyLength2 = 1e-30f;
 
-std::string show(const std::string& s) { return "'" + printable(s) + "'"; }
 
 bool finite3(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
@@ -276,6 +275,8 @@ class Importer {
   TextureMap make_map(const ase::Map& map, const std::string& kind);
   ResolvedTexture resolve(const std::string& path, SourceLoc loc);
   std::vector<RawText> raw_strings() const;
+  // A name of the file for a message: converted to UTF-8 like the Scene's.
+  std::string show(const std::string& s) const { return "'" + printable(text_.decode(s).utf8) + "'"; }
   std::int32_t leaf_material(std::int32_t mat, std::int32_t mtlid, SourceLoc loc);
   void create_nodes();
   void resolve_hierarchy();

@@ -24,7 +24,6 @@ constexpr float kTinyLength2 = 1e-30f;
 // lost shear is reported.
 constexpr float kShearTolerance = 1e-3f;
 
-std::string show(const std::string& s) { return "'" + printable(s) + "'"; }
 
 char lower(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c + 32) : c; }
 void report(Diagnostics& d, Severity s, std::string_view code, const x::Location& at, std::string msg) {
@@ -86,6 +85,8 @@ class Importer {
   ResolvedTexture resolve(const std::string& path, const x::Location& loc);
   std::int32_t add_material(const x::Material& m);
   std::vector<RawText> raw_strings() const;
+  // A name of the file for a message: converted to UTF-8 like the Scene's.
+  std::string show(const std::string& s) const { return "'" + printable(text_.decode(s).utf8) + "'"; }
 
   const x::Document& doc_;
   const ImportOptions& opt_;

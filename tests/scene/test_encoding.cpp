@@ -124,6 +124,25 @@ TEST(Encoding, UndecodableBytesWarnOnceWithPositionAndKeepTheName) {
   }
 }
 
+TEST(Encoding, ImportMessagesNameTheDecodedNames) {
+  std::random_device rd;
+  const fs::path f = fs::temp_directory_path() / ("asekit_enc_msg_" + std::to_string(rd()) + ".ase");
+  // NODE_NAME "받침대 재질", NODE_PARENT "한글 없음" (no such node), in CP949.
+  {
+    std::ofstream(f, std::ios::binary) << "*3DSMAX_ASCIIEXPORT 200\n*GEOMOBJECT {\n\t*NODE_NAME \""
+                                       << "\xB9\xDE\xC4\xA7\xB4\xEB \xC0\xE7\xC1\xFA\"\n\t*NODE_PARENT \""
+                                       << "\xC7\xD1\xB1\xDB \xBE\xF8\xC0\xBD\"\n}\n";
+  }
+  const Loaded l = load(f, "", false);
+  fs::remove(f);
+  bool found = false;
+  for (const asekit::Diagnostic& d : l.diags.entries()) {
+    if (d.code == "scene.unknown-parent") found = d.message.find("'받침대 재질'") != std::string::npos &&
+                                                  d.message.find("'한글 없음'") != std::string::npos;
+  }
+  EXPECT_TRUE(found);
+}
+
 TEST(Encoding, OverrideWins) {
   const Loaded l = load(kDir / "hangul_cp949.ase", "CP1252");
   EXPECT_EQ(l.scene.text.encoding, "CP1252");

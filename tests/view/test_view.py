@@ -96,7 +96,7 @@ def differing_pixels(a, b, box=None):
     return n
 
 
-def view(name, args, size=(640, 480), frames=5):
+def view(name, args, size=(640, 480), frames=5, cwd=None):
     png = os.path.join(out, name + ".png")
     state = os.path.join(out, name + ".json")
     for p in (png, state):
@@ -106,7 +106,7 @@ def view(name, args, size=(640, 480), frames=5):
            "--size", "%dx%d" % size, "--screenshot", png, "--exit-after-frames", str(frames),
            "--state-json", state]
     try:
-        r = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=120, cwd=cwd)
     except subprocess.TimeoutExpired:
         check(False, name + ": finished within 120 s")
         return None, None, None
@@ -256,12 +256,16 @@ def far_pixels(a, b, tol=48):
     return n
 
 
-hangul = os.path.join(source, "tests", "fixtures", "encoding", "hangul_cp949.ase")
-htex = os.path.join(source, "tests", "fixtures", "encoding", "textures")
-rh, ph, sh = view("hangul", [hangul, "--frame", "0", "--texture-dir", htex])
+# Run in the fixture's folder with a relative path, so that the panel's path
+# line (and the tree below it) does not depend on where the tree is checked out.
+hdir = os.path.join(os.path.abspath(source), "tests", "fixtures", "encoding")
+out = os.path.abspath(out)
+asekit = os.path.abspath(asekit) if os.path.exists(asekit) else asekit
+hangul, htex = "hangul_cp949.ase", "textures"
+rh, ph, sh = view("hangul", [hangul, "--frame", "0", "--texture-dir", htex], cwd=hdir)
 saved = os.environ.pop("ASEKIT_CJK_FONT", None)
 os.environ["ASEKIT_CJK_FONT"] = os.path.join(out, "no-such-font.ttf")
-rn, pn, _ = view("hangul_default_font", [hangul, "--frame", "0", "--texture-dir", htex])
+rn, pn, _ = view("hangul_default_font", [hangul, "--frame", "0", "--texture-dir", htex], cwd=hdir)
 del os.environ["ASEKIT_CJK_FONT"]
 if saved is not None:
     os.environ["ASEKIT_CJK_FONT"] = saved
