@@ -1,7 +1,7 @@
 add_executable(asekit_cli main.cpp cli_common.cpp cli_pose.cpp cmd_info.cpp cmd_mesh.cpp cmd_sample.cpp cmd_convert.cpp
                cmd_character.cpp cmd_events.cpp)
 set_target_properties(asekit_cli PROPERTIES OUTPUT_NAME asekit)
-target_link_libraries(asekit_cli PRIVATE asekit_core asekit_ase asekit_scene asekit_anim asekit_character asekit_gltf asekit_obj
+target_link_libraries(asekit_cli PRIVATE asekit_core asekit_text asekit_ase asekit_scene asekit_anim asekit_character asekit_gltf asekit_obj
                       fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(asekit_cli PRIVATE ASEKIT_VERSION="${PROJECT_VERSION}")
 asekit_warnings(asekit_cli)
@@ -18,7 +18,8 @@ if(ASEKIT_BUILD_VIEWER AND TARGET asekit_render_glfw)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(ASEKIT_IMGUI imgui)
   if(ASEKIT_IMGUI_FOUND)
-    target_sources(asekit_cli PRIVATE cmd_view.cpp view_app.cpp view_panels.cpp view_input.cpp)
+    target_sources(asekit_cli PRIVATE cmd_view.cpp view_app.cpp view_panels.cpp view_input.cpp
+                view_fonts.cpp)
     # SYSTEM: ImGui's headers are not ours to keep warning-clean.
     target_include_directories(asekit_cli SYSTEM PRIVATE ${ASEKIT_IMGUI_INCLUDE_DIRS})
     # libimgui.a's backends call GLFW and dlopen libGL: GLFW after ImGui.

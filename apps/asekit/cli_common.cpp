@@ -7,6 +7,7 @@
 
 #include "asekit/core/file.h"
 #include "asekit/scene/load.h"
+#include "asekit/text/encoding.h"
 
 namespace asekit::cli {
 
@@ -20,6 +21,7 @@ void add_input_options(CLI::App& cmd, InputOptions& in, bool with_axes) {
   }
   cmd.add_option("--texture-dir", in.texture_dirs,
                  "Extra folder to look for textures in (repeatable)");
+  add_encoding_option(cmd, in.encoding);
   cmd.add_flag("--strict", in.strict, "Exit with 1 if any error diagnostic was reported");
   cmd.add_option("--ticks-per-second", in.ticks_per_second,
                  "X files: ticks per second of the animation keys, overriding AnimTicksPerSecond "
@@ -34,6 +36,17 @@ const CLI::Validator kFinite(
       return std::isfinite(v) ? std::string() : "not a finite number: " + text;
     },
     "FINITE");
+
+void add_encoding_option(CLI::App& cmd, std::string& encoding) {
+  cmd.add_option("--encoding", encoding,
+                 "Code page of the file's names and paths (iconv name: CP949, CP932, CP936, CP1251, "
+                 "CP1252, UTF-8, ...); default: detected (docs/encodings.md)")
+      ->check(CLI::Validator(
+          [](const std::string& name) {
+            return text::is_known_encoding(name) ? std::string() : "unknown encoding '" + name + "' (iconv -l lists them)";
+          },
+          "NAME", "encoding"));
+}
 
 void add_time_options(CLI::App& cmd, TimeArgs& t, bool with_tick) {
   CLI::Option* f = cmd.add_option("--frame", t.frame, "Frame number (fractional allowed)")->check(kFinite);
@@ -96,6 +109,7 @@ Loaded load_model(const InputOptions& in) {
   opt.model_path = in.path;
   opt.search_paths = in.texture_dirs;
   opt.ticks_per_second = in.ticks_per_second;
+  opt.encoding = in.encoding;
   // Without --axes the output keeps the file's own convention (docs/cli.md):
   // the format is only known once the bytes are read, so ask for it then.
   const std::optional<Axes> axes = parse_axes(in.axes);

@@ -30,10 +30,13 @@ struct InputOptions {
   std::string path;
   std::string axes = "";            // empty: the format's default
   std::vector<std::string> texture_dirs;
+  std::string encoding;             // --encoding: the strings' code page; empty: detected
   bool strict = false;
   double ticks_per_second = 0.0;    // X: overrides AnimTicksPerSecond; 0 = the file's
 };
 void add_input_options(CLI::App& cmd, InputOptions& in, bool with_axes);
+// --encoding NAME, checked against iconv (part of add_input_options).
+void add_encoding_option(CLI::App& cmd, std::string& encoding);
 
 struct Loaded {
   Scene scene;

@@ -65,7 +65,7 @@ int run_sample(const SampleArgs& a) {
     j["clip"] = view ? nlohmann::json(printable(view->name)) : nlohmann::json(nullptr);
     nlohmann::json nodes = nlohmann::json::array();
     for (std::size_t i = 0; i < s.nodes.size(); ++i)
-      nodes.push_back({{"name", printable(s.nodes[i].name)}, {"local", matrix_json(locals[i])},
+      nodes.push_back({{"name", s.nodes[i].name}, {"local", matrix_json(locals[i])},
                        {"world", matrix_json(worlds[i])}});
     j["nodes"] = nodes;
     print_json(j);

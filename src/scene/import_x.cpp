@@ -13,6 +13,7 @@
 #include "asekit/core/file.h"
 #include "asekit/scene/resolve.h"
 #include "asekit/x/parser.h"
+#include "text_import.h"
 
 namespace asekit {
 namespace {
@@ -25,7 +26,6 @@ constexpr float kShearTolerance = 1e-3f;
 // Below this last key tick a file without AnimTicksPerSecond is frame-keyed.
 constexpr std::uint64_t kFrameKeyedLimit = 240;
 
-std::string show(const std::string& s) { return "'" + printable(s) + "'"; }
 
 char lower(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c + 32) : c; }
 void report(Diagnostics& d, Severity s, std::string_view code, const x::Location& at, std::string msg) {
@@ -84,9 +84,12 @@ class Importer {
   void attach_meshes();
   void import_skin(std::size_t doc_mesh, std::int32_t scene_mesh);
   void import_animation();
-  std::string resolve(const std::string& path, const x::Location& loc);
+  ResolvedTexture resolve(const std::string& path, const x::Location& loc);
   std::int32_t add_material(const x::Material& m);
   double choose_ticks_per_second();
+  std::vector<RawText> raw_strings() const;
+  // A name of the file for a message: converted to UTF-8 like the Scene's.
+  std::string show(const std::string& s) const { return "'" + printable(text_.decode(s).utf8) + "'"; }
 
   const x::Document& doc_;
   const ImportOptions& opt_;
@@ -96,6 +99,7 @@ class Importer {
   double tps_ = 4800.0;          // ticks per second used for every key (choose_ticks_per_second)
   std::size_t alpha_zero_ = 0;  // materials whose faceColor alpha 0 was taken as opaque
   x::Location alpha_zero_loc_;
+  text::TextDecoder text_;
   std::unordered_set<std::string> warned_paths_;
   NameIndex frame_names_, material_names_;
   // Per doc mesh: its Scene mesh, and the Scene material of each list entry.
@@ -112,6 +116,7 @@ Scene Importer::run() {
     if (model_dir_.empty()) model_dir_ = ".";
   }
   tps_ = choose_ticks_per_second();
+  text_ = prepare_text(raw_strings(), TextEncoding::kBytes, opt_.encoding, scene_, diags_);
   import_materials();
   if (alpha_zero_ > 0)
     report(diags_, Severity::kNote, "scene.x-alpha-zero", alpha_zero_loc_,
@@ -125,6 +130,7 @@ Scene Importer::run() {
     if (!doc_.meshes[i].skin_weights.empty()) import_skin(i, scene_mesh_of_[i]);
   import_animation();
   import_time();
+  decode_scene_text(scene_, text_);
   return std::move(scene_);
 }
 
@@ -153,6 +159,28 @@ double Importer::choose_ticks_per_second() {
   return 30.0;
 }
 
+// Frame, mesh, material and animation set names and TextureFilename strings:
+// everything that reaches the Scene.
+std::vector<RawText> Importer::raw_strings() const {
+  std::vector<RawText> out;
+  auto add = [&](const std::string& s, const char* what, const x::Location& at) {
+    out.push_back({s, what, at.loc, at.byte});
+  };
+  auto add_material = [&](const x::Material& m) {
+    add(m.name, "material name", m.loc);
+    for (const std::string& f : m.texture_filenames) add(f, "TextureFilename", m.loc);
+  };
+  for (const x::Frame& f : doc_.frames) add(f.name, "frame name", f.loc);
+  for (const x::Material& m : doc_.materials) add_material(m);
+  for (const x::Mesh& m : doc_.meshes) {
+    add(m.name, "mesh name", m.loc);
+    for (const x::MaterialEntry& e : m.material_list.entries)
+      if (!e.is_reference) add_material(e.material);
+  }
+  for (const x::AnimationSet& a : doc_.animation_sets) add(a.name, "animation set name", a.loc);
+  return out;
+}
+
 void Importer::import_time() {
   const double tps = tps_;
   TimeInfo& t = scene_.time;
@@ -165,17 +193,18 @@ void Importer::import_time() {
   t.last_frame = static_cast<int>(std::clamp(std::ceil(end_s * t.frames_per_second - 1e-6), 0.0, 2e9));
 }
 
-std::string Importer::resolve(const std::string& path, const x::Location& loc) {
+ResolvedTexture Importer::resolve(const std::string& path, const x::Location& loc) {
   if (!opt_.resolve_textures || path.empty()) return {};
+  const std::string decoded = text_.decode(path).utf8;
   std::string refused;
-  std::string found = resolve_texture(path, model_dir_, opt_.search_paths, &refused);
-  if (found.empty() && warned_paths_.insert(path).second) {
+  ResolvedTexture found = resolve_texture_name(decoded, path, model_dir_, opt_.search_paths, &refused);
+  if (found.path.empty() && warned_paths_.insert(path).second) {
     if (!refused.empty())
       report(diags_, Severity::kWarning, "scene.texture-outside", loc,
-             "texture " + show(path) + " leads outside the allowed folders (" + show(refused) + "); refused");
+             "texture " + show(decoded) + " leads outside the allowed folders (" + show(refused) + "); refused");
     else
       report(diags_, Severity::kWarning, "scene.texture-not-found", loc,
-             "texture " + show(path) + " not found; kept as written");
+             "texture " + show(decoded) + " not found; kept as written");
   }
   return found;
 }
@@ -204,7 +233,9 @@ std::int32_t Importer::add_material(const x::Material& m) {
     TextureMap t;
     t.kind = "diffuse";
     t.path = f;
-    t.resolved = resolve(f, m.loc);
+    const ResolvedTexture r = resolve(f, m.loc);
+    t.resolved = r.path;
+    t.matched = r.matched;
     out.maps.push_back(std::move(t));
   }
   const auto index = static_cast<std::int32_t>(scene_.materials.size());

@@ -7,6 +7,8 @@
 #include <string_view>
 #include <system_error>
 
+#include "asekit/core/text.h"
+
 namespace asekit {
 namespace {
 
@@ -41,9 +43,10 @@ std::optional<fs::path> find_entry(const fs::path& dir, const std::string& name,
   std::error_code ec;
   fs::directory_iterator it(dir, ec);
   if (ec) return std::nullopt;
+  const std::string folded = fold_case(name);
   for (const fs::directory_entry& e : it) {
     const std::string entry_name = e.path().filename().string();
-    if (!iequals_ascii(entry_name, name)) continue;
+    if (!iequals_ascii(entry_name, name) && fold_case(entry_name) != folded) continue;
     if (want_file ? file_at(e.path()) : dir_at(e.path())) return e.path();
   }
   return std::nullopt;
@@ -143,22 +146,6 @@ std::string resolve_texture(const std::string& written_path, const std::string& 
   return {};
 }
 
-namespace {
-
-// `p` (canonical) equals `dir` (canonical) or lies below it.
-bool is_below(const fs::path& p, const fs::path& dir) {
-  if (dir.empty() || !dir.is_absolute()) return false;
-  auto d = dir.begin();
-  auto q = p.begin();
-  for (; d != dir.end(); ++d, ++q) {
-    if (d->empty()) continue;  // a trailing separator
-    if (q == p.end() || *q != *d) return false;
-  }
-  return true;
-}
-
-}  // namespace
-
 std::string resolve_contained(const std::string& written, const std::string& base_dir,
                               const std::vector<std::string>& allowed_dirs, std::string* why) {
   const auto fail = [&](const char* reason) {
@@ -172,28 +159,38 @@ std::string resolve_contained(const std::string& written, const std::string& bas
   for (char& c : normalised) {
     if (c == '\\') c = '/';
   }
-  std::vector<fs::path> dirs{fs::path(base_dir.empty() ? "." : base_dir)};
+  std::vector<std::string> dirs{base_dir.empty() ? std::string(".") : base_dir};
   for (const std::string& d : allowed_dirs) {
-    if (!d.empty()) dirs.emplace_back(d);
-  }
-  std::vector<fs::path> roots;
-  std::error_code ec;
-  for (const fs::path& d : dirs) {
-    fs::path root = fs::canonical(d, ec);
-    if (!ec) roots.push_back(std::move(root));
+    if (!d.empty()) dirs.push_back(d);
   }
   bool found_outside = false;
-  for (const fs::path& d : dirs) {
-    // weakly_canonical resolves the symlinks of the part that exists, so a
-    // missing file behind ".." is still seen to lead outside.
-    const fs::path canon = fs::weakly_canonical(d / normalised, ec);
-    if (ec) continue;
-    bool inside = false;
-    for (const fs::path& root : roots) inside |= is_below(canon, root);
-    if (!inside) found_outside = true;
-    else if (file_at(canon)) return canon.string();
+  for (const std::string& d : dirs) {
+    const fs::path candidate = fs::path(d) / normalised;
+    if (!file_at(candidate)) continue;
+    // The one containment check (symlinks of the file and its folders resolved).
+    if (!inside_folders(candidate.string(), dirs)) {
+      found_outside = true;
+      continue;
+    }
+    std::error_code ec;
+    fs::path canon = fs::canonical(candidate, ec);
+    if (!ec) return canon.string();
   }
   return fail(found_outside ? "leads outside the file's folder and the --texture-dir folders" : "file not found");
+}
+
+ResolvedTexture resolve_texture_name(const std::string& decoded, const std::string& raw,
+                                     const std::string& model_dir, const std::vector<std::string>& search_dirs,
+                                     std::string* refused) {
+  ResolvedTexture r;
+  r.path = resolve_texture(decoded, model_dir, search_dirs, refused);
+  if (!r.path.empty()) {
+    r.matched = TextureMatch::kDecodedName;
+  } else if (raw != decoded) {
+    r.path = resolve_texture(raw, model_dir, search_dirs, refused);
+    if (!r.path.empty()) r.matched = TextureMatch::kRawBytes;
+  }
+  return r;
 }
 
 }  // namespace asekit

@@ -4,5 +4,5 @@ asekit_test(test_gltf SOURCES test_gltf.cpp
 target_compile_definitions(test_gltf PRIVATE ASEKIT_NODE_MODULES="${CMAKE_BINARY_DIR}/node/node_modules")
 # Scene → glTF → Scene over the corpus (the exporter and asekit_scene's importer together).
 asekit_test(test_gltf_budget SOURCES test_gltf_budget.cpp DEPS asekit_gltf asekit_scene asekit_ase)
-asekit_test(test_gltf_roundtrip SOURCES test_gltf_roundtrip.cpp
+asekit_test(test_gltf_roundtrip SOURCES test_gltf_roundtrip.cpp test_gltf_encoding.cpp
   DEPS asekit_gltf asekit_scene asekit_anim nlohmann_json::nlohmann_json)

@@ -9,7 +9,7 @@
 //      "Tiny_skin.dds") inside the model's folder, then the same tails in each
 //      search folder in turn (a folder earlier in the list wins over a longer
 //      tail in a later one), matching every component case-insensitively
-//      (ASCII); components after the last "..", "." or drive ("d:") only;
+//      (below); components after the last "..", "." or drive ("d:") only;
 // and returns the first regular file found that passes inside_folders() with
 // the model's folder and the search folders. It never looks outside the folders
 // it was given (no "..", no absolute paths, no symlink leading out). Empty
@@ -21,11 +21,23 @@
 // file whose canonical path (every symlink, of the file or of a folder on the
 // way, resolved) lies below the canonical path of one of `folders`. A path or
 // folder that cannot be resolved admits nothing; empty folders are ignored.
+// Components match case-insensitively: ASCII always, other UTF-8 letters with
+// core/text.h fold_case() ("É" = "é"); bytes that are not UTF-8 must match as
+// they are.
+//
+// resolve_texture_name() is what importers call for a path whose bytes are in
+// a legacy code page: it tries the name converted to UTF-8 first (file names
+// on Linux are UTF-8), then the raw bytes (archives unpacked on Linux often
+// keep CP949 bytes in names), each through resolve_texture() with its rules,
+// and says which one matched (docs/encodings.md). resolve_contained() (paths a
+// character file names) goes through inside_folders() too.
 // Thread safety: reentrant; touches only the file system (stat / readdir).
 #pragma once
 
 #include <string>
 #include <vector>
+
+#include "asekit/scene/scene.h"
 
 namespace asekit {
 
@@ -41,5 +53,15 @@ bool inside_folders(const std::string& file, const std::vector<std::string>& fol
 // reason in *why, otherwise (absolute path, drive, not found, outside the folders).
 std::string resolve_contained(const std::string& written, const std::string& base_dir,
                               const std::vector<std::string>& allowed_dirs, std::string* why);
+
+struct ResolvedTexture {
+  std::string path;                           // empty: not found
+  TextureMatch matched = TextureMatch::kNotFound;
+};
+
+// `decoded`: the path as UTF-8; `raw`: as written in the file (may equal `decoded`).
+ResolvedTexture resolve_texture_name(const std::string& decoded, const std::string& raw,
+                                     const std::string& model_dir, const std::vector<std::string>& search_dirs,
+                                     std::string* refused = nullptr);
 
 }  // namespace asekit
