@@ -200,7 +200,7 @@ class Builder {
   void settings_channels(const Clip& clip, const std::vector<double>& times, const std::function<int()>& input,
                          Json& samplers, Json& channels);
   Json node_json(std::int32_t i);
-  bool needs_chain(std::int32_t i) const;
+  bool needs_chain(std::int32_t i);
 
   const Scene& scene_;
   const ExportOptions& opt_;
@@ -222,25 +222,17 @@ class Builder {
   std::vector<int> morph_node_;     // per Scene mesh: glTF node that shows its morph targets, −1
   std::vector<int> morph_targets_;  // per Scene mesh: morph target count
   std::vector<std::vector<int>> children_;  // per Scene node
-  // Shear glTF nodes cannot hold: per node, the part of its (effective) local
-  // that its nearest TRS misses, pushed into its mesh and its children's
-  // locals (identity for almost every node). See node_json().
-  std::vector<Mat4> shear_;
-  std::vector<bool> baked_;
-  // Animated nodes with a stretch axis (or shear) TRS cannot hold: the node
-  // keeps T·R, a child ".stretch" (role "stretch") carries V·S and its child
-  // ".unstretch" (role "unstretch") Vᵀ, with the mesh and children; their
-  // glTF indices (−1: no chain). docs/gltf.md "Stretch axes".
+  // Nodes with a stretch axis (or shear) TRS cannot hold, static or animated:
+  // the node keeps T·R, a child ".stretch" (role "stretch") carries V·S and
+  // its child ".unstretch" (role "unstretch") Vᵀ, with the mesh, children and
+  // joint references; their glTF indices (−1: no chain). docs/gltf.md
+  // "Stretch axes".
   std::vector<int> stretch_mid_, stretch_tip_;
   std::vector<Json> chain_nodes_;
   int tip(std::int32_t i) const {
     return i >= 0 && static_cast<std::size_t>(i) < stretch_tip_.size() && stretch_tip_[static_cast<std::size_t>(i)] >= 0
                ? stretch_tip_[static_cast<std::size_t>(i)]
                : i;
-  }
-  Mat4 effective_local(std::size_t i, const Mat4& local) const {
-    const std::int32_t p = scene_.nodes[i].parent;
-    return p >= 0 && static_cast<std::size_t>(p) < shear_.size() ? shear_[static_cast<std::size_t>(p)] * local : local;
   }
 };
 
@@ -366,7 +358,8 @@ int Builder::texture(const TextureMap& map) {
 // ---- meshes ----------------------------------------------------------------
 
 // `bake`: a matrix applied to the vertices (normals by its inverse transpose),
-// for the shear a glTF node cannot hold; `bake_key` keeps such copies apart.
+// for a skinned mesh moved to its rest pose (skins()); `bake_key` keeps such
+// copies apart.
 // Triangles without a material are drawn by asekit (as by Max) in the node's
 // wire colour; other readers get the same from a plain material tagged
 // extras.asekit.role "wire_color", which asekit's importer reads back as none.
@@ -584,16 +577,21 @@ void put_trs(Json& j, const Trs& t) {
   if (t.s != Vec3(1.f)) j["scale"] = vec({t.s.x, t.s.y, t.s.z});
 }
 
-// An animated node needs the stretch chain when a track carries a scale
-// axis, or its rest local has shear TRS cannot hold (beyond rounding).
-bool Builder::needs_chain(std::int32_t i) const {
-  const auto ui = static_cast<std::size_t>(i);
-  const Mat4 eff = effective_local(ui, scene_.nodes[ui].local);
-  if (!(std::abs(det3(eff)) > 1e-20f)) return false;
-  const Trs trs = decompose_trs(eff);
-  const glm::mat3 e3(eff);
-  const float scale_sum = glm::length(e3[0]) + glm::length(e3[1]) + glm::length(e3[2]);
-  if (trs.residual > kTrsResidual * std::max(1.f, scale_sum)) return true;
+// A node needs the stretch chain when its local has shear TRS cannot hold
+// (beyond rounding), or a track carries a scale axis. A singular local
+// cannot be split so: it keeps its nearest TRS, with a warning.
+bool Builder::needs_chain(std::int32_t i) {
+  const Node& n = scene_.nodes[static_cast<std::size_t>(i)];
+  const bool singular = !(std::abs(det3(n.local)) > 1e-20f);
+  const Trs trs = decompose_trs(n.local);
+  const glm::mat3 l3(n.local);
+  const float scale_sum = glm::length(l3[0]) + glm::length(l3[1]) + glm::length(l3[2]);
+  if (trs.residual > kTrsResidual * std::max(1.f, scale_sum)) {
+    if (!singular) return true;
+    warn("node \"" + printable(n.name) + "\": sheared transform written as its nearest TRS");
+    return false;
+  }
+  if (singular) return false;
   for (const Clip& c : scene_.animation.clips)
     for (const NodeTracks& t : c.tracks)
       if (t.node == i && !t.scale_axis.empty()) return true;
@@ -607,13 +605,8 @@ Json Builder::node_json(std::int32_t i) {
   if (n.wireframe_color && finite3(*n.wireframe_color))
     extras["wireframe_color"] = vec({n.wireframe_color->r, n.wireframe_color->g, n.wireframe_color->b});
   // glTF nodes hold only TRS-decomposable transforms (a sheared `matrix` is
-  // invalid too): a sheared static node keeps its nearest TRS, and the rest of
-  // its local (shear_, computed in run()) is baked into its own copy of the
-  // mesh and into its children's locals, so the geometry stays exact.
-  const Trs trs = decompose_trs(effective_local(static_cast<std::size_t>(i), n.local));
-  const bool baked = baked_[static_cast<std::size_t>(i)];
-  const Mat4& bake = shear_[static_cast<std::size_t>(i)];
-  if (baked) extras["baked_shear"] = true;
+  // invalid too): a local TRS cannot hold becomes the stretch chain (below).
+  const Trs trs = decompose_trs(n.local);
   // Helper objects (Max dummies) have a class and a box that asekit's overlay
   // draws; glTF has neither, so they travel in extras.
   if (n.helper >= 0 && static_cast<std::size_t>(n.helper) < scene_.helpers.size()) {
@@ -635,8 +628,7 @@ Json Builder::node_json(std::int32_t i) {
       // glTF reverses the front face of negative-determinant nodes itself, so
       // the local order must be counter-clockwise: rewind once here.
       const std::int32_t wire = n.wireframe_color ? i : kNone;
-      const int k = baked ? mesh(n.mesh, det3(n.world) < 0.f, false, &bake, i, wire)
-                          : mesh(n.mesh, det3(n.world) < 0.f, false, nullptr, -1, wire);
+      const int k = mesh(n.mesh, det3(n.world) < 0.f, false, nullptr, -1, wire);
       if (k >= 0) {
         j["mesh"] = k;
         if (morph_targets_[static_cast<std::size_t>(n.mesh)] > 0 && morph_node_[static_cast<std::size_t>(n.mesh)] < 0)
@@ -654,7 +646,7 @@ Json Builder::node_json(std::int32_t i) {
   }
   if (!children_[static_cast<std::size_t>(i)].empty()) j["children"] = children_[static_cast<std::size_t>(i)];
   if (stretch_tip_[static_cast<std::size_t>(i)] >= 0) {
-    const Chain c = decompose_chain(effective_local(static_cast<std::size_t>(i), n.local), Quat(1.f, 0.f, 0.f, 0.f));
+    const Chain c = decompose_chain(n.local, Quat(1.f, 0.f, 0.f, 0.f));
     Json tip_node = {{"name", n.name + ".unstretch"}, {"extras", {{"asekit", {{"role", "unstretch"}}}}}};
     const Quat vt = glm::conjugate(c.v);
     if (vt != Quat(1.f, 0.f, 0.f, 0.f)) tip_node["rotation"] = vec({vt.x, vt.y, vt.z, vt.w});
@@ -793,10 +785,8 @@ void Builder::skins() {
     std::vector<Mat4> ibm(sk.offsets);
     for (std::size_t k = 0; k < sk.joints.size(); ++k) {
       if (sk.joints[k] != kNone) {
+        // A chained joint's exact world is its ".unstretch" node's.
         joints.push_back(tip(sk.joints[k]));
-        // glTF's joint world lacks the joint's baked shear: put it back here.
-        if (sk.joints[k] >= 0 && static_cast<std::size_t>(sk.joints[k]) < shear_.size())
-          ibm[k] = shear_[static_cast<std::size_t>(sk.joints[k])] * ibm[k];
         continue;
       }
       // The rest joint: a node whose world is the identity at every time (its
@@ -950,11 +940,11 @@ void Builder::animations() {
         const std::size_t ni = static_cast<std::size_t>(animated[a]);
         Trs trs;
         if (stretch_tip_[ni] >= 0) {
-          const Chain c = decompose_chain(effective_local(ni, locals[ni]), k > 0 ? av[a * nt + k - 1] : Quat(1.f, 0.f, 0.f, 0.f));
+          const Chain c = decompose_chain(locals[ni], k > 0 ? av[a * nt + k - 1] : Quat(1.f, 0.f, 0.f, 0.f));
           trs = Trs{c.t, c.r, c.s, 0.f};
           av[a * nt + k] = c.v;
         } else {
-          trs = decompose_trs(effective_local(ni, locals[ni]));
+          trs = decompose_trs(locals[ni]);
         }
         tv[a * nt + k] = trs.t;
         sv[a * nt + k] = trs.s;
@@ -1001,8 +991,7 @@ void Builder::animations() {
         quat_channel(stretch_tip_[static_cast<std::size_t>(node)], av, a, true);
         continue;
       }
-      const Trs rest = decompose_trs(
-          effective_local(static_cast<std::size_t>(node), scene_.nodes[static_cast<std::size_t>(node)].local));
+      const Trs rest = decompose_trs(scene_.nodes[static_cast<std::size_t>(node)].local);
       const auto constant3 = [&](const std::vector<Vec3>& v, const Vec3& r) {
         for (std::size_t k = 0; k < nt; ++k)
           if (glm::any(glm::greaterThan(glm::abs(v[a * nt + k] - r), Vec3(1e-6f * std::max(1.f, glm::length(r))))))
@@ -1134,39 +1123,11 @@ ExportResult Builder::run() {
     const std::int32_t p = scene_.nodes[c].parent;
     if (p >= 0 && static_cast<std::size_t>(p) < scene_.nodes.size()) children_[static_cast<std::size_t>(p)].push_back(static_cast<int>(c));
   }
-  shear_.assign(scene_.nodes.size(), Mat4(1.f));
-  baked_.assign(scene_.nodes.size(), false);
-  std::vector<bool> animated(scene_.nodes.size(), false);
-  for (const Clip& c : scene_.animation.clips)
-    for (const NodeTracks& t : c.tracks)
-      if (t.node >= 0 && static_cast<std::size_t>(t.node) < animated.size()) animated[static_cast<std::size_t>(t.node)] = true;
-  std::vector<std::int32_t> order = scene_.order;
-  if (order.size() != scene_.nodes.size()) {
-    order.resize(scene_.nodes.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::int32_t>(i);
-  }
-  for (std::int32_t oi : order) {
-    if (oi < 0 || static_cast<std::size_t>(oi) >= scene_.nodes.size()) continue;
-    const std::size_t i = static_cast<std::size_t>(oi);
-    const Mat4 eff = effective_local(i, scene_.nodes[i].local);
-    const Trs trs = decompose_trs(eff);
-    const glm::mat3 e3(eff);
-    const float scale_sum = glm::length(e3[0]) + glm::length(e3[1]) + glm::length(e3[2]);
-    if (!(trs.residual > kTrsResidual * std::max(1.f, scale_sum))) continue;
-    const Mat4 approx = glm::translate(Mat4(1.f), trs.t) * glm::mat4_cast(trs.r) * glm::scale(Mat4(1.f), trs.s);
-    if (animated[i]) continue;  // a stretch chain (below)
-    if (!(std::abs(glm::determinant(glm::mat3(approx))) > 1e-20f)) {
-      warn("node \"" + printable(scene_.nodes[i].name) + "\": sheared transform written as its nearest TRS");
-      continue;
-    }
-    shear_[i] = glm::inverse(approx) * eff;
-    baked_[i] = true;
-  }
   stretch_mid_.assign(scene_.nodes.size(), -1);
   stretch_tip_.assign(scene_.nodes.size(), -1);
   int next = static_cast<int>(scene_.nodes.size());
   for (std::size_t i = 0; i < scene_.nodes.size(); ++i)
-    if (animated[i] && needs_chain(static_cast<std::int32_t>(i))) stretch_mid_[i] = next++, stretch_tip_[i] = next++;
+    if (needs_chain(static_cast<std::int32_t>(i))) stretch_mid_[i] = next++, stretch_tip_[i] = next++;
   for (std::size_t i = 0; i < scene_.nodes.size(); ++i) nodes_.push_back(node_json(static_cast<std::int32_t>(i)));
   for (Json& c : chain_nodes_) nodes_.push_back(std::move(c));
   for (std::int32_t r : scene_.roots)

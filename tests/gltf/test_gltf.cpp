@@ -326,22 +326,6 @@ void check_round_trip(const asekit::Scene& s, const std::string& file, Stats& st
       if (clip) apply_animation(g, static_cast<int>(c), static_cast<float>(t - t0), trs);
       const std::vector<Mat4> gw = worlds_of(g, trs);
       for (std::size_t i = 0; i < s.nodes.size(); ++i) {
-        const Json& gn = g.doc["nodes"][i];
-        if (gn.contains("extras") && gn["extras"]["asekit"].value("baked_shear", false)) {
-          // The node's shear lives in its mesh: compare the placed vertices.
-          if (s.nodes[i].mesh < 0) continue;
-          const asekit::Mesh& m = s.meshes[static_cast<std::size_t>(s.nodes[i].mesh)];
-          const Json& attrs = g.doc["meshes"][gn["mesh"].get<int>()]["primitives"][0]["attributes"];
-          const std::vector<float> pos = g.read(attrs["POSITION"]);
-          for (std::size_t v = 0; v < m.positions.size(); v += 5) {
-            const Vec3 a = asekit::transform_point(worlds[i], m.positions[v]);
-            const Vec3 b = asekit::transform_point(gw[i], Vec3(pos[v * 3], pos[v * 3 + 1], pos[v * 3 + 2]));
-            const float d = glm::length(a - b) / extent;
-            stats.worst_matrix = std::max(stats.worst_matrix, d);
-            EXPECT_LE(d, kMatrixTol) << file << " baked node " << s.nodes[i].name;
-          }
-          continue;
-        }
         Mat4 a = worlds[i], b = gw[static_cast<std::size_t>(chain_tip(g.doc, static_cast<int>(i)))];
         a[3] /= extent, b[3] /= extent;  // translation relative to the scene's size
         const float d = max_diff(a, b);
@@ -491,6 +475,75 @@ TEST(GltfExport, MirroredNodeIsNegativeScaleAndRewound) {
   EXPECT_LE(max_diff(trs[0].local(), n.local), 1e-6f);
   const std::vector<float> idx = g.read(g.doc["meshes"][0]["primitives"][0]["indices"]);
   EXPECT_EQ(idx, (std::vector<float>{0.f, 2.f, 1.f}));
+}
+
+// Static nodes whose local TRS cannot hold, built from the formula: local =
+// T · R · V · diag(1, 0.5, 2) · Vᵀ (a stretch axis 30° off z), and the same
+// mirrored (· diag(−1, 1, 1)), each with a child. Their glTF worlds, by the
+// evaluator above, are the source's (children too: their locals are exact),
+// the mirrored node's triangles are rewound, the validator is clean, and
+// asekit reads the same hierarchy and worlds back.
+TEST(GltfExport, StaticStretchAxisIsAnExactChain) {
+  asekit::Scene s;
+  s.axes = asekit::Axes::kGL;
+  const Mat4 v = glm::mat4_cast(glm::angleAxis(glm::radians(30.f), glm::normalize(Vec3(1.f, 1.f, 0.f))));
+  const Mat4 stretch = v * glm::scale(Mat4(1.f), Vec3(1.f, 0.5f, 2.f)) * glm::transpose(v);
+  const Mat4 placed = glm::translate(Mat4(1.f), Vec3(1.f, 2.f, -3.f)) *
+                      glm::mat4_cast(glm::angleAxis(glm::radians(50.f), glm::normalize(Vec3(0.2f, 1.f, 0.3f))));
+  const Mat4 child = glm::translate(Mat4(1.f), Vec3(0.5f, -1.f, 2.f)) *
+                     glm::mat4_cast(glm::angleAxis(glm::radians(-20.f), Vec3(0.f, 0.f, 1.f)));
+  const Mat4 locals[4] = {placed * stretch, child, placed * stretch * glm::scale(Mat4(1.f), Vec3(-1.f, 1.f, 1.f)), child};
+  const char* names[4] = {"Stretch", "StretchChild", "Mirror", "MirrorChild"};
+  for (int i = 0; i < 4; ++i) {
+    asekit::Node n;
+    n.name = names[i];
+    n.kind = asekit::NodeKind::kMesh;
+    n.parent = i % 2 ? i - 1 : asekit::kNone;
+    n.local = locals[i];
+    n.world = i % 2 ? s.nodes[static_cast<std::size_t>(i - 1)].world * n.local : n.local;
+    n.mesh = 0;
+    s.nodes.push_back(n);
+    s.order.push_back(i);
+  }
+  s.roots = {0, 2};
+  asekit::Mesh m;
+  m.positions = {Vec3(0.f), Vec3(1.f, 0.f, 0.f), Vec3(0.f, 1.f, 0.f)};
+  m.indices = {0, 1, 2};
+  m.submeshes = {{asekit::kNone, 0, 3}};
+  s.meshes.push_back(m);
+  const auto r = asekit::gltf::export_gltf(s, {});
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+  const fs::path f = out_dir() / "static_stretch.glb";
+  ASSERT_TRUE(asekit::write_file_atomic(f.string(), r.files[0].bytes, nullptr));
+  Gltf g;
+  ASSERT_TRUE(Gltf::parse(f.string(), g));
+  const std::vector<Mat4> gw = worlds_of(g, rest_trs(g));
+  for (int i = 0; i < 4; ++i) {
+    const int tip = chain_tip(g.doc, i);
+    EXPECT_EQ(tip != i, i % 2 == 0) << names[i] << ": a chain exactly where TRS cannot hold";
+    EXPECT_FALSE(g.doc["nodes"][static_cast<std::size_t>(i)].contains("matrix"));
+    EXPECT_LE(max_diff(gw[static_cast<std::size_t>(tip)], s.nodes[static_cast<std::size_t>(i)].world), 2e-6f) << names[i];
+    const Json& shown = g.doc["nodes"][static_cast<std::size_t>(tip)];
+    ASSERT_TRUE(shown.contains("mesh")) << names[i];
+    const std::vector<float> pos = g.read(g.doc["meshes"][shown["mesh"].get<int>()]["primitives"][0]["attributes"]["POSITION"]);
+    EXPECT_EQ(pos, (std::vector<float>{0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f})) << names[i] << ": mesh not baked";
+    const std::vector<float> idx = g.read(g.doc["meshes"][shown["mesh"].get<int>()]["primitives"][0]["indices"]);
+    EXPECT_EQ(idx, i < 2 ? (std::vector<float>{0.f, 1.f, 2.f}) : (std::vector<float>{0.f, 2.f, 1.f})) << names[i];
+  }
+  asekit::Scene b;
+  ASSERT_TRUE(load(f.string(), b));
+  ASSERT_EQ(b.nodes.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(b.nodes[i].name, names[i]);
+    EXPECT_EQ(b.nodes[i].parent, s.nodes[i].parent) << names[i];
+    EXPECT_LE(max_diff(b.nodes[i].world, s.nodes[i].world), 2e-6f) << names[i];
+  }
+  if (!have_validator()) GTEST_SKIP() << "gltf-validator not installed";
+  const Json report = validate({f.string()});
+  ASSERT_TRUE(report.is_array() && report.size() == 1u);
+  EXPECT_EQ(report[0]["numErrors"].get<int>(), 0) << report.dump(1);
+  EXPECT_EQ(report[0]["numWarnings"].get<int>(), 0) << report.dump(1);
 }
 
 // A hand-made scene with what the corpus lacks: an image held by the model

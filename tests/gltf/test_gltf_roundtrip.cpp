@@ -35,7 +35,7 @@ namespace {
 
 constexpr float kMatrixTol = 2e-3f;  // docs/gltf.md "Animation"
 constexpr float kSkinTol = 2e-3f;
-constexpr float kShearResidual = 1e-4f;  // as the exporter: static nodes above this are baked (not comparable alone)
+constexpr float kShearResidual = 1e-4f;  // as the exporter: nodes above this become stretch chains
 
 struct TempDir {
   fs::path path;
@@ -52,7 +52,7 @@ struct TempDir {
 
 struct Worst {
   float matrix = 0.f, skin = 0.f, snapshot = 0.f;
-  int poses = 0, skipped_sheared = 0, snapshots = 0, settings = 0;
+  int poses = 0, sheared = 0, snapshots = 0, settings = 0;
   float setting = 0.f;  // camera FOV / light colour, intensity, cones: largest absolute difference
 };
 
@@ -137,20 +137,12 @@ void compare(const Scene& a, const Scene& b, Worst& w) {
   // Poses.
   float extent = 1.f;
   if (!a.world_bounds().empty()) extent = std::max(extent, glm::length(a.world_bounds().max - a.world_bounds().min));
-  // Static sheared nodes have their shear baked into their mesh (their own
-  // world is not comparable); animated ones are exported exactly (stretch chains).
-  std::vector<bool> animated(a.nodes.size(), false);
-  for (const asekit::Clip& c : a.animation.clips)
-    for (const asekit::NodeTracks& t : c.tracks)
-      if (t.node >= 0 && static_cast<std::size_t>(t.node) < animated.size()) animated[static_cast<std::size_t>(t.node)] = true;
-  std::vector<bool> sheared(a.nodes.size(), false);
+  // Sheared nodes (stretch chains in glTF) are counted, and compared as all others.
   for (std::size_t i = 0; i < a.nodes.size(); ++i) {
-    if (animated[i]) continue;
     const glm::mat3 l(a.nodes[i].local);
     glm::mat3 n(glm::normalize(l[0]), glm::normalize(l[1]), glm::normalize(l[2]));
     const float skew = std::max({std::abs(glm::dot(n[0], n[1])), std::abs(glm::dot(n[1], n[2])), std::abs(glm::dot(n[0], n[2]))});
-    sheared[i] = skew > kShearResidual;
-    if (sheared[i]) ++w.skipped_sheared;
+    if (skew > kShearResidual) ++w.sheared;
   }
   std::vector<std::pair<const asekit::Clip*, const asekit::Clip*>> clips = {{nullptr, nullptr}};
   for (std::size_t c = 0; c < a.animation.clips.size(); ++c) clips.push_back({&a.animation.clips[c], &b.animation.clips[c]});
@@ -160,7 +152,6 @@ void compare(const Scene& a, const Scene& b, Worst& w) {
       const auto wa = worlds_at(a, ca, t), wb = worlds_at(b, cb, t);
       ++w.poses;
       for (std::size_t i = 0; i < a.nodes.size(); ++i) {
-        if (sheared[i]) continue;
         Mat4 x = wa[i], y = wb[i];
         x[3] /= extent, y[3] /= extent;
         for (int col = 0; col < 4; ++col)
@@ -287,7 +278,7 @@ TEST(GltfRoundTrip, CorpusThroughGlbAndGltf) {
       if (w.settings > 0) std::printf("%-48s settings: %d samples, worst %.2g\n", eo.stem.c_str(), w.settings, w.setting);
       if (binary)
         std::printf("%-48s %10.2g %10.2g %10.2g %6d %8d %6d\n", eo.stem.c_str(), w.matrix, w.skin, w.snapshot, w.poses,
-                    w.skipped_sheared, w.snapshots);
+                    w.sheared, w.snapshots);
       all.matrix = std::max(all.matrix, w.matrix);
       all.skin = std::max(all.skin, w.skin);
       all.snapshot = std::max(all.snapshot, w.snapshot);
