@@ -742,6 +742,76 @@ TEST(GltfExport, RestJointStaysPutWhileTheSkeletonMoves) {
   EXPECT_EQ(report[0]["numWarnings"].get<int>(), 0) << report.dump(1);
 }
 
+// A skin whose joint is a static sheared node (stretch axis, formula as
+// above): glTF's skinned positions Σ w · world(joint) · IBM · POSITION, from
+// the GLB alone, are world(bone) · offset · p as asekit skins them.
+TEST(GltfExport, ShearedJointSkinsExactly) {
+  asekit::Scene s;
+  s.axes = asekit::Axes::kGL;
+  const Mat4 v = glm::mat4_cast(glm::angleAxis(glm::radians(30.f), glm::normalize(Vec3(1.f, 1.f, 0.f))));
+  asekit::Node bone;
+  bone.name = "Bone";
+  bone.kind = asekit::NodeKind::kBone;
+  bone.local = bone.world = glm::translate(Mat4(1.f), Vec3(0.f, 1.f, 0.f)) * v *
+                            glm::scale(Mat4(1.f), Vec3(1.f, 0.5f, 2.f)) * glm::transpose(v);
+  asekit::Node body;
+  body.name = "Body";
+  body.kind = asekit::NodeKind::kMesh;
+  body.mesh = 0;
+  s.nodes = {bone, body};
+  s.roots = {0, 1};
+  s.order = {0, 1};
+  asekit::Mesh m;
+  m.positions = {Vec3(0.f), Vec3(1.f, 0.f, 0.f), Vec3(0.f, 1.f, 0.f), Vec3(1.f, 1.f, 1.f)};
+  m.indices = {0, 1, 2, 1, 3, 2};
+  m.submeshes = {{asekit::kNone, 0, 6}};
+  m.skin = 0;
+  s.meshes.push_back(m);
+  asekit::Skin sk;
+  sk.mesh = 0;
+  sk.joints = {0};
+  const Mat4 offset = glm::inverse(glm::translate(Mat4(1.f), Vec3(0.2f, 0.5f, 0.f)) *
+                                   glm::mat4_cast(glm::angleAxis(0.4f, Vec3(0.f, 1.f, 0.f))));
+  sk.offsets = {offset};
+  sk.joint_indices.assign(4, {0, 0, 0, 0});
+  sk.joint_weights.assign(4, Vec4(1, 0, 0, 0));
+  sk.max_influences = 1;
+  s.skins.push_back(sk);
+  const auto r = asekit::gltf::export_gltf(s, {});
+  ASSERT_TRUE(r.ok) << r.error;
+  const std::string out = write_all(r, out_dir());
+  Gltf g;
+  ASSERT_TRUE(Gltf::parse(out, g));
+  const std::vector<Mat4> w = worlds_of(g, rest_trs(g));
+  const Json& skin = g.doc["skins"][0];
+  ASSERT_EQ(skin["joints"].size(), 1u);
+  const std::size_t joint = skin["joints"][0];
+  EXPECT_EQ(joint, static_cast<std::size_t>(chain_tip(g.doc, 0))) << "the joint is the chain's end";
+  EXPECT_NE(joint, 0u);
+  const std::vector<float> ibm = g.read(skin["inverseBindMatrices"]);
+  ASSERT_EQ(ibm.size(), 16u);
+  Mat4 ib(1.f);
+  for (int i = 0; i < 16; ++i) ib[i / 4][i % 4] = ibm[static_cast<std::size_t>(i)];
+  int shown = -1;
+  for (std::size_t i = 0; i < g.doc["nodes"].size(); ++i)
+    if (g.doc["nodes"][i].contains("skin")) shown = static_cast<int>(i);
+  ASSERT_GE(shown, 0);
+  const Json& node = g.doc["nodes"][static_cast<std::size_t>(shown)];
+  const std::vector<float> pos = g.read(g.doc["meshes"][node["mesh"].get<int>()]["primitives"][0]["attributes"]["POSITION"]);
+  ASSERT_EQ(pos.size(), 12u);
+  EXPECT_LE(max_diff(w[static_cast<std::size_t>(shown)], Mat4(1.f)), 1e-6f);  // a root without a transform
+  for (std::size_t k = 0; k < 4; ++k) {
+    const Vec3 got = asekit::transform_point(w[joint] * ib, Vec3(pos[k * 3], pos[k * 3 + 1], pos[k * 3 + 2]));
+    const Vec3 want = asekit::transform_point(bone.world * offset, m.positions[k]);
+    EXPECT_LE(glm::length(got - want), 1e-5f) << "vertex " << k;
+  }
+  if (!have_validator()) GTEST_SKIP() << "gltf-validator not installed";
+  const Json report = validate({out});
+  ASSERT_TRUE(report.is_array() && report.size() == 1u);
+  EXPECT_EQ(report[0]["numErrors"].get<int>(), 0) << report.dump(1);
+  EXPECT_EQ(report[0]["numWarnings"].get<int>(), 0) << report.dump(1);
+}
+
 // tiny.x's skin is a DDS file: decoded and re-encoded as PNG (glTF core has no DDS).
 TEST(GltfExport, DdsTextureBecomesPng) {
   asekit::Scene s;
