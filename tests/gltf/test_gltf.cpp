@@ -45,6 +45,7 @@ namespace {
 // Tolerances (docs/gltf.md "Animation"): relative to max(1, scene extent).
 constexpr float kMatrixTol = 2e-3f;   // world matrices, per entry
 constexpr float kSkinTol = 2e-3f;     // skinned positions
+constexpr float kExactTol = 2e-6f;    // exact transforms (stretch chains), float rounding only
 
 bool load(const std::string& path, asekit::Scene& scene, asekit::Axes axes = asekit::Axes::kGL) {
   asekit::ImportOptions opt;
@@ -523,7 +524,7 @@ TEST(GltfExport, StaticStretchAxisIsAnExactChain) {
     const int tip = chain_tip(g.doc, i);
     EXPECT_EQ(tip != i, i % 2 == 0) << names[i] << ": a chain exactly where TRS cannot hold";
     EXPECT_FALSE(g.doc["nodes"][static_cast<std::size_t>(i)].contains("matrix"));
-    EXPECT_LE(max_diff(gw[static_cast<std::size_t>(tip)], s.nodes[static_cast<std::size_t>(i)].world), 2e-6f) << names[i];
+    EXPECT_LE(max_diff(gw[static_cast<std::size_t>(tip)], s.nodes[static_cast<std::size_t>(i)].world), kExactTol) << names[i];
     const Json& shown = g.doc["nodes"][static_cast<std::size_t>(tip)];
     ASSERT_TRUE(shown.contains("mesh")) << names[i];
     const std::vector<float> pos = g.read(g.doc["meshes"][shown["mesh"].get<int>()]["primitives"][0]["attributes"]["POSITION"]);
@@ -537,7 +538,7 @@ TEST(GltfExport, StaticStretchAxisIsAnExactChain) {
   for (std::size_t i = 0; i < 4; ++i) {
     EXPECT_EQ(b.nodes[i].name, names[i]);
     EXPECT_EQ(b.nodes[i].parent, s.nodes[i].parent) << names[i];
-    EXPECT_LE(max_diff(b.nodes[i].world, s.nodes[i].world), 2e-6f) << names[i];
+    EXPECT_LE(max_diff(b.nodes[i].world, s.nodes[i].world), kExactTol) << names[i];
   }
   if (!have_validator()) GTEST_SKIP() << "gltf-validator not installed";
   const Json report = validate({f.string()});
@@ -803,7 +804,7 @@ TEST(GltfExport, ShearedJointSkinsExactly) {
   for (std::size_t k = 0; k < 4; ++k) {
     const Vec3 got = asekit::transform_point(w[joint] * ib, Vec3(pos[k * 3], pos[k * 3 + 1], pos[k * 3 + 2]));
     const Vec3 want = asekit::transform_point(bone.world * offset, m.positions[k]);
-    EXPECT_LE(glm::length(got - want), 1e-5f) << "vertex " << k;
+    EXPECT_LE(glm::length(got - want), 5 * kExactTol) << "vertex " << k;
   }
   if (!have_validator()) GTEST_SKIP() << "gltf-validator not installed";
   const Json report = validate({out});
