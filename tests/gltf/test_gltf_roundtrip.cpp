@@ -35,7 +35,7 @@ namespace {
 
 constexpr float kMatrixTol = 2e-3f;  // docs/gltf.md "Animation"
 constexpr float kSkinTol = 2e-3f;
-constexpr float kShearResidual = 1e-4f;  // as the exporter: nodes above this become stretch chains
+constexpr float kShearResidual = 1e-4f;  // axis skew counted as shear (reported, not skipped)
 
 struct TempDir {
   fs::path path;
@@ -137,7 +137,8 @@ void compare(const Scene& a, const Scene& b, Worst& w) {
   // Poses.
   float extent = 1.f;
   if (!a.world_bounds().empty()) extent = std::max(extent, glm::length(a.world_bounds().max - a.world_bounds().min));
-  // Sheared nodes (stretch chains in glTF) are counted, and compared as all others.
+  // Sheared nodes are counted and compared as all others (those whose TRS
+  // residual exceeds the exporter's rounding threshold are stretch chains).
   for (std::size_t i = 0; i < a.nodes.size(); ++i) {
     const glm::mat3 l(a.nodes[i].local);
     glm::mat3 n(glm::normalize(l[0]), glm::normalize(l[1]), glm::normalize(l[2]));
