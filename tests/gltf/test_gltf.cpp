@@ -540,7 +540,7 @@ TEST(GltfExport, StaticStretchAxisIsAnExactChain) {
     EXPECT_EQ(b.nodes[i].parent, s.nodes[i].parent) << names[i];
     EXPECT_LE(max_diff(b.nodes[i].world, s.nodes[i].world), kExactTol) << names[i];
   }
-  if (!have_validator()) GTEST_SKIP() << "gltf-validator not installed";
+  if (!have_validator()) ASEKIT_SKIP_UNLESS_CI("gltf-validator not installed");
   const Json report = validate({f.string()});
   ASSERT_TRUE(report.is_array() && report.size() == 1u);
   EXPECT_EQ(report[0]["numErrors"].get<int>(), 0) << report.dump(1);
@@ -806,7 +806,7 @@ TEST(GltfExport, ShearedJointSkinsExactly) {
     const Vec3 want = asekit::transform_point(bone.world * offset, m.positions[k]);
     EXPECT_LE(glm::length(got - want), 5 * kExactTol) << "vertex " << k;
   }
-  if (!have_validator()) GTEST_SKIP() << "gltf-validator not installed";
+  if (!have_validator()) ASEKIT_SKIP_UNLESS_CI("gltf-validator not installed");
   const Json report = validate({out});
   ASSERT_TRUE(report.is_array() && report.size() == 1u);
   EXPECT_EQ(report[0]["numErrors"].get<int>(), 0) << report.dump(1);

@@ -12,6 +12,7 @@
 
 #include "asekit/core/text.h"
 #include "asekit/scene/load.h"
+#include "test_paths.h"
 
 namespace {
 
@@ -190,10 +191,7 @@ TEST(Encoding, XFileFramesMaterialsTexturesAndAnimationSets) {
 
 TEST(Encoding, ThreeCubesGreenUtf16BeNames) {
   const fs::path f = fs::path(ASEKIT_CORPUS_DIR) / "assimp" / "models" / "ASE" / "ThreeCubesGreen_UTF16BE.ASE";
-  if (!fs::exists(f)) {
-    if (std::getenv("CI")) FAIL() << f << " missing";
-    GTEST_SKIP() << f << " missing";
-  }
+  if (!fs::exists(f)) ASEKIT_SKIP_UNLESS_CI(f.string() + " missing");
   const Loaded l = load(f);
   const std::vector<std::string> names = node_names(l.scene);
   EXPECT_NE(std::find(names.begin(), names.end(), "カタカナ2"), names.end());
@@ -203,7 +201,7 @@ TEST(Encoding, ThreeCubesGreenUtf16BeNames) {
 
 TEST(Encoding, EveryCorpusSceneStringIsUtf8) {
   const fs::path root = fs::path(ASEKIT_CORPUS_DIR);
-  if (!fs::exists(root)) GTEST_SKIP();
+  if (!fs::exists(root)) ASEKIT_SKIP_UNLESS_CI("corpus missing");
   for (const char* sub : {"assimp/models/ASE", "assimp/models/X"}) {
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(root / sub, ec)) {

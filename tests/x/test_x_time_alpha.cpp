@@ -11,6 +11,7 @@
 
 #include "asekit/scene/import_x.h"
 #include "asekit/scene/load.h"
+#include "test_paths.h"
 #include "x_test_util.h"
 
 namespace asekit::test {
@@ -56,7 +57,7 @@ TEST(XMaterialAlpha, ZeroIsOpaqueOtherAlphasStay) {
 
 TEST(XMaterialAlpha, DwarfIsOpaque) {
   const std::string path = corpus("directx-sdk/Media/Dwarf/Dwarf.x");
-  if (!corpus_file(path)) GTEST_SKIP() << "corpus missing";
+  if (!corpus_file(path)) ASEKIT_SKIP_UNLESS_CI("corpus missing");
   Scene s;
   Diagnostics d(path);
   ImportOptions o;
@@ -100,7 +101,7 @@ TEST(XTicksPerSecond, DeclaredRateAndOverrideWin) {
 
 TEST(XTicksPerSecond, MakRunningPlaysForItsFrames) {
   const std::string path = corpus("blitz3d/mak/anim/makbot/mak_running.x");
-  if (!corpus_file(path)) GTEST_SKIP() << "corpus missing";
+  if (!corpus_file(path)) ASEKIT_SKIP_UNLESS_CI("corpus missing");
   Scene s;
   Diagnostics d(path);
   ImportOptions o;
