@@ -138,6 +138,8 @@ LoadedInput load_input(const InputOptions& in) {
   opt.axes = axes.value_or(Axes::kMax);
   opt.axes_from_format = !axes;
   opt.search_dirs = in.texture_dirs;
+  opt.encoding = in.encoding;
+  opt.ticks_per_second = in.ticks_per_second;
   auto c = std::make_shared<character::LoadedCharacter>();
   m.ok = character::load_character(in.path, opt, *c, m.diags);
   print_diagnostics(m.diags);

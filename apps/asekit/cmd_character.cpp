@@ -105,6 +105,7 @@ void register_character(CLI::App& root, RunFn& run) {
   CLI::App* i = cmd->add_subcommand("init", "A character with one clip per clip of MODEL");
   i->add_option("MODEL", init->in.path, "Model file (.ase, .x, glTF)")->required();
   i->add_option("-o,--output", init->output, "Character file to write (atomically); default: stdout");
+  add_encoding_option(*i, init->in.encoding);
   i->callback([init, &run] { run = [init] { return run_init(*init); }; });
 
   auto check = std::make_shared<CheckArgs>();

@@ -47,7 +47,7 @@ struct Binder {
       error("character.path", ptr, std::string(what) + " " + show(written) + ": " + why);
       return nullptr;
     }
-    auto scene = cache.get(path, options.axes, options.axes_from_format, options.search_dirs, files);
+    auto scene = cache.get(path, options, files);
     if (!scene) error("character.source-load", ptr, std::string(what) + " " + show(written) + " could not be loaded");
     return scene;
   }
@@ -205,9 +205,13 @@ struct Binder {
 
 }  // namespace
 
-std::shared_ptr<const Scene> ModelCache::get(const std::string& canonical_path, Axes axes, bool axes_from_format,
-                                             const std::vector<std::string>& search_dirs, Diagnostics& diags) {
-  const std::string key = canonical_path + (axes_from_format ? std::string("\n*") : std::string("\n") + std::string(to_string(axes)));
+std::shared_ptr<const Scene> ModelCache::get(const std::string& canonical_path, const LoadOptions& options,
+                                             Diagnostics& diags) {
+  const bool axes_from_format = options.axes_from_format;
+  const Axes axes = options.axes;
+  const std::vector<std::string>& search_dirs = options.search_dirs;
+  const std::string key = canonical_path + (axes_from_format ? std::string("\n*") : std::string("\n") + std::string(to_string(axes))) +
+                          "\n" + options.encoding + "\n" + std::to_string(options.ticks_per_second);
   std::lock_guard<std::mutex> lock(mutex_);
   if (const auto it = scenes_.find(key); it != scenes_.end()) return it->second;
   ImportOptions opt;
@@ -215,6 +219,8 @@ std::shared_ptr<const Scene> ModelCache::get(const std::string& canonical_path, 
   opt.axes_from_format = axes_from_format;
   opt.model_path = canonical_path;
   opt.search_paths = search_dirs;
+  opt.encoding = options.encoding;
+  opt.ticks_per_second = options.ticks_per_second;
   auto scene = std::make_shared<Scene>();
   Diagnostics d(canonical_path);
   const bool ok = load_model_file(canonical_path, opt, *scene, d);

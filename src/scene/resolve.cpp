@@ -86,19 +86,29 @@ std::string find_below(const fs::path& base, const std::vector<std::string>& par
 
 }  // namespace
 
-bool inside_folders(const std::string& file, const std::vector<std::string>& folders) {
+namespace {
+
+// `canon` (canonical) lies strictly below the canonical path of one of `folders`,
+// component-wise, so "/a/model" does not admit "/a/model2/x".
+bool below_any(const fs::path& canon, const std::vector<std::string>& folders) {
   std::error_code ec;
-  const fs::path canon = fs::canonical(file, ec);
-  if (ec || !fs::is_regular_file(canon, ec)) return false;
   for (const std::string& folder : folders) {
     if (folder.empty()) continue;
     const fs::path dir = fs::canonical(folder, ec);
     if (ec) continue;
-    // Component-wise, so "/a/model" does not admit "/a/model2/x".
     auto [d, f] = std::mismatch(dir.begin(), dir.end(), canon.begin(), canon.end());
     if (d == dir.end() && f != canon.end()) return true;
   }
   return false;
+}
+
+}  // namespace
+
+bool inside_folders(const std::string& file, const std::vector<std::string>& folders) {
+  std::error_code ec;
+  const fs::path canon = fs::canonical(file, ec);
+  if (ec || !fs::is_regular_file(canon, ec)) return false;
+  return below_any(canon, folders);
 }
 
 std::string resolve_texture(const std::string& written_path, const std::string& model_dir,
@@ -166,7 +176,13 @@ std::string resolve_contained(const std::string& written, const std::string& bas
   bool found_outside = false;
   for (const std::string& d : dirs) {
     const fs::path candidate = fs::path(d) / normalised;
-    if (!file_at(candidate)) continue;
+    if (!file_at(candidate)) {
+      // A missing file behind ".." or a symlink still leads outside: say so.
+      std::error_code ec;
+      const fs::path weak = fs::weakly_canonical(candidate, ec);
+      if (!ec && !below_any(weak, dirs)) found_outside = true;
+      continue;
+    }
     // The one containment check (symlinks of the file and its folders resolved).
     if (!inside_folders(candidate.string(), dirs)) {
       found_outside = true;

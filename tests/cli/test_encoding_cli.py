@@ -67,10 +67,16 @@ check('ThreeCubesGreen_UTF16BE.ASE: names カタカナ2 and 日本語', 'カタ�
 rc, out, _ = run('--help')
 commands = re.findall(r'^  (\w+)\s{2,}', out.decode(), re.M)
 check('the command list was read', len(commands) >= 4, commands)
+# A command group (character) is checked through each of its subcommands.
+expanded = []
 for cmd in commands:
     rc, out, _ = run(cmd, '--help')
+    subs = re.findall(r'^  (\w+)\s{2,}', out.decode().split('Subcommands:')[1], re.M) if b'Subcommands:' in out else []
+    expanded += [cmd + ' ' + s for s in subs] if subs else [cmd]
+for cmd in expanded:
+    rc, out, _ = run(*cmd.split(), '--help')
     check(cmd + ' --help lists --encoding', b'--encoding' in out)
-    rc, _, err = run(cmd, os.path.join(FIX, 'hangul_cp949.ase'), '--encoding', 'NO-SUCH-CODEPAGE')
+    rc, _, err = run(*cmd.split(), os.path.join(FIX, 'hangul_cp949.ase'), '--encoding', 'NO-SUCH-CODEPAGE')
     check(cmd + ' --encoding NO-SUCH-CODEPAGE is a usage error (2)', rc == 2, (rc, err[-200:]))
 rc, out, _ = run('info', os.path.join(FIX, 'hangul_cp949.ase'), '--json', '--encoding', 'CP1252')
 j = json.loads(out)

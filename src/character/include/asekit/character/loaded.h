@@ -49,13 +49,16 @@ namespace asekit::character {
 
 // Models loaded once and shared: by canonical path and axes. Diagnostics of a
 // load are reported to the caller that loaded it first.
+struct LoadOptions;
+
 class ModelCache {
  public:
-  // The scene of `canonical_path` in `axes` (axes_from_format: the file's own),
-  // loaded on first use with textures resolved next to it and in `search_dirs`.
-  // Null when the file cannot be read or is not a model.
-  std::shared_ptr<const Scene> get(const std::string& canonical_path, Axes axes, bool axes_from_format,
-                                   const std::vector<std::string>& search_dirs, Diagnostics& diags);
+  // The scene of `canonical_path` as `options` ask (axes, or the file's own with
+  // axes_from_format; encoding; ticks per second), loaded on first use with
+  // textures resolved next to it and in `options.search_dirs`; one entry per
+  // path and options. Null when the file cannot be read or is not a model.
+  std::shared_ptr<const Scene> get(const std::string& canonical_path, const LoadOptions& options,
+                                   Diagnostics& diags);
   std::size_t size() const;
 
  private:
@@ -67,6 +70,8 @@ struct LoadOptions {
   Axes axes = Axes::kMax;
   bool axes_from_format = false;          // the model file's own convention (as the CLI without --axes)
   std::vector<std::string> search_dirs;   // also allowed for paths the file names, and for textures
+  std::string encoding;                   // code page of the models' names (empty: detected, docs/encodings.md)
+  double ticks_per_second = 0.0;          // X keys' rate override (0: the file's, docs/x-notes.md)
   ModelCache* cache = nullptr;            // null: one private to this load
 };
 
