@@ -14,6 +14,7 @@
 #include "asekit/core/file.h"
 #include "asekit/core/text.h"
 #include "asekit/gltf/export.h"
+#include "asekit/gltf/export_character.h"
 #include "asekit/obj/export.h"
 #include "cli_common.h"
 
@@ -72,9 +73,14 @@ Outcome convert_one(const ConvertArgs& a, const std::string& input, const fs::pa
   InputOptions in = a.in;
   in.path = input;
   in.axes = "gl";  // glTF's convention (and the usual Y-up OBJ): converted once, at import
-  Loaded m = load_model(in);
+  LoadedInput m = load_input(in);
   r.warnings = m.diags.warning_count();
   if (exit_code(m, in) != kExitOk) return r;
+  if (m.character && format == "obj") {
+    std::fprintf(stderr, "%s: error: a character converts to glTF (.glb / .gltf) only\n", printable(input).c_str());
+    return r;
+  }
+  const Scene& scene = *m.scene;
 
   std::vector<std::pair<std::string, std::string>> files;  // name, bytes; [0] the main file
   std::vector<std::string> warnings;
@@ -86,9 +92,9 @@ Outcome convert_one(const ConvertArgs& a, const std::string& input, const fs::pa
     opt.read_file = [](const std::string& p, std::string& b) { return read_file(p, b); };
     if (a.time.given()) {
       opt.posed = true;
-      if (!resolve_time(m.scene, a.time, opt.clip, opt.time_s)) return r;
+      if (!resolve_time(scene, a.time, opt.clip, opt.time_s)) return r;
     }
-    obj::ExportResult e = obj::export_obj(m.scene, opt);
+    obj::ExportResult e = obj::export_obj(scene, opt);
     if (!e.ok) error = e.error;
     for (obj::OutputFile& f : e.files) files.emplace_back(std::move(f.name), std::move(f.bytes));
     warnings = std::move(e.warnings);
@@ -98,7 +104,7 @@ Outcome convert_one(const ConvertArgs& a, const std::string& input, const fs::pa
     opt.stem = stem;
     opt.read_file = [](const std::string& p, std::string& b) { return read_file(p, b); };
     opt.generator = std::string("asekit ") + ASEKIT_VERSION;
-    gltf::ExportResult e = gltf::export_gltf(m.scene, opt);
+    gltf::ExportResult e = m.character ? gltf::export_character(*m.character, opt) : gltf::export_gltf(scene, opt);
     if (!e.ok) error = e.error;
     for (gltf::OutputFile& f : e.files) files.emplace_back(std::move(f.name), std::move(f.bytes));
     warnings = std::move(e.warnings);
@@ -113,11 +119,20 @@ Outcome convert_one(const ConvertArgs& a, const std::string& input, const fs::pa
   // external buffers and its textures (a side file named like one of them, in
   // the same folder, would be).
   const fs::path dir = output.parent_path();
-  std::vector<std::string> inputs = m.scene.source_files;
-  inputs.push_back(input);
-  for (const Material& mat : m.scene.materials)
-    for (const TextureMap& map : mat.maps)
-      if (!map.resolved.empty()) inputs.push_back(map.resolved);
+  std::vector<const Scene*> read_from = {&scene};
+  if (m.character) {
+    for (const anim::ClipSet::Source& src : m.character->clips->sources()) read_from.push_back(src.scene.get());
+    for (const character::LoadedAttachment& att : m.character->attachments) read_from.push_back(att.model.get());
+  }
+  std::vector<std::string> inputs = {input};
+  for (const Scene* s : read_from) {
+    if (s == nullptr) continue;
+    inputs.push_back(s->source_path);
+    inputs.insert(inputs.end(), s->source_files.begin(), s->source_files.end());
+    for (const Material& mat : s->materials)
+      for (const TextureMap& map : mat.maps)
+        if (!map.resolved.empty()) inputs.push_back(map.resolved);
+  }
   for (std::size_t i = 0; i < files.size(); ++i) {
     const fs::path target = i == 0 ? output : dir / files[i].first;
     if (!fs::exists(target, ec)) continue;

@@ -186,6 +186,20 @@ class Builder {
     if (warned_.insert(w).second) result_.warnings.push_back(std::move(w));
   }
 
+  // ExportOptions' extra keys: the members of `text` (a JSON object) added to
+  // target's extras; asekit's own "asekit" key is never replaced.
+  void add_extras(Json& target, const std::string& text) {
+    if (text.empty()) return;
+    Json add = Json::parse(text, nullptr, false);
+    if (!add.is_object()) {
+      warn("extras that are not a JSON object were dropped");
+      return;
+    }
+    Json& extras = target["extras"];
+    for (auto it = add.begin(); it != add.end(); ++it)
+      if (it.key() != "asekit") extras[it.key()] = std::move(it.value());
+  }
+
   int material(std::int32_t index);
   int texture(const TextureMap& map);
   Json texture_info(int texture, const TextureMap& map, const std::string& material_name);
@@ -622,6 +636,7 @@ Json Builder::node_json(std::int32_t i) {
     extras["helper"] = std::move(hj);
   }
   j["extras"] = {{"asekit", std::move(extras)}};
+  if (static_cast<std::size_t>(i) < opt_.node_extras.size()) add_extras(j, opt_.node_extras[static_cast<std::size_t>(i)]);
   put_trs(j, trs);
   if (n.mesh >= 0 && static_cast<std::size_t>(n.mesh) < scene_.meshes.size()) {
     const Mesh& m = scene_.meshes[static_cast<std::size_t>(n.mesh)];
@@ -1049,6 +1064,7 @@ void Builder::animations() {
     }
     Json anim = {{"name", clip.name}, {"channels", std::move(channels)}, {"samplers", std::move(samplers)}};
     anim["extras"] = {{"asekit", {{"start_s", t0}, {"end_s", t1}}}};
+    if (ci < opt_.animation_extras.size()) add_extras(anim, opt_.animation_extras[ci]);
     animations_.push_back(std::move(anim));
   }
 }
@@ -1153,6 +1169,7 @@ ExportResult Builder::run() {
   if (!roots_.empty()) {
     doc["scene"] = 0;
     doc["scenes"] = Json::array({{{"name", "Scene"}, {"nodes", roots_}}});
+    add_extras(doc["scenes"][0], opt_.scene_extras);
   }
   const auto put = [&](const char* key, Json& arr) {
     if (!arr.empty()) doc[key] = std::move(arr);

@@ -69,9 +69,29 @@ rc2, b, _ = run('mesh', os.path.join(SAMPLES, 'desk_lamp.ase'), '--time', '1.4',
 check('mesh --clip on a character maps onto its source range',
       rc1 == 0 and rc2 == 0 and json.loads(a)['meshes'] == json.loads(b)['meshes'] and json.loads(a)['meshes'])
 
-rc, _, err = run('convert', LAMP, '-o', os.path.join(tempfile.gettempdir(), 'asekit_never.glb'))
-check('convert refuses a character file with a clear error (not yet exported)',
-      rc == 1 and 'does not read characters yet' in err, err)
+# convert: one glTF animation per character clip, named as the clip, with its
+# flags and events (the library test compares poses and runs the validator).
+conv_dir = tempfile.mkdtemp(prefix='asekit_char_convert_')
+try:
+    glb = os.path.join(conv_dir, 'lamp.glb')
+    rc, _, err = run('convert', LAMP, '-o', glb)
+    doc = {}
+    if rc == 0:
+        with open(glb, 'rb') as f:
+            data = f.read()
+        n = int.from_bytes(data[12:16], 'little')
+        doc = json.loads(data[20:20 + n])
+    anims = doc.get('animations', [])
+    check('convert writes one animation per character clip, named and with extras',
+          rc == 0 and [a['name'] for a in anims] == ['raise', 'spin']
+          and [a['extras']['loop'] for a in anims] == [True, False]
+          and [a['extras']['speed'] for a in anims] == [1, 0.5]
+          and [e['name'] for e in anims[0]['extras']['events']] == ['click']
+          and abs(anims[0]['extras']['events'][0]['time_s'] - 0.5) < 1e-9, err)
+    rc, _, err = run('convert', LAMP, '-o', os.path.join(conv_dir, 'lamp.obj'))
+    check('convert refuses OBJ output for a character', rc == 1 and 'glTF' in err, err)
+finally:
+    shutil.rmtree(conv_dir, ignore_errors=True)
 
 tmp = tempfile.mkdtemp(prefix='asekit_char_cli_')
 try:

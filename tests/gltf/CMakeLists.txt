@@ -6,3 +6,7 @@ target_compile_definitions(test_gltf PRIVATE ASEKIT_NODE_MODULES="${CMAKE_BINARY
 asekit_test(test_gltf_budget SOURCES test_gltf_budget.cpp DEPS asekit_gltf asekit_scene asekit_ase)
 asekit_test(test_gltf_roundtrip SOURCES test_gltf_roundtrip.cpp test_gltf_encoding.cpp
   DEPS asekit_gltf asekit_scene asekit_anim nlohmann_json::nlohmann_json)
+# Character → glTF → Scene, with the validator (docs/gltf.md "Characters").
+asekit_test(test_gltf_character SOURCES test_gltf_character.cpp
+  DEPS asekit_gltf asekit_character asekit_scene asekit_anim nlohmann_json::nlohmann_json)
+target_compile_definitions(test_gltf_character PRIVATE ASEKIT_NODE_MODULES="${CMAKE_BINARY_DIR}/node/node_modules")

@@ -63,6 +63,13 @@ struct ExportOptions {
   // .glb: a file larger than this (and always than 4 GiB − 1, GLB's 32-bit
   // lengths) is refused with `error` rather than written with a wrapped header.
   std::size_t max_glb_bytes = 0xFFFFFFFFu;
+  // Extra keys for the output, each a JSON object's text whose members are
+  // added to that element's `extras` beside asekit's own "asekit" key (a
+  // character's data, asekit/gltf/export_character.h). Empty texts and missing
+  // entries add nothing; text that is not a JSON object is dropped with a warning.
+  std::vector<std::string> node_extras;       // per Scene::nodes index
+  std::vector<std::string> animation_extras;  // per Scene::animation.clips index
+  std::string scene_extras;                   // the glTF scene's extras
 };
 
 struct OutputFile {

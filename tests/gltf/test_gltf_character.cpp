@@ -1,0 +1,255 @@
+// Character → glTF (asekit_gltf export_character) → Scene (import_gltf): one
+// animation per character clip with its name and extras (loop, speed, events
+// against the character file's own numbers), attachments and hit volumes as
+// child nodes of their bones, masks and transitions in the scene's extras; the
+// poses read back equal ClipSet::sample clip by clip within docs/gltf.md's
+// round-trip tolerance; the Khronos validator reports no error and no warning.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "asekit/anim/pose.h"
+#include "asekit/character/loaded.h"
+#include "asekit/core/file.h"
+#include "asekit/gltf/export_character.h"
+#include "asekit/scene/import_gltf.h"
+#include "models.h"
+#include "test_paths.h"
+
+namespace fs = std::filesystem;
+using namespace asekit;
+using Json = nlohmann::json;
+
+namespace {
+
+constexpr float kMatrixTol = 2e-3f;  // docs/gltf.md "Animation" (translations relative to max(1, extent))
+constexpr double kTimeTol = 1e-6;    // seconds: float accessors / extras of clip times
+
+const std::string kTinyDir = test::corpus("directx-sdk/Media/Tiny");
+const std::string kAnimDir = test::corpus("directx-sdk/Direct3D/MultiAnimation");
+const std::string kPistolDir = test::corpus("blitz3d/zenith/scare/models/pistol");
+
+class CharacterExport : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::random_device rd;
+    dir_ = fs::temp_directory_path() / ("asekit_gltf_char_" + std::to_string(rd()) + std::to_string(rd()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string write(const std::string& name, const std::string& bytes) {
+    const std::string p = (dir_ / name).string();
+    std::string err;
+    EXPECT_TRUE(write_file_atomic(p, bytes, &err)) << err;
+    return p;
+  }
+  fs::path dir_;
+};
+
+bool load(const std::string& path, const std::vector<std::string>& dirs, character::LoadedCharacter& c) {
+  character::LoadOptions o;
+  o.axes = Axes::kGL;
+  o.search_dirs = dirs;
+  Diagnostics d;
+  const bool ok = character::load_character(path, o, c, d);
+  EXPECT_FALSE(d.has_errors()) << (d.entries().empty() ? "" : format(d.entries()[0]));
+  return ok;
+}
+
+Json glb_json(const std::string& glb) {
+  std::uint32_t n = 0;
+  if (glb.size() < 20) return Json();
+  std::memcpy(&n, glb.data() + 12, 4);
+  return Json::parse(glb.substr(20, n), nullptr, false);
+}
+
+Json validate(const std::string& file) {
+  const std::string cmd = "NODE_PATH='" + std::string(ASEKIT_NODE_MODULES) + "' node '" +
+                          test::source("tests/gltf/validate.mjs") + "' '" + file + "'";
+  std::string out;
+  if (FILE* p = popen(cmd.c_str(), "r")) {
+    char buf[4096];
+    std::size_t k;
+    while ((k = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, k);
+    pclose(p);
+  }
+  return Json::parse(out, nullptr, false);
+}
+
+float diff(const Mat4& a, const Mat4& b, float extent) {
+  float d = 0.f;
+  for (int col = 0; col < 4; ++col)
+    for (int r = 0; r < 3; ++r) d = std::max(d, std::abs(a[col][r] - b[col][r]) / (col == 3 ? extent : 1.f));
+  return d;
+}
+
+std::vector<Mat4> worlds_at(const Scene& s, const Clip* clip, double t) {
+  const auto b = anim::PoseBindings::build(s, clip);
+  std::vector<Mat4> locals(s.nodes.size()), worlds(s.nodes.size());
+  anim::PoseJob job{&s, clip, &b, t, {}, locals, worlds};
+  EXPECT_TRUE(job.Run());
+  return worlds;
+}
+
+// The whole check: export, extras against the file's numbers, poses back.
+void check_character(const character::LoadedCharacter& c, const std::string& glb_path) {
+  gltf::ExportOptions opt;
+  opt.read_file = test::read_whole;
+  const gltf::ExportResult r = gltf::export_character(c, opt);
+  ASSERT_TRUE(r.ok) << r.error;
+  for (const std::string& w : r.warnings) ADD_FAILURE() << "export warning: " << w;
+  std::string err;
+  ASSERT_TRUE(write_file_atomic(glb_path, r.files[0].bytes, &err)) << err;
+  const Json doc = glb_json(r.files[0].bytes);
+  ASSERT_TRUE(doc.is_object());
+
+  // Animations: the clips in order, their flags and events from the file.
+  const anim::ClipSet& set = *c.clips;
+  ASSERT_EQ(doc["animations"].size(), c.doc.clips.size());
+  for (std::size_t ci = 0; ci < c.doc.clips.size(); ++ci) {
+    const character::Clip& cc = c.doc.clips[ci];
+    const Json& a = doc["animations"][ci];
+    EXPECT_EQ(a["name"], cc.name);
+    EXPECT_EQ(a["extras"]["loop"], cc.loop);
+    EXPECT_DOUBLE_EQ(a["extras"]["speed"].get<double>(), cc.speed);
+    const anim::ClipView& v = set.clips()[ci];
+    const double fps = set.sources()[static_cast<std::size_t>(v.source)].scene->time.frames_per_second;
+    const double start_frame = cc.start_frame.value_or(v.start_s * fps);
+    ASSERT_EQ(a["extras"]["events"].size(), cc.events.size()) << cc.name;
+    for (const character::Event& e : cc.events) {
+      bool found = false;
+      for (const Json& je : a["extras"]["events"])
+        if (je["name"] == e.name && std::abs(je["time_s"].get<double>() - (e.frame - start_frame) / fps) < kTimeTol) {
+          found = true;
+          EXPECT_EQ(je["bone"], e.bone.empty() ? Json() : Json(e.bone));
+          EXPECT_EQ(je["data"], e.data_json.empty() ? Json() : Json::parse(e.data_json));
+        }
+      EXPECT_TRUE(found) << cc.name << " / " << e.name;
+    }
+  }
+  // Scene extras: masks and transitions as the file has them.
+  const Json& ch = doc["scenes"][0]["extras"]["asekit_character"];
+  ASSERT_EQ(ch["masks"].size(), c.doc.masks.size());
+  for (std::size_t i = 0; i < c.doc.masks.size(); ++i) {
+    EXPECT_EQ(ch["masks"][i]["name"], c.doc.masks[i].name);
+    EXPECT_EQ(ch["masks"][i]["include"], Json(c.doc.masks[i].include));
+  }
+  ASSERT_EQ(ch["transitions"].size(), c.doc.transitions.size());
+  for (std::size_t i = 0; i < c.doc.transitions.size(); ++i)
+    EXPECT_DOUBLE_EQ(ch["transitions"][i]["duration_s"].get<double>(), c.doc.transitions[i].duration_s);
+
+  // Hit volumes: nodes under their bone, the shape in extras.
+  for (const character::LoadedHitVolume& h : c.hit_volumes) {
+    const character::HitVolume& hv = c.doc.hit_volumes[h.index];
+    bool found = false;
+    for (std::size_t i = 0; i < doc["nodes"].size(); ++i) {
+      const Json& n = doc["nodes"][i];
+      if (!n["extras"].contains("asekit_hit_volume") || n["name"] != hv.name) continue;
+      found = true;
+      EXPECT_EQ(n["extras"]["asekit_hit_volume"]["shape"], character::to_string(hv.shape));
+      EXPECT_FLOAT_EQ(n["extras"]["asekit_hit_volume"]["radius"].get<float>(), hv.radius);
+      const Json& parent_children = doc["nodes"][static_cast<std::size_t>(h.bone)]["children"];
+      EXPECT_NE(std::find(parent_children.begin(), parent_children.end(), Json(i)), parent_children.end());
+    }
+    EXPECT_TRUE(found) << hv.name;
+  }
+
+  // Read back: every clip by name, poses at its key-free and key times.
+  ImportOptions io;
+  io.axes = Axes::kGL;
+  Diagnostics d;
+  const Scene back = import_gltf(r.files[0].bytes, io, d);
+  EXPECT_FALSE(d.has_errors()) << (d.entries().empty() ? "" : format(d.entries()[0]));
+  const Bounds bounds = c.model->world_bounds();
+  const float extent = std::max(1.f, bounds.empty() ? 0.f : glm::length(bounds.max - bounds.min));
+  std::vector<Mat4> locals(set.node_count()), worlds(set.node_count());
+  float worst = 0.f;
+  int poses = 0;
+  for (std::size_t ci = 0; ci < set.clips().size(); ++ci) {
+    const Clip* clip = nullptr;
+    for (const Clip& bc : back.animation.clips)
+      if (bc.name == set.clips()[ci].name) clip = &bc;
+    ASSERT_NE(clip, nullptr) << set.clips()[ci].name;
+    const double dur = set.clips()[ci].duration_s();
+    EXPECT_NEAR(clip->end_s - clip->start_s, dur, 1e-5) << clip->name;
+    for (int k = 0; k <= 12; ++k) {
+      const double t = dur * k / 12.0;
+      ASSERT_TRUE(set.sample(ci, t, locals, worlds));
+      const std::vector<Mat4> got = worlds_at(back, clip, clip->start_s + t);
+      for (std::size_t i = 0; i < set.node_count(); ++i) {
+        const std::int32_t bi = back.find_node(c.model->nodes[i].name);
+        ASSERT_GE(bi, 0) << c.model->nodes[i].name;
+        const float e = diff(got[static_cast<std::size_t>(bi)], worlds[i], extent);
+        worst = std::max(worst, e);
+        EXPECT_LE(e, kMatrixTol) << clip->name << " t=" << t << " " << c.model->nodes[i].name;
+        ++poses;
+      }
+      // Attachments follow bone world × offset; their model's nodes come along.
+      for (const character::LoadedAttachment& att : c.attachments) {
+        const std::int32_t ai = back.find_node(att.name);
+        ASSERT_GE(ai, 0) << att.name;
+        EXPECT_LE(diff(got[static_cast<std::size_t>(ai)], character::attachment_world(att, worlds), extent), kMatrixTol);
+        for (const Node& an : att.model->nodes) {
+          const std::int32_t ni = back.find_node(an.name);
+          ASSERT_GE(ni, 0) << an.name;
+          if (an.mesh >= 0) {
+            EXPECT_GE(back.nodes[static_cast<std::size_t>(ni)].mesh, 0) << an.name;
+          }
+        }
+      }
+    }
+  }
+  std::printf("%s: %d poses, worst world error %.2g (relative to extent)\n", glb_path.c_str(), poses, worst);
+
+  if (!fs::exists(fs::path(ASEKIT_NODE_MODULES) / "gltf-validator")) ASEKIT_SKIP_UNLESS_CI("gltf-validator not installed");
+  const Json report = validate(glb_path);
+  ASSERT_TRUE(report.is_array() && report.size() == 1) << "validator did not run";
+  EXPECT_EQ(report[0]["numErrors"].get<int>(), 0) << report.dump(1);
+  EXPECT_EQ(report[0]["numWarnings"].get<int>(), 0) << report.dump(1);
+}
+
+TEST_F(CharacterExport, DeskLampSample) {
+  character::LoadedCharacter c;
+  ASSERT_TRUE(load(test::source("samples/desk_lamp.character.json"), {}, c));
+  ASSERT_EQ(c.attachments.size(), 1u);
+  ASSERT_EQ(c.hit_volumes.size(), 2u);
+  check_character(c, (dir_ / "lamp.glb").string());
+}
+
+// Clips from another file (tiny_4anim.x on tiny.x), a pistol in the hand.
+TEST_F(CharacterExport, TinyWithClipsFromAnotherFile) {
+  if (!fs::exists(kTinyDir + "/tiny.x") || !fs::exists(kAnimDir + "/tiny_4anim.x"))
+    ASEKIT_SKIP_UNLESS_CI("corpus file missing");
+  const std::string path = write("tiny.character.json", R"({"asekit_character": 1, "name": "Tiny", "model": "tiny.x",
+  "animation_sources": [{"file": "tiny_4anim.x", "prefix": "4anim/"}],
+  "root_bone": "Bip01",
+  "clips": [
+    {"name": "walk", "source": "4anim/Walk", "start_frame": 5, "end_frame": 25,
+     "events": [{"frame": 7, "name": "footstep", "bone": "Bip01_L_Foot", "data": {"side": "left"}},
+                {"frame": 25, "name": "end"}]},
+    {"name": "jog", "source": "4anim/Jog", "start_frame": 10, "end_frame": 60, "loop": false, "speed": 1.5,
+     "root_motion": "in_place"}],
+  "masks": [{"name": "upper", "include": ["Bip01_Spine1"], "exclude": ["Bip01_L_Clavicle"]}],
+  "transitions": [{"from": "walk", "to": "jog", "duration_s": 0.3}],
+  "attachments": [{"name": "pistol", "model": "pistol.x", "bone": "Bip01_R_Hand",
+                   "translation": [3, -2, 1], "rotation_deg": [90, 30, -45], "scale": 2.5}],
+  "hit_volumes": [{"name": "head", "bone": "Bip01_Head", "shape": "capsule", "a": [0, 0, 0], "b": [0, 10, 0], "radius": 8}]})");
+  character::LoadedCharacter c;
+  ASSERT_TRUE(load(path, {kTinyDir, kAnimDir, kPistolDir}, c));
+  ASSERT_EQ(c.clips->clips().size(), 2u);
+  ASSERT_EQ(c.attachments.size(), 1u);
+  check_character(c, (dir_ / "tiny.glb").string());
+}
+
+}  // namespace
