@@ -101,7 +101,7 @@ Loaded load_model(const InputOptions& in) {
   m.diags.set_file(in.path);
   if (is_character_file(in.path)) {
     m.diags.error("cli.character", {}, "a character file: this command does not read characters yet "
-                                       "(info, sample, mesh, render, events and character check do)");
+                                       "(info, sample, mesh, render, convert, events and character check do)");
     print_diagnostics(m.diags);
     return m;
   }

@@ -1064,7 +1064,7 @@ void Builder::animations() {
     }
     Json anim = {{"name", clip.name}, {"channels", std::move(channels)}, {"samplers", std::move(samplers)}};
     anim["extras"] = {{"asekit", {{"start_s", t0}, {"end_s", t1}}}};
-    if (ci < opt_.animation_extras.size()) add_extras(anim, opt_.animation_extras[ci]);
+    add_extras(anim, ci < opt_.animation_extras.size() ? opt_.animation_extras[ci] : clip.extras_json);
     animations_.push_back(std::move(anim));
   }
 }

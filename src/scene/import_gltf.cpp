@@ -1784,6 +1784,11 @@ void Importer::import_animations() {
     Clip clip;
     // A name written as "" is kept (asekit's exports of unnamed ASE clips).
     clip.name = member(an, "name") ? str(member(an, "name")) : "animation" + std::to_string(ai);
+    if (const Json* ex = member(an, "extras"); ex && ex->is_object()) {
+      Json other = *ex;
+      other.erase("asekit");
+      if (!other.empty()) clip.extras_json = other.dump(-1, ' ', false, Json::error_handler_t::replace);
+    }
     double start = 0.0, end = -1.0;
     if (const Json* ax = asekit_extras(an)) {
       // A timeline beyond ~30 years is not a real clip: ignored.

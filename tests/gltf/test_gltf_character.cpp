@@ -3,7 +3,7 @@
 // against the character file's own numbers), attachments and hit volumes as
 // child nodes of their bones, masks and transitions in the scene's extras; the
 // poses read back equal ClipSet::sample clip by clip within docs/gltf.md's
-// round-trip tolerance; the Khronos validator reports no error and no warning.
+// round-trip tolerance, and so do their extras (events); the Khronos validator reports no error and no warning.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -181,6 +181,10 @@ void check_character(const character::LoadedCharacter& c, const std::string& glb
     for (const Clip& bc : back.animation.clips)
       if (bc.name == set.clips()[ci].name) clip = &bc;
     ASSERT_NE(clip, nullptr) << set.clips()[ci].name;
+    // The extras (loop, speed, events; checked against the file above) come back.
+    Json extras = doc["animations"][ci]["extras"];
+    extras.erase("asekit");
+    EXPECT_EQ(Json::parse(clip->extras_json, nullptr, false), extras) << clip->name;
     const double dur = set.clips()[ci].duration_s();
     EXPECT_NEAR(clip->end_s - clip->start_s, dur, 1e-5) << clip->name;
     for (int k = 0; k <= 12; ++k) {

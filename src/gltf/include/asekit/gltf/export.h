@@ -68,7 +68,7 @@ struct ExportOptions {
   // character's data, asekit/gltf/export_character.h). Empty texts and missing
   // entries add nothing; text that is not a JSON object is dropped with a warning.
   std::vector<std::string> node_extras;       // per Scene::nodes index
-  std::vector<std::string> animation_extras;  // per Scene::animation.clips index
+  std::vector<std::string> animation_extras;  // per Scene::animation.clips index (else Clip::extras_json)
   std::string scene_extras;                   // the glTF scene's extras
 };
 

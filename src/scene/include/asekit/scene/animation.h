@@ -95,6 +95,11 @@ struct Clip {
   double end_s = 0.0;
   std::vector<NodeTracks> tracks;      // only animated nodes
   std::vector<SettingsTrack> settings;
+  // glTF import: the animation's `extras` other than asekit's own "asekit" key,
+  // as compact JSON object text (a character export's loop, speed and events,
+  // docs/gltf.md "Characters"); empty when there are none or for other formats.
+  // The glTF exporter writes it back.
+  std::string extras_json;
 };
 
 struct Animation {
