@@ -11,7 +11,7 @@
 //     extras: {"loop", "speed", "events": [{"time_s" (clip time), "name",
 //     "bone" (null: none), "data" (null: none)}]};
 //   - each attachment: a node "NAME" under its bone's node with the offset as
-//     TRS, extras.asekit_attachment {"name", "model"}; under it the attached
+//     TRS, extras.asekit_attachment {"name"}; under it the attached
 //     model's nodes, meshes (skins included), materials and textures (its
 //     cameras and lights are left out; its own clips are not exported);
 //   - each hit volume: a node "NAME" under its bone's node (identity local),
