@@ -25,8 +25,14 @@ std::vector<double> bake_times(const anim::ClipSet& set, std::size_t ci) {
   double fps = set.model().time.frames_per_second;
   if (v.source >= 0 && static_cast<std::size_t>(v.source) < set.sources().size())
     fps = set.sources()[static_cast<std::size_t>(v.source)].scene->time.frames_per_second;
-  if (fps > 0.0 && std::isfinite(fps))
-    for (double k = 1.0; k / fps < dur && k < 1e6; k += 1.0) t.push_back(k / fps);
+  // Frames cost one pose each: a very long clip gets every step-th frame, so the
+  // baked samples stay within kMaxNodeSamples (keys are always kept).
+  constexpr double kMaxNodeSamples = double(1u << 22);
+  if (fps > 0.0 && std::isfinite(fps)) {
+    const double frames = std::floor(dur * fps);
+    const double step = std::max(1.0, std::ceil(frames * double(std::max<std::size_t>(1, set.node_count())) / kMaxNodeSamples));
+    for (double k = step; k / fps < dur; k += step) t.push_back(k / fps);
+  }
   if (const Clip* src = set.source_clip(ci)) {
     const auto add = [&](const std::vector<float>& keys) {
       for (float k : keys) t.push_back(double(k) - v.start_s);
