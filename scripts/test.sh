@@ -26,7 +26,9 @@ if [[ "${ASEKIT_SKIP_SANITIZE:-0}" != 1 ]]; then
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DASEKIT_WERROR=ON \
         -DASEKIT_SANITIZE=address,undefined >/dev/null
   cmake --build build-asan -j "$jobs"
-  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  # The same validator for the glTF tests of this build.
+  if [[ -d build/node ]]; then ln -sfn "$PWD/build/node" build-asan/node; fi
+  ASEKIT_SANITIZED=1 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan --output-on-failure -j "$jobs"
 fi
 

@@ -72,7 +72,10 @@ try:
           (rc, err))
 
     # MSZIP chunks inflating past the declared total: an error, and bounded memory.
-    for name, limit_mb in (('mszip_bomb.x', 200), ('mszip_bomb_big.x', 200)):
+    # A sanitizer build (scripts/test.sh sets ASEKIT_SANITIZED) carries shadow memory and a
+    # quarantine: the bound is doubled there; the Release run checks the real one.
+    limit = 400 if os.environ.get('ASEKIT_SANITIZED') else 200
+    for name, limit_mb in (('mszip_bomb.x', limit), ('mszip_bomb_big.x', limit)):
         # Peak resident memory of the child (works under ASan, unlike an address-space limit).
         code = ('import resource, subprocess, sys; subprocess.run(sys.argv[1:], capture_output=True); '
                 'print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)')
