@@ -229,4 +229,27 @@ std::optional<PoseRecipe> make_recipe(const LoadedInput& input, std::int32_t cli
   return recipe;
 }
 
+PoseResult evaluate_command_pose(const LoadedInput& input, const TimeArgs& time, const PoseArgs& args,
+                                 std::span<Mat4> locals, std::span<Mat4> worlds, CommandPose& out) {
+  if (!resolve_clip_time(input, time, out.clip, out.clip_time_s)) return PoseResult::kBadUsage;
+  bool bad = false;
+  std::optional<PoseRecipe> recipe = make_recipe(input, out.clip, args, bad);
+  if (bad) return PoseResult::kBadUsage;
+  const Scene& s = *input.scene;
+  bool ok = false;
+  if (recipe) {
+    ok = recipe->evaluate(out.clip_time_s, locals, worlds);
+    out.source_time_s = out.clip_time_s + recipe->base_start_s();
+  } else if (out.clip >= 0) {
+    const auto clip = static_cast<std::size_t>(out.clip);
+    ok = input.clips->sample(clip, out.clip_time_s, locals, worlds);
+    out.source_time_s = input.clips->clips()[clip].source_time_s(out.clip_time_s);
+  } else {
+    const anim::PoseBindings rest = anim::PoseBindings::build(s, nullptr);
+    ok = anim::PoseJob{&s, nullptr, &rest, 0.0, {}, locals, worlds}.Run();
+    out.source_time_s = out.clip_time_s;
+  }
+  return ok ? PoseResult::kOk : PoseResult::kFailed;
+}
+
 }  // namespace asekit::cli

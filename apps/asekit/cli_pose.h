@@ -102,4 +102,16 @@ std::optional<PoseRecipe> make_recipe(const Scene& scene, const Clip* clip, cons
 // none, then the first).
 std::optional<PoseRecipe> make_recipe(const LoadedInput& input, std::int32_t clip, const PoseArgs& args,
                                       bool& failed);
+
+// The one pose `sample` and `mesh` print: --clip and --time / --frame / --tick
+// resolved (resolve_clip_time), then the pose options' recipe, else the clip's
+// pose, else (no clip) the rest pose, into spans of the model's node count.
+struct CommandPose {
+  std::int32_t clip = -1;      // the --clip's view, -1: none
+  double clip_time_s = 0.0;    // seconds since that clip's start
+  double source_time_s = 0.0;  // on the source timeline (vertex animation runs there)
+};
+enum class PoseResult : std::uint8_t { kOk, kBadUsage, kFailed };
+PoseResult evaluate_command_pose(const LoadedInput& input, const TimeArgs& time, const PoseArgs& args,
+                                 std::span<Mat4> locals, std::span<Mat4> worlds, CommandPose& out);
 }  // namespace asekit::cli

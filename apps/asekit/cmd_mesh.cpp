@@ -101,28 +101,15 @@ int run_mesh(const MeshArgs& a) {
   std::vector<Mat4> locals, worlds;
   double time_s = 0.0;
   if (a.time.given() || a.pose.given()) {
-    std::int32_t clip = -1;
-    double clip_t = 0.0;
-    if (!resolve_clip_time(m, a.time, clip, clip_t)) return kExitUsage;
-    bool bad_pose = false;
-    std::optional<PoseRecipe> recipe = make_recipe(m, clip, a.pose, bad_pose);
-    if (bad_pose) return kExitUsage;
     locals.resize(s.nodes.size());
     worlds.resize(s.nodes.size());
-    bool ok = true;
-    if (recipe) {
-      ok = recipe->evaluate(clip_t, locals, worlds);
-      time_s = clip_t + recipe->base_start_s();
-    } else if (clip >= 0) {
-      ok = m.clips->sample(static_cast<std::size_t>(clip), clip_t, locals, worlds);
-      // Vertex animation runs on the source scene's timeline.
-      time_s = m.clips->clips()[static_cast<std::size_t>(clip)].source_time_s(clip_t);
-    } else {
-      const anim::PoseBindings rest = anim::PoseBindings::build(s, nullptr);
-      ok = anim::PoseJob{&s, nullptr, &rest, 0.0, {}, locals, worlds}.Run();
-    }
-    if (!ok) {
-      std::fprintf(stderr, "%s: error: cannot evaluate the pose at %g s\n", printable(a.in.path).c_str(), clip_t);
+    CommandPose pose;
+    const PoseResult r = evaluate_command_pose(m, a.time, a.pose, locals, worlds, pose);
+    if (r == PoseResult::kBadUsage) return kExitUsage;
+    time_s = pose.source_time_s;
+    if (r == PoseResult::kFailed) {
+      std::fprintf(stderr, "%s: error: cannot evaluate the pose at %g s\n", printable(a.in.path).c_str(),
+                   pose.clip_time_s);
       return kExitLoadFailed;
     }
   }

@@ -32,24 +32,15 @@ int run_sample(const SampleArgs& a) {
   if (!m.ok) return exit_code(m, a.in);
   const Scene& s = *m.scene;
 
-  std::int32_t clip = -1;
-  double clip_t = 0.0;
-  if (!resolve_clip_time(m, a.time, clip, clip_t)) return kExitUsage;
-  bool bad_pose = false;
-  std::optional<PoseRecipe> recipe = make_recipe(m, clip, a.pose, bad_pose);
-  if (bad_pose) return kExitUsage;
   std::vector<Mat4> locals(s.nodes.size()), worlds(s.nodes.size());
-  const bool posed = recipe ? recipe->evaluate(clip_t, locals, worlds)
-                            : clip < 0 || m.clips->sample(static_cast<std::size_t>(clip), clip_t, locals, worlds);
-  if (!posed) {
+  CommandPose pose;
+  const PoseResult r = evaluate_command_pose(m, a.time, a.pose, locals, worlds, pose);
+  if (r == PoseResult::kBadUsage) return kExitUsage;
+  const std::int32_t clip = pose.clip;
+  const double clip_t = pose.clip_time_s;
+  if (r == PoseResult::kFailed) {
     fmt::print(stderr, "asekit sample: cannot evaluate the pose at time {}\n", clip_t);
     return kExitUsage;
-  }
-  if (clip < 0 && !recipe) {
-    // No clip: the rest pose.
-    const anim::PoseBindings rest = anim::PoseBindings::build(s, nullptr);
-    anim::PoseJob job{&s, nullptr, &rest, 0.0, {}, locals, worlds};
-    job.Run();
   }
   // Plain models print the scene timeline (docs/cli.md), characters the clip's own.
   const double t = m.character || clip < 0 ? clip_t : clip_t + m.clips->clips()[static_cast<std::size_t>(clip)].start_s;
