@@ -7,6 +7,7 @@
 
 #include "asekit/character/character.h"
 #include "asekit/core/file.h"
+#include "character_test_util.h"
 
 namespace asekit::character {
 namespace {
@@ -83,16 +84,7 @@ TEST(CharacterDocument, ParsesEveryKeyOfTheContract) {
   EXPECT_EQ(c.hit_volumes[2].b, Vec3(10, 0, 0));
 }
 
-// Positions are independent of the parser: counted here from the text itself.
-SourceLoc find_loc(std::string_view text, std::string_view needle) {
-  const std::size_t at = text.find(needle);
-  SourceLoc loc{1, 1};
-  for (std::size_t i = 0; i < at; ++i) {
-    if (text[i] == '\n') loc.line++, loc.column = 1;
-    else loc.column++;
-  }
-  return loc;
-}
+using test_util::find_loc;
 
 TEST(CharacterDocument, PositionsPointAtValues) {
   const Parsed p = parse(kFull);

@@ -10,6 +10,7 @@
 #include "asekit/character/loaded.h"
 #include "asekit/core/file.h"
 #include "asekit/scene/load.h"
+#include "character_test_util.h"
 #include "test_paths.h"
 
 namespace asekit::character {
@@ -323,15 +324,7 @@ const BadLoad kBadLoads[] = {
      "character.unknown-bone", "\"Claw\"", true},
 };
 
-SourceLoc find_loc(std::string_view text, std::string_view needle) {
-  const std::size_t at = text.find(needle);
-  SourceLoc loc{1, 1};
-  for (std::size_t i = 0; i < at; ++i) {
-    if (text[i] == '\n') loc.line++, loc.column = 1;
-    else loc.column++;
-  }
-  return loc;
-}
+using test_util::find_loc;
 
 TEST_F(CharacterFiles, BadInputNeedingTheModels) {
   write("not_a_model.txt", "hello\n");
