@@ -39,6 +39,7 @@ add_subdirectory(src/text)
 add_subdirectory(src/ase)
 add_subdirectory(src/x)
 add_subdirectory(src/scene)
+add_subdirectory(src/import)
 add_subdirectory(src/anim)
 add_subdirectory(src/character)
 add_subdirectory(src/image)
@@ -52,7 +53,7 @@ add_subdirectory(apps/asekit)
 # asekit::asekit — the whole library for users of the installed package.
 add_library(asekit INTERFACE)
 add_library(asekit::asekit ALIAS asekit)
-target_link_libraries(asekit INTERFACE asekit_core asekit_text asekit_ase asekit_x asekit_scene asekit_anim asekit_character asekit_image
+target_link_libraries(asekit INTERFACE asekit_core asekit_text asekit_ase asekit_x asekit_scene asekit_import asekit_anim asekit_character asekit_image
                       asekit_gltf asekit_obj)
 if(TARGET asekit_render)
   target_link_libraries(asekit INTERFACE asekit_render)
@@ -70,12 +71,12 @@ if(ASEKIT_BUILD_FUZZ)
 endif()
 
 # Install: bin/asekit, headers, and a CMake package (find_package(asekit)).
-install(TARGETS asekit asekit_core asekit_text asekit_ase asekit_x asekit_scene asekit_anim asekit_character asekit_image asekit_gltf asekit_obj
+install(TARGETS asekit asekit_core asekit_text asekit_ase asekit_x asekit_scene asekit_import asekit_anim asekit_character asekit_image asekit_gltf asekit_obj
         EXPORT asekitTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-foreach(module core text ase x scene anim character image gltf obj)
+foreach(module core text ase x scene import anim character image gltf obj)
   install(DIRECTORY src/${module}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 if(ASEKIT_BUILD_RENDER)

@@ -15,8 +15,8 @@
 #include "asekit/anim/animator.h"
 #include "asekit/anim/crowd.h"
 #include "asekit/anim/model.h"
-#include "asekit/scene/load.h"
-#include "asekit/scene/import_ase.h"
+#include "asekit/import/load.h"
+#include "asekit/import/import_ase.h"
 
 namespace {
 std::atomic<std::size_t> g_allocations{0};

@@ -3,7 +3,7 @@
 // command-line converter (`assimp export IN OUT.glb`, Debian assimp-utils) run
 // as a child process on the same input. Compare the two real times.
 // Then the way back: reading asekit's .glb of each input into a Scene
-// (asekit/scene/import_gltf.h, through load_model_file) next to Assimp's glTF 2
+// (asekit/import/import_gltf.h, through load_model_file) next to Assimp's glTF 2
 // importer reading the same file (in process, Triangulate | JoinIdenticalVertices
 // as bench_load does for ASE).
 //   ASEKIT_BENCH_DATA=build-bench/bench-data bench_convert
@@ -16,9 +16,9 @@
 #include "asekit/ase/parser.h"
 #include "asekit/core/file.h"
 #include "asekit/gltf/export.h"
-#include "asekit/scene/import_ase.h"
-#include "asekit/scene/load.h"
-#include "asekit/scene/import_x.h"
+#include "asekit/import/import_ase.h"
+#include "asekit/import/load.h"
+#include "asekit/import/import_x.h"
 #include "asekit/x/parser.h"
 
 #ifdef ASEKIT_HAVE_ASSIMP

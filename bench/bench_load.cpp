@@ -17,7 +17,7 @@
 #include <filesystem>
 #include <string>
 
-#include "asekit/scene/import_ase.h"
+#include "asekit/import/import_ase.h"
 
 #ifdef ASEKIT_HAVE_ASSIMP
 #include <assimp/Importer.hpp>

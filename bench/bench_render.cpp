@@ -16,7 +16,7 @@
 #include "asekit/anim/pose.h"
 #include "asekit/render/camera.h"
 #include "asekit/render/offline.h"
-#include "asekit/scene/load.h"
+#include "asekit/import/load.h"
 
 namespace {
 

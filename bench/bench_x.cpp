@@ -13,7 +13,7 @@
 #include "asekit/anim/pose.h"
 #include "asekit/anim/skinning.h"
 #include "asekit/core/file.h"
-#include "asekit/scene/import_x.h"
+#include "asekit/import/import_x.h"
 #include "asekit/x/parser.h"
 
 #ifdef ASEKIT_HAVE_ASSIMP

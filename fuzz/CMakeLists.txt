@@ -1,18 +1,18 @@
 # libFuzzer targets (clang, -DASEKIT_BUILD_FUZZ=ON; the root adds fuzzer-no-link
 # and the sanitizers to every target). Run with fuzz/run.sh.
 add_executable(fuzz_ase fuzz_ase.cpp)
-target_link_libraries(fuzz_ase PRIVATE asekit_ase asekit_scene)
+target_link_libraries(fuzz_ase PRIVATE asekit_ase asekit_import)
 target_link_options(fuzz_ase PRIVATE -fsanitize=fuzzer)
 asekit_warnings(fuzz_ase)
 
 find_package(ZLIB REQUIRED)
 add_executable(fuzz_x fuzz_x.cpp)
-target_link_libraries(fuzz_x PRIVATE asekit_x asekit_scene asekit_anim ZLIB::ZLIB)
+target_link_libraries(fuzz_x PRIVATE asekit_x asekit_import asekit_anim ZLIB::ZLIB)
 target_link_options(fuzz_x PRIVATE -fsanitize=fuzzer)
 asekit_warnings(fuzz_x)
 
 add_executable(fuzz_gltf fuzz_gltf.cpp)
-target_link_libraries(fuzz_gltf PRIVATE asekit_scene asekit_anim)
+target_link_libraries(fuzz_gltf PRIVATE asekit_import asekit_anim)
 target_link_options(fuzz_gltf PRIVATE -fsanitize=fuzzer)
 asekit_warnings(fuzz_gltf)
 

@@ -7,7 +7,7 @@
 
 #include "asekit/ase/parser.h"
 #include "asekit/core/diagnostics.h"
-#include "asekit/scene/import_ase.h"
+#include "asekit/import/import_ase.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);

@@ -24,7 +24,7 @@
 #include "asekit/anim/skinning.h"
 #include "asekit/anim/vertex_anim.h"
 #include "asekit/core/diagnostics.h"
-#include "asekit/scene/import_gltf.h"
+#include "asekit/import/import_gltf.h"
 
 namespace {
 

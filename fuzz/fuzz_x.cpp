@@ -20,7 +20,7 @@
 #include "asekit/anim/pose.h"
 #include "asekit/anim/skinning.h"
 #include "asekit/core/diagnostics.h"
-#include "asekit/scene/import_x.h"
+#include "asekit/import/import_x.h"
 #include "asekit/x/parser.h"
 
 namespace {

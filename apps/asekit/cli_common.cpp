@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 
 #include "asekit/core/file.h"
-#include "asekit/scene/load.h"
+#include "asekit/import/load.h"
 #include "asekit/text/encoding.h"
 
 namespace asekit::cli {

@@ -7,8 +7,8 @@
 
 #include "asekit/character/loaded.h"
 #include "asekit/core/file.h"
-#include "asekit/scene/load.h"
-#include "asekit/scene/resolve.h"
+#include "asekit/import/load.h"
+#include "asekit/import/resolve.h"
 
 namespace asekit::character {
 

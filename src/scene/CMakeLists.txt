@@ -1,5 +1,5 @@
+# asekit_scene: the Scene types (scene.h, animation.h). Depends on core only, so
+# a parser include from anim, render or an exporter fails to build.
 asekit_module(asekit_scene
-  SOURCES scene.cpp import_ase.cpp resolve.cpp import_animation.cpp import_x.cpp import_gltf.cpp load.cpp
-          text_import.cpp
-  DEPS asekit_core asekit_ase asekit_x asekit_text
-  PRIVATE_DEPS $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+  SOURCES scene.cpp
+  DEPS asekit_core)

@@ -9,7 +9,7 @@
 
 #include "anim_scenes.h"
 #include "asekit/anim/animator.h"
-#include "asekit/scene/load.h"
+#include "asekit/import/load.h"
 #include "test_paths.h"
 
 namespace {

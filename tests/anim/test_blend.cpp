@@ -10,7 +10,7 @@
 #include "anim_scenes.h"
 #include "asekit/anim/blend.h"
 #include "asekit/anim/clip_set.h"
-#include "asekit/scene/load.h"
+#include "asekit/import/load.h"
 #include "test_paths.h"
 
 namespace asekit::anim {

@@ -14,7 +14,7 @@
 #include "asekit/anim/clip_set.h"
 #include "asekit/anim/pose.h"
 #include "asekit/core/axes.h"
-#include "asekit/scene/load.h"
+#include "asekit/import/load.h"
 #include "test_paths.h"
 
 namespace asekit::anim {

@@ -9,7 +9,7 @@
 
 #include "asekit/anim/pose.h"
 #include "asekit/anim/vertex_anim.h"
-#include "asekit/scene/import_ase.h"
+#include "asekit/import/import_ase.h"
 #include "test_paths.h"
 
 namespace asekit::anim {

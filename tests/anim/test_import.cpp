@@ -4,7 +4,7 @@
 #include "asekit/anim/pose.h"
 #include "asekit/anim/sampling.h"
 #include "asekit/ase/document.h"
-#include "asekit/scene/import_ase.h"
+#include "asekit/import/import_ase.h"
 
 namespace asekit {
 void import_ase_animation(const ase::Document& doc, Scene& scene, Diagnostics& diags);

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "asekit/anim/pose.h"
-#include "asekit/scene/import_ase.h"
+#include "asekit/import/import_ase.h"
 #include "stretch_formula.h"
 #include "test_paths.h"
 

@@ -9,7 +9,7 @@
 #include "asekit/anim/time.h"
 #include "asekit/character/loaded.h"
 #include "asekit/core/file.h"
-#include "asekit/scene/load.h"
+#include "asekit/import/load.h"
 #include "character_test_util.h"
 #include "test_paths.h"
 

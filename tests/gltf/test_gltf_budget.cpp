@@ -9,7 +9,7 @@
 
 #include "asekit/ase/parser.h"
 #include "asekit/gltf/export.h"
-#include "asekit/scene/import_ase.h"
+#include "asekit/import/import_ase.h"
 
 namespace {
 

@@ -20,7 +20,7 @@
 #include "asekit/character/loaded.h"
 #include "asekit/core/file.h"
 #include "asekit/gltf/export_character.h"
-#include "asekit/scene/import_gltf.h"
+#include "asekit/import/import_gltf.h"
 #include "models.h"
 #include "test_paths.h"
 

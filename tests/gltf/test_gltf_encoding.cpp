@@ -9,7 +9,7 @@
 
 #include "asekit/core/file.h"
 #include "asekit/gltf/export.h"
-#include "asekit/scene/load.h"
+#include "asekit/import/load.h"
 
 namespace {
 

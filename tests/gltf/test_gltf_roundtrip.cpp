@@ -21,8 +21,8 @@
 #include "asekit/anim/vertex_anim.h"
 #include "asekit/core/file.h"
 #include "asekit/gltf/export.h"
-#include "asekit/scene/import_gltf.h"
-#include "asekit/scene/load.h"
+#include "asekit/import/import_gltf.h"
+#include "asekit/import/load.h"
 #include "models.h"
 #include "test_paths.h"
 

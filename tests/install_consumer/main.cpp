@@ -1,7 +1,7 @@
 // Loads a model through the installed library and prints its node count.
 #include <cstdio>
 
-#include "asekit/scene/import_ase.h"
+#include "asekit/import/import_ase.h"
 
 int main(int argc, char** argv) {
   if (argc != 2) return 2;

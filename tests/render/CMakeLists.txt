@@ -1,7 +1,7 @@
 # Render tests: golden images (tests/golden, docs/rendering.md) and checks that
 # need no goldens. Headless EGL; Mesa llvmpipe where there is no GPU.
 add_executable(test_render test_render.cpp test_skinning_gpu.cpp test_gltf_render.cpp)
-target_link_libraries(test_render PRIVATE asekit_render asekit_scene asekit_anim asekit_gltf GTest::gtest GTest::gtest_main)
+target_link_libraries(test_render PRIVATE asekit_render asekit_import asekit_anim asekit_gltf GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_render PRIVATE
   ASEKIT_CORPUS_DIR="${ASEKIT_CORPUS_DIR}"
   ASEKIT_FIXTURES_DIR="${CMAKE_SOURCE_DIR}/tests/fixtures"

@@ -15,8 +15,8 @@
 #include "asekit/core/file.h"
 #include "asekit/gltf/export.h"
 #include "asekit/render/offline.h"
-#include "asekit/scene/import_gltf.h"
-#include "asekit/scene/load.h"
+#include "asekit/import/import_gltf.h"
+#include "asekit/import/load.h"
 #include "test_paths.h"
 
 using namespace asekit;

@@ -13,7 +13,7 @@
 #include "asekit/anim/pose.h"
 #include "asekit/core/file.h"
 #include "asekit/render/offline.h"
-#include "asekit/scene/import_ase.h"
+#include "asekit/import/import_ase.h"
 #include "golden.h"
 #include "test_paths.h"
 

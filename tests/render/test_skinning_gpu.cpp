@@ -18,7 +18,7 @@
 #include "asekit/anim/pose.h"
 #include "asekit/anim/skinning.h"
 #include "asekit/render/offline.h"
-#include "asekit/scene/import_x.h"
+#include "asekit/import/import_x.h"
 #include "golden.h"
 #include "test_paths.h"
 

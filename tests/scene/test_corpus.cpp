@@ -9,7 +9,7 @@
 
 #include "asekit/ase/parser.h"
 #include "asekit/core/file.h"
-#include "asekit/scene/import_ase.h"
+#include "asekit/import/import_ase.h"
 #include "doc_builder.h"
 #include "test_paths.h"
 

@@ -11,7 +11,7 @@
 #include <random>
 
 #include "asekit/core/text.h"
-#include "asekit/scene/load.h"
+#include "asekit/import/load.h"
 #include "test_paths.h"
 
 namespace {

@@ -1,4 +1,4 @@
-// glTF importer (asekit/scene/import_gltf.h): small hand-written documents,
+// glTF importer (asekit/import/import_gltf.h): small hand-written documents,
 // one feature each, checked against values worked out by hand from the glTF
 // 2.0 spec; then malformed inputs, which must give diagnostics and no crash.
 #include <gtest/gtest.h>
@@ -16,8 +16,8 @@
 #include "asekit/anim/skinning.h"
 #include "asekit/core/axes.h"
 #include "asekit/core/file.h"
-#include "asekit/scene/import_gltf.h"
-#include "asekit/scene/load.h"
+#include "asekit/import/import_gltf.h"
+#include "asekit/import/load.h"
 #include "test_paths.h"
 
 namespace fs = std::filesystem;

@@ -5,7 +5,7 @@
 #include <limits>
 #include <set>
 
-#include "asekit/scene/import_ase.h"
+#include "asekit/import/import_ase.h"
 #include "doc_builder.h"
 
 namespace asekit {

@@ -1,4 +1,4 @@
-// Texture resolution (asekit/scene/resolve.h) on the fixtures in tests/fixtures/scene.
+// Texture resolution (asekit/import/resolve.h) on the fixtures in tests/fixtures/scene.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "asekit/scene/resolve.h"
+#include "asekit/import/resolve.h"
 #include "test_paths.h"
 
 namespace asekit {

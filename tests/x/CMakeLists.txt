@@ -2,4 +2,4 @@
 find_package(ZLIB REQUIRED)
 asekit_test(test_x
   SOURCES test_x_parser.cpp test_x_robustness.cpp test_x_corpus.cpp test_skinning.cpp test_x_fast_path.cpp test_x_time_alpha.cpp
-  DEPS asekit_x asekit_scene asekit_anim ZLIB::ZLIB)
+  DEPS asekit_x asekit_import asekit_anim ZLIB::ZLIB)

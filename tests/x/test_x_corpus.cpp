@@ -11,7 +11,7 @@
 #include "asekit/anim/pose.h"
 #include "asekit/anim/sampling.h"
 #include "asekit/anim/skinning.h"
-#include "asekit/scene/import_x.h"
+#include "asekit/import/import_x.h"
 #include "x_test_util.h"
 
 namespace asekit::test {

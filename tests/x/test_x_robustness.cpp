@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-#include "asekit/scene/import_x.h"
+#include "asekit/import/import_x.h"
 #include "x_test_util.h"
 
 namespace asekit::test {

@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <string>
 
-#include "asekit/scene/import_x.h"
-#include "asekit/scene/load.h"
+#include "asekit/import/import_x.h"
+#include "asekit/import/load.h"
 #include "test_paths.h"
 #include "x_test_util.h"
 

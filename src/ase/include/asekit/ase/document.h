@@ -4,7 +4,7 @@
 // convention (right-handed, Z up, row vectors, world-space vertices, object-space
 // normals, ticks for time). It performs NO coordinate conversion, NO index
 // validation against other lists, NO render-data building: that is import's job
-// (asekit/scene/import_ase.h). `has_*` flags say whether a keyword was present.
+// (asekit/import/import_ase.h). `has_*` flags say whether a keyword was present.
 //
 // Lists keep the index written on each entry (`index`) and its source position,
 // so that import can match faces to texture faces and normals by index and

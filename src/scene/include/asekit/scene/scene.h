@@ -1,7 +1,7 @@
 // asekit/scene/scene.h — the render-ready, format-neutral scene.
 //
 // A Scene is what every consumer (animation, renderer, exporters, the CLI) reads.
-// It is built by an importer (asekit/scene/import_ase.h) and is immutable after
+// It is built by an importer (asekit/import/import_ase.h) and is immutable after
 // that; many model instances may share one Scene (the lecture's clone source).
 //
 // Conventions:
@@ -51,7 +51,7 @@ struct TimeInfo {
   double tick_to_seconds(double tick) const { return tick / ticks_per_second(); }
 };
 
-// Which spelling of a texture path found the file (asekit/scene/resolve.h).
+// Which spelling of a texture path found the file (asekit/import/resolve.h).
 enum class TextureMatch : std::uint8_t { kNotFound, kDecodedName, kRawBytes };
 const char* to_string(TextureMatch m);  // "none", "decoded-name", "raw-bytes"
 

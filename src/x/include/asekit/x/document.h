@@ -5,7 +5,7 @@
 // faces, UV origin at the top left, ticks for time). It performs NO coordinate
 // conversion, NO index validation across objects (face → vertex, skin weight →
 // vertex), NO reference resolution beyond recording the names written, and NO
-// render-data building: that is import's job (asekit/scene/import_x.h).
+// render-data building: that is import's job (asekit/import/import_x.h).
 //
 // Storage is flat and non-recursive: frames form a tree through `parent`
 // indices (parents always precede children), meshes point at their frame.

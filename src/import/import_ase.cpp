@@ -1,5 +1,5 @@
-// ase::Document → Scene (asekit/scene/import_ase.h).
-#include "asekit/scene/import_ase.h"
+// ase::Document → Scene (asekit/import/import_ase.h).
+#include "asekit/import/import_ase.h"
 
 #include <algorithm>
 #include <bit>
@@ -12,7 +12,7 @@
 
 #include "asekit/ase/parser.h"
 #include "asekit/core/file.h"
-#include "asekit/scene/resolve.h"
+#include "asekit/import/resolve.h"
 #include "import_animation.h"
 #include "text_import.h"
 

@@ -1,9 +1,10 @@
-#include "asekit/scene/load.h"
+#include "asekit/import/load.h"
 
 #include "asekit/ase/parser.h"
 #include "asekit/core/file.h"
-#include "asekit/scene/import_gltf.h"
-#include "asekit/scene/import_x.h"
+#include "asekit/import/import_ase.h"
+#include "asekit/import/import_gltf.h"
+#include "asekit/import/import_x.h"
 #include "asekit/x/parser.h"
 
 namespace asekit {

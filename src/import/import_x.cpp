@@ -1,5 +1,5 @@
-// x::Document → Scene (asekit/scene/import_x.h).
-#include "asekit/scene/import_x.h"
+// x::Document → Scene (asekit/import/import_x.h).
+#include "asekit/import/import_x.h"
 
 #include <algorithm>
 #include <bit>
@@ -11,7 +11,7 @@
 
 #include "asekit/core/axes.h"
 #include "asekit/core/file.h"
-#include "asekit/scene/resolve.h"
+#include "asekit/import/resolve.h"
 #include "asekit/x/parser.h"
 #include "text_import.h"
 

@@ -1,4 +1,4 @@
-// asekit/scene/load.h — reading a model file of any supported format.
+// asekit/import/load.h — reading a model file of any supported format.
 //
 // load_model_file() maps the file once, detects the format by CONTENT (never by
 // extension, docs/cli.md), parses it and imports it into a Scene. It returns
@@ -16,7 +16,7 @@
 #include <string_view>
 
 #include "asekit/core/diagnostics.h"
-#include "asekit/scene/import_ase.h"
+#include "asekit/import/options.h"
 #include "asekit/scene/scene.h"
 
 namespace asekit {
@@ -25,7 +25,7 @@ enum class ModelFormat : std::uint8_t { kUnknown, kAse, kX, kGltf };
 const char* to_string(ModelFormat f);  // "unknown", "ase", "x", "gltf"
 
 // By content: an X header ("xof 03.."), ASE text (asekit/ase/parser.h
-// looks_like_ase), else glTF (asekit/scene/import_gltf.h looks_like_gltf: GLB
+// looks_like_ase), else glTF (asekit/import/import_gltf.h looks_like_gltf: GLB
 // magic, or a JSON object naming "asset").
 ModelFormat detect_model_format(std::string_view bytes);
 

@@ -1,7 +1,7 @@
-// glTF 2.0 (.gltf / .glb) → Scene (asekit/scene/import_gltf.h). The JSON is
+// glTF 2.0 (.gltf / .glb) → Scene (asekit/import/import_gltf.h). The JSON is
 // read with nlohmann-json after a depth check (its parser recurses); every
 // number taken from it is checked before it sizes or indexes anything.
-#include "asekit/scene/import_gltf.h"
+#include "asekit/import/import_gltf.h"
 
 #include <algorithm>
 #include <array>
@@ -20,7 +20,7 @@
 #include "asekit/core/axes.h"
 #include "asekit/core/file.h"
 #include "asekit/core/text.h"
-#include "asekit/scene/resolve.h"
+#include "asekit/import/resolve.h"
 
 namespace asekit {
 namespace {

@@ -1,5 +1,5 @@
-// Texture path resolution (asekit/scene/resolve.h).
-#include "asekit/scene/resolve.h"
+// Texture path resolution (asekit/import/resolve.h).
+#include "asekit/import/resolve.h"
 
 #include <algorithm>
 #include <filesystem>

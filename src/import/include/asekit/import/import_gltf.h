@@ -1,4 +1,4 @@
-// asekit/scene/import_gltf.h — glTF 2.0 (.gltf + buffers, or .glb) → Scene.
+// asekit/import/import_gltf.h — glTF 2.0 (.gltf + buffers, or .glb) → Scene.
 //
 // The glTF "document" is the JSON (read with nlohmann-json) plus its buffers;
 // this importer is the only code that knows both it and the Scene. It reads
@@ -8,7 +8,7 @@
 // What it does:
 //   - buffers: the GLB BIN chunk, data: URIs (base64), or files next to the
 //     model (relative URIs only, percent-decoded, never outside the model's
-//     folder — the same rule as asekit/scene/resolve.h); every accessor and
+//     folder — the same rule as asekit/import/resolve.h); every accessor and
 //     bufferView is checked against the bytes present before it is read
 //     (offset, stride, count · element size, sparse indices); a bad one is an
 //     error at its JSON path and the primitive / channel using it is dropped;
@@ -77,7 +77,7 @@
 #include <string_view>
 
 #include "asekit/core/diagnostics.h"
-#include "asekit/scene/import_ase.h"
+#include "asekit/import/options.h"
 #include "asekit/scene/scene.h"
 
 namespace asekit {

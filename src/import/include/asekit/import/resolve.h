@@ -1,4 +1,4 @@
-// asekit/scene/resolve.h — finding the texture file a model names.
+// asekit/import/resolve.h — finding the texture file a model names.
 //
 // Real files name textures as absolute Windows paths ("d:\wpsd\wmong.jpg"),
 // "//base/..." or "\\base\..." paths, "None", mangled bytes, or with a case that

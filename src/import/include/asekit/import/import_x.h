@@ -1,4 +1,4 @@
-// asekit/scene/import_x.h — x::Document → Scene.
+// asekit/import/import_x.h — x::Document → Scene.
 //
 // The only code that knows both the X document and the Scene; it never modifies
 // the document. What it does (docs: ../shared/docs/x-format.md):
@@ -35,7 +35,7 @@
 //     power → shine = clamp(power / 100, 0, 1) (the glossiness scale of ASE's
 //     MATERIAL_SHINE), shine_strength = 1 when power > 0 and specular is not
 //     black; specular; emissive → Material::emissive. TextureFilename → a
-//     "diffuse" TextureMap resolved with asekit/scene/resolve.h (warning
+//     "diffuse" TextureMap resolved with asekit/import/resolve.h (warning
 //     "scene.texture-not-found" once per path). Face material indexes: a list
 //     shorter than the faces repeats its last entry (one entry = whole mesh);
 //     out of range → error "scene.material-index", no material.
@@ -63,7 +63,7 @@
 #include <string>
 
 #include "asekit/core/diagnostics.h"
-#include "asekit/scene/import_ase.h"  // ImportOptions
+#include "asekit/import/options.h"
 #include "asekit/scene/scene.h"
 #include "asekit/x/document.h"
 

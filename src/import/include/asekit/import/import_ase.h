@@ -1,4 +1,4 @@
-// asekit/scene/import_ase.h — ase::Document → Scene.
+// asekit/import/import_ase.h — ase::Document → Scene.
 //
 // The only code that knows both the ASE document and the Scene. It never
 // modifies the document. What it does (docs/ase-format.md has the facts):
@@ -13,7 +13,7 @@
 //   - faces with out-of-range vertex indices: error "scene.face-index" at the
 //     face, face dropped; out-of-range texture / colour indices: error at the
 //     tface, that face's UVs (colours) set to 0 and kept;
-//   - materials with texture paths resolved (asekit/scene/resolve.h);
+//   - materials with texture paths resolved (asekit/import/resolve.h);
 //   - every string converted to UTF-8 at the end, from the code page chosen
 //     once for the whole file (text_import.h, docs/encodings.md): warning
 //     "scene.encoding" for each string with bytes that do not convert;
@@ -69,6 +69,7 @@
 
 #include "asekit/ase/document.h"
 #include "asekit/core/diagnostics.h"
+#include "asekit/import/options.h"
 #include "asekit/scene/scene.h"
 
 namespace asekit {
@@ -76,25 +77,9 @@ namespace asekit {
 // Aspect ratio (width / height) used to derive Camera::fov_y from CAMERA_FOV.
 inline constexpr float kAseCameraAspect = 4.f / 3.f;
 
-struct ImportOptions {
-  Axes axes = Axes::kMax;
-  // load_model_file() only: ignore `axes` and keep the file's own convention
-  // (max for ASE, d3d for X, gl for glTF), as the CLI does without --axes.
-  bool axes_from_format = false;
-  std::string model_path;                 // the file's path, for resolving textures
-  std::vector<std::string> search_paths;  // extra folders for textures (never read outside these and the model's folder)
-  // The code page of the file's strings (an iconv name, e.g. "CP949"); empty:
-  // detected (docs/encodings.md). Ignored for UTF-16 / BOM files and glTF.
-  std::string encoding;
-  bool resolve_textures = true;
-  // X only: ticks per second for every key, overriding AnimTicksPerSecond and
-  // the frame-keyed rule (docs/x-notes.md "Time"); 0 = from the file.
-  double ticks_per_second = 0.0;
-};
-
 Scene import_ase(const ase::Document& doc, const ImportOptions& options, Diagnostics& diags);
 
-// Convenience: read, parse and import a file (asekit/scene/load.h has the
+// Convenience: read, parse and import a file (asekit/import/load.h has the
 // format-detecting version). Returns false (with a diagnostic) when the file
 // cannot be read or is not ASE. Parse errors do not make it fail: what could be
 // kept is returned.
