@@ -3,6 +3,15 @@
 // (python3 ../shared/tools/gen_ase.py --size-mb 50 --seed 1 -o /tmp/synth_50mb.ase,
 // or $ASEKIT_SYNTH_50MB). Reports ns per node per evaluation and heap
 // allocations per evaluated frame (global operator new is counted here).
+//
+// The character runtime's speed targets (issue 14), one case each:
+//   one clip per node            BM_AnimatorOneClip1000      ns_per_node <= 20
+//   two-clip crossfade           BM_AnimatorCrossfade1000    <= 2 x one clip
+//   clip + masked layer          BM_AnimatorLayer1000        <= 2.5 x one clip
+//   CPU skinning, positions      BM_SkinTinyPositions        >= 150 M vertices/s (one core)
+//   CPU skinning, with normals   BM_SkinTinyNormals          >= 100 M vertices/s (one core)
+//   1000 tiny.x animators        BM_CrowdTiny1000/2          <= 10 ms per frame on 2 threads
+// The classic Model / Instance path (PoseJob alone) is BM_PoseMotionCapture1000.
 #include <benchmark/benchmark.h>
 
 #include <atomic>
@@ -10,11 +19,14 @@
 #include <cstdlib>
 #include <memory>
 #include <new>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "asekit/anim/animator.h"
 #include "asekit/anim/crowd.h"
 #include "asekit/anim/model.h"
+#include "asekit/anim/skinning.h"
 #include "asekit/scene/load.h"
 #include "asekit/scene/import_ase.h"
 
@@ -208,6 +220,49 @@ void BM_CrowdTiny1000(benchmark::State& state) {
   state.counters["nodes"] = static_cast<double>(set->node_count());
 }
 BENCHMARK(BM_CrowdTiny1000)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// CPU skinning of tiny.x's mesh (one thread) at its clip's pose at 0.5 s:
+// items_per_second is vertices per second.
+void run_skinning(benchmark::State& state, bool normals) {
+  static const auto scene = load_scene(std::string(ASEKIT_CORPUS_DIR) + "/directx-sdk/Media/Tiny/tiny.x");
+  if (!scene || scene->skins.empty()) {
+    state.SkipWithError("tiny.x not found");
+    return;
+  }
+  const Skin& skin = scene->skins[0];
+  const Mesh& mesh = scene->meshes[skin.mesh];
+  const Clip* clip = scene->animation.clips.empty() ? nullptr : &scene->animation.clips[0];
+  const auto bindings = anim::PoseBindings::build(*scene, clip);
+  std::vector<Mat4> locals(scene->nodes.size()), worlds(scene->nodes.size()), palette(skin.joints.size());
+  anim::PoseJob{scene.get(), clip, &bindings, 0.5, {}, locals, worlds}.Run();
+  anim::SkinPaletteJob{&skin, worlds, palette, {}}.Run();
+  std::vector<Vec3> out(mesh.positions.size()), out_normals(mesh.positions.size());
+  const anim::SkinningJob job{palette,
+                              {},
+                              skin.joint_indices,
+                              skin.joint_weights,
+                              mesh.positions,
+                              normals ? std::span<const Vec3>(mesh.normals) : std::span<const Vec3>(),
+                              out,
+                              normals ? std::span<Vec3>(out_normals) : std::span<Vec3>()};
+  if (!job.Validate()) {
+    state.SkipWithError("tiny.x's skin does not fit the skinning job");
+    return;
+  }
+  for (auto _ : state) {
+    job.Run();
+    benchmark::DoNotOptimize(out.data());
+    benchmark::DoNotOptimize(out_normals.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(out.size()));
+  state.counters["vertices"] = static_cast<double>(out.size());
+}
+
+void BM_SkinTinyPositions(benchmark::State& state) { run_skinning(state, false); }
+void BM_SkinTinyNormals(benchmark::State& state) { run_skinning(state, true); }
+BENCHMARK(BM_SkinTinyPositions);
+BENCHMARK(BM_SkinTinyNormals);
 
 }  // namespace
 
