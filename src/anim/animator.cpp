@@ -124,6 +124,13 @@ void Animator::sample(Playing& p, std::span<NodeTransform> out) const {
 }
 
 void Animator::evaluate() {
+  const bool layered = std::any_of(layers_.begin(), layers_.end(),
+                                   [](const Layer& l) { return l.play.clip >= 0 && l.weight > 0.f; });
+  if (base_.clip >= 0 && target_.clip < 0 && !layered) {
+    // One clip: sampling and composing in one pass, the same results as below.
+    set_->sample_pose(static_cast<std::size_t>(base_.clip), base_.time_s, pose_, locals_, worlds_, base_.cache);
+    return;
+  }
   if (base_.clip >= 0) {
     sample(base_, pose_);
   } else {

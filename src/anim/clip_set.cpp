@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "asekit/core/axes.h"
+#include "pose_eval.h"
 
 namespace asekit::anim {
 
@@ -236,11 +237,77 @@ static Vec3 in_place_delta(const Mat4& bind, const Vec3& moved_local, const Vec3
   return -transform_dir(glm::inverse(bind), ground);
 }
 
+// The root's translation (Max convention) with its ground-plane motion since the
+// clip's first frame `start` removed; `bind` is the root's parent's bind world.
+static Vec3 in_place_translation(const Scene& model, const Mat4& bind, const Vec3& t, const Vec3& start) {
+  return t + in_place_delta(to_max_matrix(model.axes, bind), t - start, Vec3(0.f, 0.f, 1.f));
+}
+
 void ClipSet::apply_root_motion(std::size_t clip, std::span<NodeTransform> pose) const {
   if (clip >= views_.size() || views_[clip].root_motion != RootMotion::kInPlace || root_node_ < 0) return;
   if (pose.size() < model_->nodes.size() || !pose[root_node_].animated) return;
   Vec3& t = pose[root_node_].translation;
-  t += in_place_delta(to_max_matrix(model_->axes, root_bind_), t - bound_[clip].root_start_max, Vec3(0.f, 0.f, 1.f));
+  t = in_place_translation(*model_, root_bind_, t, bound_[clip].root_start_max);
+}
+
+bool ClipSet::sample_pose(std::size_t clip, double clip_time_s, std::span<NodeTransform> out,
+                          std::span<Mat4> locals, std::span<Mat4> worlds, std::span<std::uint32_t> cache) const {
+  if (clip >= bound_.size() || !std::isfinite(clip_time_s)) return false;
+  const Bound& b = bound_[clip];
+  const LocalPoseJob check{model_.get(), b.clip, &b.bindings, views_[clip].source_time_s(clip_time_s),
+                           cache, model_rest_, out};
+  const std::size_t n = model_->nodes.size();
+  if (!check.Validate() || locals.size() < n || worlds.size() < n) return false;
+  const auto& nodes = model_->nodes;
+  const auto t = static_cast<float>(check.time_s);
+  const detail::AxesMap* convert = detail::axes_map(model_->axes);
+  const std::int32_t in_place_root = views_[clip].root_motion == RootMotion::kInPlace ? root_node_ : -1;
+  std::uint32_t* hints = cache.empty() ? nullptr : cache.data();
+  const PoseBindings& pb = b.bindings;
+  // The bindings' steps follow order() (both come from the model's Scene::order).
+  for (const PoseBindings::Step& step : pb.steps_) {
+    const std::int32_t i = step.node;
+    // ComposeJob's parent: none for a root or a node that is its own parent.
+    const Mat4* parent = step.parent >= 0 && step.parent != i ? &worlds[step.parent] : nullptr;
+    if (step.plan < 0) {
+      const TransformParts& r = model_rest_[i];
+      out[i] = NodeTransform{r.position, r.rotation, r.scale, r.scale_axis, false};
+      locals[i] = nodes[i].local;
+      // A fixed world is ComposeJob's arithmetic, done once (PoseBindings::build).
+      if (step.fixed_world >= 0) {
+        worlds[i] = pb.fixed_worlds_[step.fixed_world];
+      } else {
+        detail::set_world(parent, locals[i], step.affine_local, worlds[i]);
+      }
+      continue;
+    }
+    const PoseBindings::TrackPlan& plan = pb.plans_[step.plan];
+    const NodeTracks& nt = b.clip->tracks[plan.track];
+    std::uint32_t* h = hints ? hints + 4 * static_cast<std::size_t>(plan.track) : nullptr;
+    NodeTransform& x = out[i];
+    x.translation = plan.position == PoseBindings::Source::kFixed ? plan.fixed_position
+                                                    : detail::evaluate(plan.position, nt.position, t, h ? h + 0 : nullptr);
+    x.rotation = plan.rotation == PoseBindings::Source::kFixed ? plan.fixed_rotation
+                                                 : detail::evaluate(plan.rotation, nt.rotation, t, h ? h + 1 : nullptr);
+    x.scale = plan.scale == PoseBindings::Source::kFixed ? plan.fixed_scale
+                                           : detail::evaluate(plan.scale, nt.scale, t, h ? h + 2 : nullptr);
+    x.scale_axis = plan.scale_axis == PoseBindings::Source::kFixed
+                       ? plan.fixed_scale_axis
+                       : detail::evaluate(plan.scale_axis, nt.scale_axis, t, h ? h + 3 : nullptr);
+    x.animated = true;
+    if (i == in_place_root) x.translation = in_place_translation(*model_, root_bind_, x.translation, b.root_start_max);
+    Vec3 tr = x.translation, s = x.scale;
+    Quat r = x.rotation, sa = x.scale_axis;
+    if (convert) tr = convert->point(tr), r = convert->rotation(r), s = convert->scale(s), sa = convert->rotation(sa);
+    if (detail::has_scale_axis(sa)) {
+      const detail::SrRows rows =
+          detail::stretched_rows(r, plan.fixed_stretch ? plan.stretch : detail::stretch_matrix(s, sa));
+      detail::compose_rows_world(rows, tr, parent, locals[i], worlds[i]);
+    } else {
+      detail::compose_srt_world(tr, r, s, parent, locals[i], worlds[i]);
+    }
+  }
+  return true;
 }
 
 void ClipSet::apply_root_motion(std::size_t clip, std::span<Mat4> locals, std::span<Mat4> worlds) const {

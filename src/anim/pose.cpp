@@ -2,117 +2,22 @@
 
 #include <algorithm>
 #include <cmath>
-#include <type_traits>
 
-#include "asekit/anim/sampling.h"
-#include "asekit/core/axes.h"
-#include "track_eval.h"
+#include "pose_eval.h"
 
 namespace asekit::anim {
 
 namespace {
 
 using Source = PoseBindings::Source;
-
-// world = parent * local when local's last row-vector column is (0,0,0,1): the
-// same sums in the same order as glm's 4x4 product, without the terms that
-// multiply those zeros.
-// `out` must not alias `parent` or `local`.
-[[gnu::always_inline]] inline void mul_affine(const Mat4& parent, const Mat4& local, Mat4& out) {
-  for (int j = 0; j < 3; ++j) out[j] = parent[0] * local[j][0] + parent[1] * local[j][1] + parent[2] * local[j][2];
-  out[3] = parent[0] * local[3][0] + parent[1] * local[3][1] + parent[2] * local[3][2] + parent[3];
-}
-
-[[gnu::always_inline]] inline void compose_world(const Mat4& parent, const Mat4& local, bool affine_local,
-                                                 Mat4& out) {
-  if (affine_local) {
-    mul_affine(parent, local, out);
-  } else {
-    out = parent * local;
-  }
-}
-
-// worlds[i] from its parent's world (null: a root, or a parent outside the
-// node list, which the importer never writes). With the file-order fallback a
-// parent listed after its child contributes the world this buffer held before.
-[[gnu::always_inline]] inline void set_world(const Mat4* parent, const Mat4& local, bool affine_local, Mat4& out) {
-  if (parent) {
-    compose_world(*parent, local, affine_local, out);
-  } else {
-    out = local;
-  }
-}
-
-// locals[i] = compose_srt(p, r, s) and worlds[i] = parent * locals[i] (the
-// same sums as mul_affine), from the entries while they are in registers:
-// storing a matrix and reading it back as vectors stalls on store forwarding.
-// A null parent makes the world the local.
-[[gnu::always_inline]] inline void compose_srt_world(const Vec3& p, const Quat& r, const Vec3& s, const Mat4* parent,
-                                                     Mat4& local, Mat4& world) {
-  const detail::SrRows a = detail::sr_rows(r, s);
-  for (int j = 0; j < 3; ++j) {
-    for (int k = 0; k < 3; ++k) local[j][k] = a.m[j][k];
-    local[j][3] = 0.f;
-  }
-  local[3] = Vec4(p, 1.f);
-  if (!parent) {
-    world = local;
-    return;
-  }
-  const Mat4& q = *parent;
-  for (int j = 0; j < 3; ++j) world[j] = q[0] * a.m[j][0] + q[1] * a.m[j][1] + q[2] * a.m[j][2];
-  world[3] = q[0] * p.x + q[1] * p.y + q[2] * p.z + q[3];
-}
-
-bool is_affine(const Mat4& m) { return m[0][3] == 0.f && m[1][3] == 0.f && m[2][3] == 0.f && m[3][3] == 1.f; }
-
-// convert_matrix(axes, compose(p, r, s, sa)) without touching the matrix: the
-// basis change C is a signed permutation, so it maps the parts instead. A
-// point (and the translation) maps like convert_point; scale factors follow
-// the same permutation (the signs cancel in C⁻¹·diag(s)·C); a rotation keeps
-// its angle and turns its axis like a point, negated when C mirrors (det −1),
-// which is the same for the quaternion's vector part.
-struct AxesMap {
-  int source[3];  // component r of the image is sign[r] times component source[r]
-  float sign[3];
-  float det;
-
-  explicit AxesMap(Axes axes) {
-    glm::mat3 images;
-    for (int k = 0; k < 3; ++k) {
-      Vec3 unit(0.f);
-      unit[k] = 1.f;
-      images[k] = convert_point(axes, unit);
-      for (int r = 0; r < 3; ++r)
-        if (images[k][r] != 0.f) source[r] = k, sign[r] = images[k][r];
-    }
-    det = glm::determinant(images);
-  }
-
-  // Indexing through a pointer: glm's operator[] is a switch on the index.
-  Vec3 point(const Vec3& v) const {
-    const float* c = &v.x;
-    return {sign[0] * c[source[0]], sign[1] * c[source[1]], sign[2] * c[source[2]]};
-  }
-  Vec3 scale(const Vec3& s) const {
-    const float* c = &s.x;
-    return {c[source[0]], c[source[1]], c[source[2]]};
-  }
-  Quat rotation(const Quat& q) const {
-    const Vec3 axis = point(Vec3(q.x, q.y, q.z)) * det;
-    return Quat(q.w, axis.x, axis.y, axis.z);
-  }
-};
-
-const AxesMap* axes_map(Axes axes) {
-  static const AxesMap kD3D(Axes::kD3D), kGL(Axes::kGL);
-  switch (axes) {
-    case Axes::kMax: return nullptr;
-    case Axes::kD3D: return &kD3D;
-    case Axes::kGL: return &kGL;
-  }
-  return nullptr;
-}
+using detail::axes_map;
+using detail::AxesMap;
+using detail::compose_rows_world;
+using detail::compose_srt_world;
+using detail::compose_world;
+using detail::evaluate;
+using detail::is_affine;
+using detail::set_world;
 
 // All keys bitwise equal, so sampled / linear / step interpolation returns that key.
 template <class T>
@@ -132,29 +37,6 @@ Source plan_component(const Track& tr, const Value& rest, Value& fixed) {
     return Source::kFixed;
   }
   return tr.interp == Interp::kSampled || tr.interp == Interp::kLinear ? Source::kInterpolated : Source::kGeneral;
-}
-
-// sample() for a kSampled / kLinear track with at least two keys, inline.
-template <class Track>
-auto interpolate(const Track& tr, float t, std::uint32_t* hint) {
-  const float* times = tr.times_s.data();
-  const auto n = static_cast<std::uint32_t>(tr.times_s.size());
-  if (t <= times[0]) return tr.values[0];
-  if (t >= times[n - 1]) return tr.values[n - 1];
-  const std::uint32_t i = detail::find_segment(times, n, t, hint);
-  const float t0 = times[i], t1 = times[i + 1];
-  const float u = tr.interp == Interp::kSampled ? detail::sampled_u(t0, t1, tr.step_s, t) : (t - t0) / (t1 - t0);
-  if constexpr (std::is_same_v<Track, QuatTrack>) {
-    return detail::slerp_shortest(tr.values[i], tr.values[i + 1], u);
-  } else {
-    return glm::mix(tr.values[i], tr.values[i + 1], u);
-  }
-}
-
-// A component that is not Source::kFixed.
-template <class Track>
-auto evaluate(Source source, const Track& tr, float t, std::uint32_t* hint) {
-  return source == Source::kInterpolated ? interpolate(tr, t, hint) : sample(tr, t, hint);
 }
 
 }  // namespace
@@ -253,6 +135,14 @@ PoseBindings PoseBindings::build_impl(const Scene& scene, const Clip* clip, std:
       plan.rotation = plan_component(nt.rotation, rest.rotation, plan.fixed_rotation);
       plan.scale = plan_component(nt.scale, rest.scale, plan.fixed_scale);
       plan.scale_axis = plan_component(nt.scale_axis, rest.scale_axis, plan.fixed_scale_axis);
+      if (plan.scale == Source::kFixed && plan.scale_axis == Source::kFixed) {
+        // In the scene's axes, as Run() converts the components before composing.
+        const AxesMap* convert = axes_map(scene.axes);
+        const Vec3 s = convert ? convert->scale(plan.fixed_scale) : plan.fixed_scale;
+        const Quat sa = convert ? convert->rotation(plan.fixed_scale_axis) : plan.fixed_scale_axis;
+        plan.fixed_stretch = detail::has_scale_axis(sa);
+        if (plan.fixed_stretch) plan.stretch = detail::stretch_matrix(s, sa);
+      }
       step.plan = static_cast<std::int32_t>(b.plans_.size());
       step.affine_local = !self_parent;  // S·R·T; axis conversion keeps the last column
       b.plans_.push_back(plan);
@@ -317,9 +207,12 @@ bool PoseJob::Run() const {
     Quat sa = plan.scale_axis == Source::kFixed ? plan.fixed_scale_axis
                                                 : evaluate(plan.scale_axis, nt.scale_axis, t, h ? h + 3 : nullptr);
     if (convert) p = convert->point(p), r = convert->rotation(r), s = convert->scale(s), sa = convert->rotation(sa);
-    if (detail::has_scale_axis(sa)) {
+    if (detail::has_scale_axis(sa) && !step.affine_local) {  // its own parent (bad input)
       locals[i] = compose_local(p, r, s, sa);
-      set_world(parent, locals[i], step.affine_local, worlds[i]);
+      set_world(parent, locals[i], false, worlds[i]);
+    } else if (detail::has_scale_axis(sa)) {
+      const detail::SrRows a = detail::stretched_rows(r, plan.fixed_stretch ? plan.stretch : detail::stretch_matrix(s, sa));
+      compose_rows_world(a, p, parent, locals[i], worlds[i]);
     } else if (!step.affine_local) {  // its own parent (bad input): the product needs a temporary
       locals[i] = detail::compose_srt(p, r, s);
       set_world(parent, locals[i], false, worlds[i]);
@@ -394,8 +287,7 @@ bool ComposeJob::Run() const {
     Quat r = x.rotation, sa = x.scale_axis;
     if (convert) tr = convert->point(tr), r = convert->rotation(r), s = convert->scale(s), sa = convert->rotation(sa);
     if (detail::has_scale_axis(sa)) {
-      locals[i] = compose_local(tr, r, s, sa);
-      set_world(parent, locals[i], true, worlds[i]);
+      compose_rows_world(detail::stretched_rows(r, detail::stretch_matrix(s, sa)), tr, parent, locals[i], worlds[i]);
     } else {
       compose_srt_world(tr, r, s, parent, locals[i], worlds[i]);
     }

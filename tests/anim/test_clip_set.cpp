@@ -11,6 +11,7 @@
 #include <tuple>
 #include <vector>
 
+#include "anim_scenes.h"
 #include "asekit/anim/clip_set.h"
 #include "asekit/anim/pose.h"
 #include "asekit/core/axes.h"
@@ -208,6 +209,82 @@ TEST(ClipSet, InPlaceHoldsGroundPlaneKeepsHeight) {
   }
 }
 
+// blend_scene with a track on Shear too: rotation only, so its scale and scale
+// axis (a stretch along turned axes) are fixed for the whole clip.
+Scene stretch_scene(Axes axes) {
+  Scene s = test_scenes::blend_scene();
+  const std::int32_t shear = s.find_node("Shear");
+  const TransformParts rest = decompose(s.nodes[shear].local);
+  EXPECT_TRUE(rest.scale_axis != Quat(1, 0, 0, 0)) << "the fixture's shear needs a scale axis";
+  for (Clip& c : s.animation.clips) {
+    NodeTracks nt;
+    nt.node = shear;
+    nt.rest_position = rest.position, nt.rest_rotation = rest.rotation;
+    nt.rest_scale = rest.scale, nt.rest_scale_axis = rest.scale_axis;
+    nt.rotation.interp = Interp::kLinear;
+    nt.rotation.times_s = {0, 2};
+    nt.rotation.values = {rest.rotation, quat_from_axis_angle({0, 1, 1}, 0.9f) * rest.rotation};
+    c.tracks.push_back(nt);
+  }
+  s.axes = axes;
+  for (Node& n : s.nodes) n.local = convert_matrix(axes, n.local), n.world = convert_matrix(axes, n.world);
+  return s;
+}
+
+void expect_same_pose(const ClipSet& set, std::size_t clip, double t) {
+  const std::size_t n = set.node_count();
+  std::vector<NodeTransform> p1(n), p2(n);
+  std::vector<Mat4> l1(n), w1(n), l2(n), w2(n);
+  ASSERT_TRUE(set.sample_pose(clip, t, p1, l1, w1));
+  ASSERT_TRUE(set.sample_local(clip, t, p2));
+  ASSERT_TRUE((ComposeJob{&set.model(), set.order(), p2, l2, w2}.Run()));
+  for (std::size_t i = 0; i < n; ++i) {
+    SCOPED_TRACE(testing::Message() << "clip " << clip << " t " << t << " node " << i);
+    EXPECT_EQ(p1[i].translation, p2[i].translation);
+    EXPECT_EQ(p1[i].rotation, p2[i].rotation);
+    EXPECT_EQ(p1[i].scale, p2[i].scale);
+    EXPECT_EQ(p1[i].scale_axis, p2[i].scale_axis);
+    EXPECT_EQ(p1[i].animated, p2[i].animated);
+    EXPECT_EQ(l1[i], l2[i]);
+    EXPECT_EQ(w1[i], w2[i]);
+  }
+}
+
+// The one-pass sample_pose is sample_local then ComposeJob, bit for bit: every
+// axes convention, root motion kept and in place, mirrored, stretched (animated and
+// fixed) and sheared nodes, and a node that is its own parent (bad input).
+TEST(ClipSet, SamplePoseEqualsSampleLocalThenCompose) {
+  for (const Axes axes : {Axes::kMax, Axes::kD3D, Axes::kGL}) {
+    for (const bool self_parent : {false, true}) {
+      Scene s = stretch_scene(axes);
+      if (self_parent) s.nodes[s.find_node("Hand")].parent = s.find_node("Hand");
+      auto model = std::make_shared<const Scene>(std::move(s));
+      std::vector<ClipView> views(3);
+      for (std::size_t c = 0; c < views.size(); ++c) views[c].source = 0, views[c].source_clip = c % 2, views[c].end_s = 2;
+      views[2].root_motion = RootMotion::kInPlace;
+      auto set = ClipSet::create(model, {ClipSet::Source{model, {}}}, views, -1);
+      ASSERT_TRUE(set);
+      for (std::size_t c = 0; c < views.size(); ++c)
+        for (double t : {0.0, 0.3, 1.0, 1.7, 2.0}) expect_same_pose(*set, c, t);
+    }
+  }
+}
+
+TEST(ClipSet, SamplePoseRejectsBadInput) {
+  auto model = std::make_shared<const Scene>(model_scene());
+  auto set = ClipSet::from_scene(model);
+  std::vector<NodeTransform> p(3);
+  std::vector<Mat4> l(3), w(3);
+  std::vector<std::uint32_t> short_cache(1);
+  EXPECT_TRUE(set->sample_pose(0, 0.5, p, l, w));
+  EXPECT_FALSE(set->sample_pose(1, 0.5, p, l, w));
+  EXPECT_FALSE(set->sample_pose(0, std::nan(""), p, l, w));
+  EXPECT_FALSE(set->sample_pose(0, 0.5, std::span<NodeTransform>(p).first(2), l, w));
+  EXPECT_FALSE(set->sample_pose(0, 0.5, p, std::span<Mat4>(l).first(2), w));
+  EXPECT_FALSE(set->sample_pose(0, 0.5, p, l, std::span<Mat4>(w).first(2)));
+  EXPECT_FALSE(set->sample_pose(0, 0.5, p, l, w, short_cache));
+}
+
 // ---- fire_events ----
 
 struct Fired {
@@ -368,6 +445,31 @@ TEST(ClipSetCorpus, AnimationSourceOntoModelByName) {
     }
   }
   EXPECT_GT(compared, 50u);
+}
+
+// A real biped (every bone has a fixed stretch from its NODE_TM): sample_pose as
+// sample_local then ComposeJob, bit for bit, with cursors, played forwards.
+TEST(ClipSetCorpus, SamplePoseEqualsSampleLocalThenCompose) {
+  auto model = load_corpus("assimp/models/ASE/MotionCaptureROM.ase");
+  ASSERT_FALSE(model->animation.clips.empty());
+  auto set = ClipSet::from_scene(model);
+  const std::size_t n = set->node_count();
+  std::vector<NodeTransform> p1(n), p2(n);
+  std::vector<Mat4> l1(n), w1(n), l2(n), w2(n);
+  std::vector<std::uint32_t> c1(set->cache_size(0), 0), c2(set->cache_size(0), 0);
+  std::size_t stretched = 0;
+  for (std::size_t i = 0; i < n; ++i) stretched += set->model_rest()[i].scale_axis != Quat(1, 0, 0, 0);
+  EXPECT_GT(stretched, 10u);
+  for (double t = 0.0; t < set->clips()[0].duration_s(); t += 0.37) {
+    ASSERT_TRUE(set->sample_pose(0, t, p1, l1, w1, c1));
+    ASSERT_TRUE(set->sample_local(0, t, p2, c2));
+    ASSERT_TRUE((ComposeJob{&set->model(), set->order(), p2, l2, w2}.Run()));
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_EQ(l1[i], l2[i]) << "t " << t << " node " << i;
+      EXPECT_EQ(w1[i], w2[i]) << "t " << t << " node " << i;
+      EXPECT_EQ(p1[i].rotation, p2[i].rotation) << "t " << t << " node " << i;
+    }
+  }
 }
 
 }  // namespace

@@ -280,6 +280,52 @@ TEST(PoseJob, PlanMatchesPlainEvaluation) {
   }
 }
 
+// A node stretched along turned axes: its scale and scale axis fixed (the plan
+// makes the stretch once) or keyed (made per frame). Either way PoseJob's local is
+// compose_local of the sampled parts and its world the parent's times it, bit for bit.
+TEST(PoseJob, StretchedLocalsAreComposeLocalExactly) {
+  for (const bool keyed_scale : {false, true}) {
+    Scene s;
+    s.nodes.resize(2);
+    s.nodes[0].local = mat_from_rows({0, 1, 0}, {-1, 0, 0}, {0, 0, 1}, {1, 2, 3});
+    s.nodes[1].parent = 0;
+    s.order = {0, 1};
+    Clip clip;
+    clip.start_s = 0, clip.end_s = 1;
+    NodeTracks root;
+    root.node = 0;
+    root.rotation.interp = Interp::kLinear;
+    root.rotation.times_s = {0, 1};
+    root.rotation.values = {Quat(1, 0, 0, 0), quat_from_axis_angle({1, 0, 0}, 0.7f)};
+    NodeTracks nt;
+    nt.node = 1;
+    nt.rest_position = {0.5f, -1, 2};
+    nt.rest_scale = {1.f, 1.5f, 0.7f};
+    nt.rest_scale_axis = quat_from_axis_angle({1, 2, 3}, 0.6f);
+    nt.rotation.interp = Interp::kLinear;
+    nt.rotation.times_s = {0, 1};
+    nt.rotation.values = {quat_from_axis_angle({0, 0, 1}, 0.3f), quat_from_axis_angle({0, 1, 0}, -1.2f)};
+    if (keyed_scale) {
+      nt.scale.interp = Interp::kLinear;
+      nt.scale.times_s = {0, 1};
+      nt.scale.values = {Vec3(1.f, 1.5f, 0.7f), Vec3(2.f, 0.5f, 1.f)};
+    }
+    clip.tracks = {root, nt};
+    s.nodes[1].local = compose_local(nt.rest_position, nt.rotation.values[0], nt.rest_scale, nt.rest_scale_axis);
+    const PoseBindings b = PoseBindings::build(s, &clip);
+    std::vector<Mat4> locals(2), worlds(2);
+    for (double t : {0.0, 0.25, 0.6, 1.0}) {
+      ASSERT_TRUE((PoseJob{&s, &clip, &b, t, {}, locals, worlds}.Run()));
+      const auto ts = static_cast<float>(t);
+      const Vec3 scale = keyed_scale ? sample(nt.scale, ts) : nt.rest_scale;
+      const Mat4 local = compose_local(nt.rest_position, sample(nt.rotation, ts), scale, nt.rest_scale_axis);
+      SCOPED_TRACE(testing::Message() << "keyed scale " << keyed_scale << " t " << t);
+      EXPECT_EQ(locals[1], local);
+      EXPECT_EQ(worlds[1], worlds[0] * local);
+    }
+  }
+}
+
 TEST(ModelInstance, InstancesShareOneModel) {
   auto scene = std::make_shared<const Scene>(two_level_scene());
   auto model = Model::create(scene);

@@ -118,6 +118,12 @@ class ClipSet {
   // has node_count() entries. Same failures as sample(); no allocation.
   bool sample_local(std::size_t clip, double clip_time_s, std::span<NodeTransform> out,
                     std::span<std::uint32_t> cache = {}) const;
+  // sample_local() and ComposeJob{&model(), order(), out, locals, worlds} in one pass
+  // over the nodes, with the same arithmetic: `out`, `locals` and `worlds` equal what
+  // those two write, bit for bit (an Animator playing one clip runs this). All three
+  // have node_count() entries. Same failures as sample(); no allocation.
+  bool sample_pose(std::size_t clip, double clip_time_s, std::span<NodeTransform> out, std::span<Mat4> locals,
+                   std::span<Mat4> worlds, std::span<std::uint32_t> cache = {}) const;
   // The pose of view `clip` at its first frame (what additive layers are relative to).
   // Precondition: clip < clips().size().
   std::span<const NodeTransform> first_frame(std::size_t clip) const { return bound_[clip].first_frame; }

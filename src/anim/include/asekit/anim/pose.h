@@ -71,6 +71,10 @@ class PoseBindings {
     Quat fixed_rotation{1.f, 0.f, 0.f, 0.f};
     Vec3 fixed_scale{1.f};
     Quat fixed_scale_axis{1.f, 0.f, 0.f, 0.f};
+    // Scale and scale axis both fixed, the axis not the identity: their stretch
+    // matrix (compose_local's Rs⁻¹·diag(s)·Rs, in the scene's axes), made once.
+    bool fixed_stretch = false;
+    glm::mat3 stretch{1.f};
   };
   // One node in evaluation order.
   struct Step {
@@ -86,6 +90,7 @@ class PoseBindings {
  private:
   friend struct PoseJob;
   friend struct LocalPoseJob;
+  friend class ClipSet;  // its one-pass sample_pose()
   static PoseBindings build_impl(const Scene& scene, const Clip* clip, std::span<const std::int32_t> node_map,
                                  std::span<const TransformParts> model_rest, bool mapped);
 

@@ -1,0 +1,167 @@
+// pose_eval.h (private to asekit_anim) — the per-node arithmetic of the pose
+// jobs (pose.cpp) and of ClipSet's one-pass sample-and-compose (clip_set.cpp),
+// inline, so that every path composes with the same operations in the same order
+// and their results agree bit for bit.
+#pragma once
+
+#include <cstdint>
+#include <type_traits>
+
+#include "asekit/anim/pose.h"
+#include "asekit/anim/sampling.h"
+#include "asekit/core/axes.h"
+#include "asekit/core/math.h"
+#include "track_eval.h"
+
+namespace asekit::anim::detail {
+
+using Source = PoseBindings::Source;
+
+// world = parent * local when local's last row-vector column is (0,0,0,1): the
+// same sums in the same order as glm's 4x4 product, without the terms that
+// multiply those zeros.
+// `out` must not alias `parent` or `local`.
+[[gnu::always_inline]] inline void mul_affine(const Mat4& parent, const Mat4& local, Mat4& out) {
+  for (int j = 0; j < 3; ++j) out[j] = parent[0] * local[j][0] + parent[1] * local[j][1] + parent[2] * local[j][2];
+  out[3] = parent[0] * local[3][0] + parent[1] * local[3][1] + parent[2] * local[3][2] + parent[3];
+}
+
+[[gnu::always_inline]] inline void compose_world(const Mat4& parent, const Mat4& local, bool affine_local,
+                                                 Mat4& out) {
+  if (affine_local) {
+    mul_affine(parent, local, out);
+  } else {
+    out = parent * local;
+  }
+}
+
+// worlds[i] from its parent's world (null: a root, or a parent outside the
+// node list, which the importer never writes). With the file-order fallback a
+// parent listed after its child contributes the world this buffer held before.
+[[gnu::always_inline]] inline void set_world(const Mat4* parent, const Mat4& local, bool affine_local, Mat4& out) {
+  if (parent) {
+    compose_world(*parent, local, affine_local, out);
+  } else {
+    out = local;
+  }
+}
+
+// locals[i] = the affine local with upper 3x3 `a` (a.m[j] = glm column j =
+// Max row j) and translation p, and worlds[i] = parent * locals[i] (the same
+// sums as mul_affine), from the entries while they are in registers: storing
+// a matrix and reading it back as vectors stalls on store forwarding. A null
+// parent makes the world the local.
+[[gnu::always_inline]] inline void compose_rows_world(const SrRows& a, const Vec3& p, const Mat4* parent,
+                                                      Mat4& local, Mat4& world) {
+  for (int j = 0; j < 3; ++j) {
+    for (int k = 0; k < 3; ++k) local[j][k] = a.m[j][k];
+    local[j][3] = 0.f;
+  }
+  local[3] = Vec4(p, 1.f);
+  if (!parent) {
+    world = local;
+    return;
+  }
+  const Mat4& q = *parent;
+  for (int j = 0; j < 3; ++j) world[j] = q[0] * a.m[j][0] + q[1] * a.m[j][1] + q[2] * a.m[j][2];
+  world[3] = q[0] * p.x + q[1] * p.y + q[2] * p.z + q[3];
+}
+
+// compose_srt(p, r, s) as compose_rows_world.
+[[gnu::always_inline]] inline void compose_srt_world(const Vec3& p, const Quat& r, const Vec3& s, const Mat4* parent,
+                                                     Mat4& local, Mat4& world) {
+  compose_rows_world(sr_rows(r, s), p, parent, local, world);
+}
+
+// compose_local's stretch S = Rs⁻¹·diag(s)·Rs (asekit/scene/animation.h) with the
+// same operations, so that a stretch computed once (a node whose scale and scale
+// axis never change, PoseBindings) gives compose_local's matrix bit for bit.
+inline glm::mat3 stretch_matrix(const Vec3& scale, const Quat& scale_axis) {
+  const glm::mat3 rs = glm::mat3_cast(glm::conjugate(scale_axis));
+  const glm::mat3 s(scale.x, 0.f, 0.f, 0.f, scale.y, 0.f, 0.f, 0.f, scale.z);
+  return rs * s * glm::transpose(rs);
+}
+
+// The upper 3x3 of compose_local(p, r, s, sa) from stretch_matrix(s, sa).
+[[gnu::always_inline]] inline SrRows stretched_rows(const Quat& r, const glm::mat3& stretch) {
+  const glm::mat3 m = glm::mat3_cast(glm::conjugate(r)) * stretch;
+  SrRows a;
+  for (int j = 0; j < 3; ++j)
+    for (int k = 0; k < 3; ++k) a.m[j][k] = m[j][k];
+  return a;
+}
+
+inline bool is_affine(const Mat4& m) { return m[0][3] == 0.f && m[1][3] == 0.f && m[2][3] == 0.f && m[3][3] == 1.f; }
+
+// convert_matrix(axes, compose(p, r, s, sa)) without touching the matrix: the
+// basis change C is a signed permutation, so it maps the parts instead. A
+// point (and the translation) maps like convert_point; scale factors follow
+// the same permutation (the signs cancel in C⁻¹·diag(s)·C); a rotation keeps
+// its angle and turns its axis like a point, negated when C mirrors (det −1),
+// which is the same for the quaternion's vector part.
+struct AxesMap {
+  int source[3];  // component r of the image is sign[r] times component source[r]
+  float sign[3];
+  float det;
+
+  explicit AxesMap(Axes axes) {
+    glm::mat3 images;
+    for (int k = 0; k < 3; ++k) {
+      Vec3 unit(0.f);
+      unit[k] = 1.f;
+      images[k] = convert_point(axes, unit);
+      for (int r = 0; r < 3; ++r)
+        if (images[k][r] != 0.f) source[r] = k, sign[r] = images[k][r];
+    }
+    det = glm::determinant(images);
+  }
+
+  // Indexing through a pointer: glm's operator[] is a switch on the index.
+  Vec3 point(const Vec3& v) const {
+    const float* c = &v.x;
+    return {sign[0] * c[source[0]], sign[1] * c[source[1]], sign[2] * c[source[2]]};
+  }
+  Vec3 scale(const Vec3& s) const {
+    const float* c = &s.x;
+    return {c[source[0]], c[source[1]], c[source[2]]};
+  }
+  Quat rotation(const Quat& q) const {
+    const Vec3 axis = point(Vec3(q.x, q.y, q.z)) * det;
+    return Quat(q.w, axis.x, axis.y, axis.z);
+  }
+};
+
+inline const AxesMap* axes_map(Axes axes) {
+  static const AxesMap kD3D(Axes::kD3D), kGL(Axes::kGL);
+  switch (axes) {
+    case Axes::kMax: return nullptr;
+    case Axes::kD3D: return &kD3D;
+    case Axes::kGL: return &kGL;
+  }
+  return nullptr;
+}
+
+// sample() for a kSampled / kLinear track with at least two keys, inline.
+template <class Track>
+[[gnu::always_inline]] inline auto interpolate(const Track& tr, float t, std::uint32_t* hint) {
+  const float* times = tr.times_s.data();
+  const auto n = static_cast<std::uint32_t>(tr.times_s.size());
+  if (t <= times[0]) return tr.values[0];
+  if (t >= times[n - 1]) return tr.values[n - 1];
+  const std::uint32_t i = detail::find_segment(times, n, t, hint);
+  const float t0 = times[i], t1 = times[i + 1];
+  const float u = tr.interp == Interp::kSampled ? detail::sampled_u(t0, t1, tr.step_s, t) : (t - t0) / (t1 - t0);
+  if constexpr (std::is_same_v<Track, QuatTrack>) {
+    return detail::slerp_shortest(tr.values[i], tr.values[i + 1], u);
+  } else {
+    return glm::mix(tr.values[i], tr.values[i + 1], u);
+  }
+}
+
+// A component that is not Source::kFixed.
+template <class Track>
+[[gnu::always_inline]] inline auto evaluate(Source source, const Track& tr, float t, std::uint32_t* hint) {
+  return source == Source::kInterpolated ? interpolate(tr, t, hint) : sample(tr, t, hint);
+}
+
+}  // namespace asekit::anim::detail
