@@ -3,18 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "blend_eval.h"
+
 namespace asekit::anim {
 
 namespace {
 
-float usable(float w) { return std::isfinite(w) && w > 0.f ? w : 0.f; }
-
-Quat aligned(const Quat& q, const Quat& to) { return glm::dot(q, to) < 0.f ? -q : q; }
-
-Quat normalized_or(const Quat& q, const Quat& fallback) {
-  const float d = glm::dot(q, q);
-  return d > 1e-30f ? q * (1.f / std::sqrt(d)) : fallback;
-}
+using detail::aligned;
+using detail::mix2;
+using detail::normalized_or;
+using detail::usable;
 
 // Accumulates weighted components; the rotations aligned to the first one added.
 struct Accumulator {
@@ -62,20 +60,6 @@ bool BlendJob::Validate() const {
   });
 }
 
-namespace {
-
-// a·(1 − w) + b·w for 0 < w < 1: Accumulator's arithmetic for two inputs, inline.
-inline NodeTransform mix2(const NodeTransform& a, const NodeTransform& b, float wa, float wb) {
-  const float inv = 1.f / (wa + wb);
-  const float ua = wa * inv, ub = wb * inv;
-  const Quat r = ua * a.rotation + ub * aligned(b.rotation, a.rotation);
-  const Quat sa = ua * a.scale_axis + ub * aligned(b.scale_axis, a.scale_axis);
-  return NodeTransform{ua * a.translation + ub * b.translation, normalized_or(r, a.rotation),
-                       ua * a.scale + ub * b.scale, normalized_or(sa, a.scale_axis), a.animated || b.animated};
-}
-
-}  // namespace
-
 bool BlendJob::Run() const {
   if (!Validate()) return false;
   // Two inputs with uniform weights (a crossfade): the same result without the general loop.
@@ -84,7 +68,7 @@ bool BlendJob::Run() const {
     const NodeTransform* a = inputs[0].pose.data();
     const NodeTransform* b = inputs[1].pose.data();
     for (std::size_t i = 0; i < output.size(); ++i)
-      output[i] = wb <= 0.f ? a[i] : wa <= 0.f ? b[i] : mix2(a[i], b[i], wa, wb);
+      output[i] = detail::blend2(a[i], b[i], wa, wb);
     return true;
   }
   for (std::size_t i = 0; i < output.size(); ++i) {

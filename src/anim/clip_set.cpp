@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "asekit/core/axes.h"
+#include "blend_eval.h"
 #include "pose_eval.h"
 
 namespace asekit::anim {
@@ -250,8 +251,38 @@ void ClipSet::apply_root_motion(std::size_t clip, std::span<NodeTransform> pose)
   t = in_place_translation(*model_, root_bind_, t, bound_[clip].root_start_max);
 }
 
+// ComposeJob's local and world of an animated node; `stretch`: the plan's fixed
+// stretch of exactly these components (null: made from them).
+[[gnu::always_inline]] static inline void compose_node(const NodeTransform& x, const glm::mat3* stretch,
+                                                       const detail::AxesMap* convert, const Mat4* parent,
+                                                       Mat4& local, Mat4& world) {
+  Vec3 tr = x.translation, s = x.scale;
+  Quat r = x.rotation, sa = x.scale_axis;
+  if (convert) tr = convert->point(tr), r = convert->rotation(r), s = convert->scale(s), sa = convert->rotation(sa);
+  if (detail::has_scale_axis(sa)) {
+    const detail::SrRows rows = detail::stretched_rows(r, stretch ? *stretch : detail::stretch_matrix(s, sa));
+    detail::compose_rows_world(rows, tr, parent, local, world);
+  } else {
+    detail::compose_srt_world(tr, r, s, parent, local, world);
+  }
+}
+
 bool ClipSet::sample_pose(std::size_t clip, double clip_time_s, std::span<NodeTransform> out,
                           std::span<Mat4> locals, std::span<Mat4> worlds, std::span<std::uint32_t> cache) const {
+  return sample_compose(clip, clip_time_s, nullptr, 1.f, out, locals, worlds, cache);
+}
+
+bool ClipSet::sample_pose_over(std::span<const NodeTransform> under, float weight, std::size_t clip,
+                               double clip_time_s, std::span<NodeTransform> out, std::span<Mat4> locals,
+                               std::span<Mat4> worlds, std::span<std::uint32_t> cache) const {
+  if (under.size() < model_->nodes.size()) return false;
+  return sample_compose(clip, clip_time_s, under.data(), weight, out, locals, worlds, cache);
+}
+
+// sample_pose(_over): `under` null, or the pose the clip blends over with `weight`.
+bool ClipSet::sample_compose(std::size_t clip, double clip_time_s, const NodeTransform* under, float weight,
+                             std::span<NodeTransform> out, std::span<Mat4> locals, std::span<Mat4> worlds,
+                             std::span<std::uint32_t> cache) const {
   if (clip >= bound_.size() || !std::isfinite(clip_time_s)) return false;
   const Bound& b = bound_[clip];
   const LocalPoseJob check{model_.get(), b.clip, &b.bindings, views_[clip].source_time_s(clip_time_s),
@@ -264,6 +295,8 @@ bool ClipSet::sample_pose(std::size_t clip, double clip_time_s, std::span<NodeTr
   const std::int32_t in_place_root = views_[clip].root_motion == RootMotion::kInPlace ? root_node_ : -1;
   std::uint32_t* hints = cache.empty() ? nullptr : cache.data();
   const PoseBindings& pb = b.bindings;
+  // BlendJob's weights for {under, 1 − weight}, {this clip, weight}.
+  const float w_under = detail::usable(1.f - weight), w_clip = detail::usable(weight);
   // The bindings' steps follow order() (both come from the model's Scene::order).
   for (const PoseBindings::Step& step : pb.steps_) {
     const std::int32_t i = step.node;
@@ -271,20 +304,26 @@ bool ClipSet::sample_pose(std::size_t clip, double clip_time_s, std::span<NodeTr
     const Mat4* parent = step.parent >= 0 && step.parent != i ? &worlds[step.parent] : nullptr;
     if (step.plan < 0) {
       const TransformParts& r = model_rest_[i];
-      out[i] = NodeTransform{r.position, r.rotation, r.scale, r.scale_axis, false};
-      locals[i] = nodes[i].local;
-      // A fixed world is ComposeJob's arithmetic, done once (PoseBindings::build).
-      if (step.fixed_world >= 0) {
-        worlds[i] = pb.fixed_worlds_[step.fixed_world];
-      } else {
-        detail::set_world(parent, locals[i], step.affine_local, worlds[i]);
+      const NodeTransform rest{r.position, r.rotation, r.scale, r.scale_axis, false};
+      out[i] = under ? detail::blend2(under[i], rest, w_under, w_clip) : rest;
+      // ComposeJob's arithmetic; a fixed world is that, done once (PoseBindings::build),
+      // and holds unless another pose is blended in.
+      if (!out[i].animated) {
+        locals[i] = nodes[i].local;
+        if (!under && step.fixed_world >= 0) {
+          worlds[i] = pb.fixed_worlds_[step.fixed_world];
+        } else {
+          detail::set_world(parent, locals[i], step.affine_local, worlds[i]);
+        }
+        continue;
       }
+      compose_node(out[i], nullptr, convert, parent, locals[i], worlds[i]);
       continue;
     }
     const PoseBindings::TrackPlan& plan = pb.plans_[step.plan];
     const NodeTracks& nt = b.clip->tracks[plan.track];
     std::uint32_t* h = hints ? hints + 4 * static_cast<std::size_t>(plan.track) : nullptr;
-    NodeTransform& x = out[i];
+    NodeTransform x;
     x.translation = plan.position == PoseBindings::Source::kFixed ? plan.fixed_position
                                                     : detail::evaluate(plan.position, nt.position, t, h ? h + 0 : nullptr);
     x.rotation = plan.rotation == PoseBindings::Source::kFixed ? plan.fixed_rotation
@@ -296,15 +335,18 @@ bool ClipSet::sample_pose(std::size_t clip, double clip_time_s, std::span<NodeTr
                        : detail::evaluate(plan.scale_axis, nt.scale_axis, t, h ? h + 3 : nullptr);
     x.animated = true;
     if (i == in_place_root) x.translation = in_place_translation(*model_, root_bind_, x.translation, b.root_start_max);
-    Vec3 tr = x.translation, s = x.scale;
-    Quat r = x.rotation, sa = x.scale_axis;
-    if (convert) tr = convert->point(tr), r = convert->rotation(r), s = convert->scale(s), sa = convert->rotation(sa);
-    if (detail::has_scale_axis(sa)) {
-      const detail::SrRows rows =
-          detail::stretched_rows(r, plan.fixed_stretch ? plan.stretch : detail::stretch_matrix(s, sa));
-      detail::compose_rows_world(rows, tr, parent, locals[i], worlds[i]);
+    if (!under) {
+      out[i] = x;
+      compose_node(x, plan.fixed_stretch ? &plan.stretch : nullptr, convert, parent, locals[i], worlds[i]);
+      continue;
+    }
+    // A blend of two inputs changes the components (the stretch made once no longer holds).
+    out[i] = detail::blend2(under[i], x, w_under, w_clip);
+    if (out[i].animated) {
+      compose_node(out[i], nullptr, convert, parent, locals[i], worlds[i]);
     } else {
-      detail::compose_srt_world(tr, r, s, parent, locals[i], worlds[i]);
+      locals[i] = nodes[i].local;
+      detail::set_world(parent, locals[i], step.affine_local, worlds[i]);
     }
   }
   return true;

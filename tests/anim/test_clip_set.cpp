@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "anim_scenes.h"
+#include "asekit/anim/blend.h"
 #include "asekit/anim/clip_set.h"
 #include "asekit/anim/pose.h"
 #include "asekit/core/axes.h"
@@ -250,6 +251,35 @@ void expect_same_pose(const ClipSet& set, std::size_t clip, double t) {
   }
 }
 
+// sample_pose_over is sample_local, BlendJob over `under`, then ComposeJob, bit for
+// bit; `under` may be the output itself (as the Animator passes it).
+void expect_same_blend(const ClipSet& set, std::size_t under_clip, std::size_t clip, double t, float w) {
+  const std::size_t n = set.node_count();
+  std::vector<NodeTransform> under(n), p1(n), p2(n), blended(n);
+  std::vector<Mat4> l1(n), w1(n), l2(n), w2(n);
+  ASSERT_TRUE(set.sample_local(under_clip, 0.5 * t, under));
+  ASSERT_TRUE(set.sample_local(clip, t, p2));
+  const BlendInput in[] = {{under, 1.f - w, {}}, {p2, w, {}}};
+  ASSERT_TRUE((BlendJob{in, blended}.Run()));
+  ASSERT_TRUE((ComposeJob{&set.model(), set.order(), blended, l2, w2}.Run()));
+  for (const bool aliased : {false, true}) {
+    if (aliased) p1 = under;
+    ASSERT_TRUE(set.sample_pose_over(aliased ? std::span<const NodeTransform>(p1) : std::span<const NodeTransform>(under),
+                                     w, clip, t, p1, l1, w1));
+    for (std::size_t i = 0; i < n; ++i) {
+      SCOPED_TRACE(testing::Message() << "clip " << clip << " over " << under_clip << " t " << t << " w " << w
+                                      << " aliased " << aliased << " node " << i);
+      EXPECT_EQ(p1[i].translation, blended[i].translation);
+      EXPECT_EQ(p1[i].rotation, blended[i].rotation);
+      EXPECT_EQ(p1[i].scale, blended[i].scale);
+      EXPECT_EQ(p1[i].scale_axis, blended[i].scale_axis);
+      EXPECT_EQ(p1[i].animated, blended[i].animated);
+      EXPECT_EQ(l1[i], l2[i]);
+      EXPECT_EQ(w1[i], w2[i]);
+    }
+  }
+}
+
 // The one-pass sample_pose is sample_local then ComposeJob, bit for bit: every
 // axes convention, root motion kept and in place, mirrored, stretched (animated and
 // fixed) and sheared nodes, and a node that is its own parent (bad input).
@@ -265,7 +295,10 @@ TEST(ClipSet, SamplePoseEqualsSampleLocalThenCompose) {
       auto set = ClipSet::create(model, {ClipSet::Source{model, {}}}, views, -1);
       ASSERT_TRUE(set);
       for (std::size_t c = 0; c < views.size(); ++c)
-        for (double t : {0.0, 0.3, 1.0, 1.7, 2.0}) expect_same_pose(*set, c, t);
+        for (double t : {0.0, 0.3, 1.0, 1.7, 2.0}) {
+          expect_same_pose(*set, c, t);
+          for (float w : {-1.f, 0.f, 0.3f, 0.5f, 1.f, 2.f, std::nanf("")}) expect_same_blend(*set, (c + 1) % 3, c, t, w);
+        }
     }
   }
 }
@@ -283,6 +316,8 @@ TEST(ClipSet, SamplePoseRejectsBadInput) {
   EXPECT_FALSE(set->sample_pose(0, 0.5, p, std::span<Mat4>(l).first(2), w));
   EXPECT_FALSE(set->sample_pose(0, 0.5, p, l, std::span<Mat4>(w).first(2)));
   EXPECT_FALSE(set->sample_pose(0, 0.5, p, l, w, short_cache));
+  EXPECT_TRUE(set->sample_pose_over(p, 0.5f, 0, 0.5, p, l, w));
+  EXPECT_FALSE(set->sample_pose_over(std::span<NodeTransform>(p).first(2), 0.5f, 0, 0.5, p, l, w));
 }
 
 // ---- fire_events ----

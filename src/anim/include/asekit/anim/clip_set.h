@@ -124,6 +124,14 @@ class ClipSet {
   // have node_count() entries. Same failures as sample(); no allocation.
   bool sample_pose(std::size_t clip, double clip_time_s, std::span<NodeTransform> out, std::span<Mat4> locals,
                    std::span<Mat4> worlds, std::span<std::uint32_t> cache = {}) const;
+  // The same with the clip's pose blended over `under` before composing, as
+  // BlendJob{{under, 1 − weight}, {the clip's pose, weight}} does (a crossfade):
+  // `out` equals sample_local() then that BlendJob, and locals / worlds its
+  // ComposeJob, bit for bit. `under` has node_count() entries and may be `out`.
+  // Also false for a short `under`.
+  bool sample_pose_over(std::span<const NodeTransform> under, float weight, std::size_t clip, double clip_time_s,
+                        std::span<NodeTransform> out, std::span<Mat4> locals, std::span<Mat4> worlds,
+                        std::span<std::uint32_t> cache = {}) const;
   // The pose of view `clip` at its first frame (what additive layers are relative to).
   // Precondition: clip < clips().size().
   std::span<const NodeTransform> first_frame(std::size_t clip) const { return bound_[clip].first_frame; }
@@ -146,6 +154,9 @@ class ClipSet {
     std::vector<NodeTransform> first_frame;
   };
   void apply_root_motion(std::size_t clip, std::span<NodeTransform> pose) const;
+  bool sample_compose(std::size_t clip, double clip_time_s, const NodeTransform* under, float weight,
+                      std::span<NodeTransform> out, std::span<Mat4> locals, std::span<Mat4> worlds,
+                      std::span<std::uint32_t> cache) const;
   ClipSet() = default;
 
   std::shared_ptr<const Scene> model_;
