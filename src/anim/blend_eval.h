@@ -20,14 +20,19 @@ inline Quat normalized_or(const Quat& q, const Quat& fallback) {
   return d > 1e-30f ? q * (1.f / std::sqrt(d)) : fallback;
 }
 
-// a·(1 − w) + b·w for 0 < w < 1: the weighted blend of two inputs, inline.
+// a·(1 − w) + b·w for 0 < w < 1: the weighted blend of two inputs, inline. A
+// component both inputs hold bit for bit is kept as it is (the weighted sum
+// would round it): blending a pose with itself is exact, and a stretch both
+// clips share stays the one ClipSet made once.
 inline NodeTransform mix2(const NodeTransform& a, const NodeTransform& b, float wa, float wb) {
   const float inv = 1.f / (wa + wb);
   const float ua = wa * inv, ub = wb * inv;
-  const Quat r = ua * a.rotation + ub * aligned(b.rotation, a.rotation);
-  const Quat sa = ua * a.scale_axis + ub * aligned(b.scale_axis, a.scale_axis);
-  return NodeTransform{ua * a.translation + ub * b.translation, normalized_or(r, a.rotation),
-                       ua * a.scale + ub * b.scale, normalized_or(sa, a.scale_axis), a.animated || b.animated};
+  const auto mix_quat = [&](const Quat& qa, const Quat& qb) {
+    return qa == qb ? qa : normalized_or(ua * qa + ub * aligned(qb, qa), qa);
+  };
+  const auto mix_vec = [&](const Vec3& va, const Vec3& vb) { return va == vb ? va : ua * va + ub * vb; };
+  return NodeTransform{mix_vec(a.translation, b.translation), mix_quat(a.rotation, b.rotation),
+                       mix_vec(a.scale, b.scale), mix_quat(a.scale_axis, b.scale_axis), a.animated || b.animated};
 }
 
 // BlendJob's result for two inputs with uniform weights wa, wb (already usable()).

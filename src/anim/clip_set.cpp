@@ -340,10 +340,12 @@ bool ClipSet::sample_compose(std::size_t clip, double clip_time_s, const NodeTra
       compose_node(x, plan.fixed_stretch ? &plan.stretch : nullptr, convert, parent, locals[i], worlds[i]);
       continue;
     }
-    // A blend of two inputs changes the components (the stretch made once no longer holds).
     out[i] = detail::blend2(under[i], x, w_under, w_clip);
     if (out[i].animated) {
-      compose_node(out[i], nullptr, convert, parent, locals[i], worlds[i]);
+      // The stretch made once holds while the blend kept the clip's scale and axis.
+      const bool same_stretch = plan.fixed_stretch && out[i].scale == plan.fixed_scale &&
+                                out[i].scale_axis == plan.fixed_scale_axis;
+      compose_node(out[i], same_stretch ? &plan.stretch : nullptr, convert, parent, locals[i], worlds[i]);
     } else {
       locals[i] = nodes[i].local;
       detail::set_world(parent, locals[i], step.affine_local, worlds[i]);

@@ -7,6 +7,10 @@
 #include <cstdint>
 #include <type_traits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "asekit/anim/pose.h"
 #include "asekit/anim/sampling.h"
 #include "asekit/core/axes.h"
@@ -73,18 +77,40 @@ using Source = PoseBindings::Source;
   compose_rows_world(sr_rows(r, s), p, parent, local, world);
 }
 
+// glm's mat3 * mat3 with the same products and sums per entry, in the same order
+// (column j = a[0]·b[j][0] + a[1]·b[j][1] + a[2]·b[j][2]), so the same bits; with
+// SSE2 (the x86-64 baseline) a column at a time.
+[[gnu::always_inline]] inline glm::mat3 mul3(const glm::mat3& a, const glm::mat3& b) {
+#if defined(__SSE2__)
+  const __m128 a0 = _mm_setr_ps(a[0][0], a[0][1], a[0][2], 0.f);
+  const __m128 a1 = _mm_setr_ps(a[1][0], a[1][1], a[1][2], 0.f);
+  const __m128 a2 = _mm_setr_ps(a[2][0], a[2][1], a[2][2], 0.f);
+  glm::mat3 r;
+  for (int j = 0; j < 3; ++j) {
+    const __m128 c = _mm_add_ps(_mm_add_ps(_mm_mul_ps(a0, _mm_set1_ps(b[j][0])), _mm_mul_ps(a1, _mm_set1_ps(b[j][1]))),
+                                _mm_mul_ps(a2, _mm_set1_ps(b[j][2])));
+    alignas(16) float f[4];
+    _mm_store_ps(f, c);
+    r[j] = glm::vec3(f[0], f[1], f[2]);
+  }
+  return r;
+#else
+  return a * b;
+#endif
+}
+
 // compose_local's stretch S = Rs⁻¹·diag(s)·Rs (asekit/scene/animation.h) with the
 // same operations, so that a stretch computed once (a node whose scale and scale
 // axis never change, PoseBindings) gives compose_local's matrix bit for bit.
 inline glm::mat3 stretch_matrix(const Vec3& scale, const Quat& scale_axis) {
   const glm::mat3 rs = glm::mat3_cast(glm::conjugate(scale_axis));
   const glm::mat3 s(scale.x, 0.f, 0.f, 0.f, scale.y, 0.f, 0.f, 0.f, scale.z);
-  return rs * s * glm::transpose(rs);
+  return mul3(mul3(rs, s), glm::transpose(rs));
 }
 
 // The upper 3x3 of compose_local(p, r, s, sa) from stretch_matrix(s, sa).
 [[gnu::always_inline]] inline SrRows stretched_rows(const Quat& r, const glm::mat3& stretch) {
-  const glm::mat3 m = glm::mat3_cast(glm::conjugate(r)) * stretch;
+  const glm::mat3 m = mul3(glm::mat3_cast(glm::conjugate(r)), stretch);
   SrRows a;
   for (int j = 0; j < 3; ++j)
     for (int k = 0; k < 3; ++k) a.m[j][k] = m[j][k];

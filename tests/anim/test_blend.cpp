@@ -109,6 +109,33 @@ TEST(Blend, SelfBlendChangesNothing) {
   }
 }
 
+// Two inputs (a crossfade's or a replace layer's blend): a component both hold bit
+// for bit comes out bit for bit, at any weights; the others are the weighted sum.
+TEST(Blend, TwoInputsKeepSharedComponentsExactly) {
+  auto set = blend_set();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> weight(0.01f, 5.f);
+  for (double t : {0.0, 0.5, 1.5}) {
+    const auto a = sample(*set, 0, t);
+    for (int k = 0; k < 20; ++k) {
+      const float wa = weight(rng), wb = weight(rng);
+      const auto self = blend({bi(a, wa), bi(a, wb)});
+      for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(same_bits(self[i], a[i])) << "node " << i;
+      const auto b = sample(*set, 1, t);
+      auto mixed = a;  // b's translations, a's rotations, scales and axes
+      for (std::size_t i = 0; i < a.size(); ++i) mixed[i].translation = b[i].translation;
+      const auto out = blend({bi(a, wa), bi(mixed, wb)});
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_EQ(out[i].rotation, a[i].rotation);
+        EXPECT_EQ(out[i].scale, a[i].scale);
+        EXPECT_EQ(out[i].scale_axis, a[i].scale_axis);
+        const Vec3 expect = (wa * a[i].translation + wb * b[i].translation) / (wa + wb);
+        EXPECT_NEAR(glm::distance(out[i].translation, expect), 0.f, kRounding * (1.f + glm::length(expect)));
+      }
+    }
+  }
+}
+
 TEST(Blend, WeightsAreScaleInvariantAndNormalised) {
   auto set = blend_set();
   const auto a = sample(*set, 0, 0.9), b = sample(*set, 1, 0.4);
