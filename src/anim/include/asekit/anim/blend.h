@@ -14,7 +14,8 @@
 // matrices, so mirrored nodes (negative scale factors) and stretch axes stay
 // exact: a node to which only one input contributes is copied bit for bit, and
 // blending a pose with itself at any weights gives it back up to float rounding
-// (~1e−7). A node is animated in the result when a contributing input animates
+// (~1e−7); with two inputs of uniform weights (BlendJob) or a replace layer, a
+// component both hold bit for bit comes out bit for bit. A node is animated in the result when a contributing input animates
 // it; a node no contributing input animates keeps its Node::local in ComposeJob.
 //
 // Weights are normalised per node (only their ratios matter); negative and
