@@ -323,17 +323,7 @@ bool ClipSet::sample_compose(std::size_t clip, double clip_time_s, const NodeTra
     const PoseBindings::TrackPlan& plan = pb.plans_[step.plan];
     const NodeTracks& nt = b.clip->tracks[plan.track];
     std::uint32_t* h = hints ? hints + 4 * static_cast<std::size_t>(plan.track) : nullptr;
-    NodeTransform x;
-    x.translation = plan.position == PoseBindings::Source::kFixed ? plan.fixed_position
-                                                    : detail::evaluate(plan.position, nt.position, t, h ? h + 0 : nullptr);
-    x.rotation = plan.rotation == PoseBindings::Source::kFixed ? plan.fixed_rotation
-                                                 : detail::evaluate(plan.rotation, nt.rotation, t, h ? h + 1 : nullptr);
-    x.scale = plan.scale == PoseBindings::Source::kFixed ? plan.fixed_scale
-                                           : detail::evaluate(plan.scale, nt.scale, t, h ? h + 2 : nullptr);
-    x.scale_axis = plan.scale_axis == PoseBindings::Source::kFixed
-                       ? plan.fixed_scale_axis
-                       : detail::evaluate(plan.scale_axis, nt.scale_axis, t, h ? h + 3 : nullptr);
-    x.animated = true;
+    NodeTransform x = detail::sample_parts(plan, nt, t, h);
     if (i == in_place_root) x.translation = in_place_translation(*model_, root_bind_, x.translation, b.root_start_max);
     if (!under) {
       out[i] = x;

@@ -15,7 +15,6 @@ using detail::AxesMap;
 using detail::compose_rows_world;
 using detail::compose_srt_world;
 using detail::compose_world;
-using detail::evaluate;
 using detail::is_affine;
 using detail::set_world;
 
@@ -197,15 +196,9 @@ bool PoseJob::Run() const {
     const PoseBindings::TrackPlan& plan = plans[step.plan];
     const NodeTracks& nt = clip->tracks[plan.track];
     std::uint32_t* h = hints ? hints + 4 * static_cast<std::size_t>(plan.track) : nullptr;
-    // Fixed components (most scale tracks, many positions) are tested here so
-    // they cost no call.
-    Vec3 p = plan.position == Source::kFixed ? plan.fixed_position
-                                             : evaluate(plan.position, nt.position, t, h ? h + 0 : nullptr);
-    Quat r = plan.rotation == Source::kFixed ? plan.fixed_rotation
-                                             : evaluate(plan.rotation, nt.rotation, t, h ? h + 1 : nullptr);
-    Vec3 s = plan.scale == Source::kFixed ? plan.fixed_scale : evaluate(plan.scale, nt.scale, t, h ? h + 2 : nullptr);
-    Quat sa = plan.scale_axis == Source::kFixed ? plan.fixed_scale_axis
-                                                : evaluate(plan.scale_axis, nt.scale_axis, t, h ? h + 3 : nullptr);
+    const NodeTransform x = detail::sample_parts(plan, nt, t, h);
+    Vec3 p = x.translation, s = x.scale;
+    Quat r = x.rotation, sa = x.scale_axis;
     if (convert) p = convert->point(p), r = convert->rotation(r), s = convert->scale(s), sa = convert->rotation(sa);
     if (detail::has_scale_axis(sa) && !step.affine_local) {  // its own parent (bad input)
       locals[i] = compose_local(p, r, s, sa);
@@ -247,15 +240,7 @@ bool LocalPoseJob::Run() const {
     const PoseBindings::TrackPlan& plan = plans[step.plan];
     const NodeTracks& nt = clip->tracks[plan.track];
     std::uint32_t* h = hints ? hints + 4 * static_cast<std::size_t>(plan.track) : nullptr;
-    out.translation = plan.position == Source::kFixed ? plan.fixed_position
-                                                      : evaluate(plan.position, nt.position, t, h ? h + 0 : nullptr);
-    out.rotation = plan.rotation == Source::kFixed ? plan.fixed_rotation
-                                                   : evaluate(plan.rotation, nt.rotation, t, h ? h + 1 : nullptr);
-    out.scale = plan.scale == Source::kFixed ? plan.fixed_scale : evaluate(plan.scale, nt.scale, t, h ? h + 2 : nullptr);
-    out.scale_axis = plan.scale_axis == Source::kFixed
-                         ? plan.fixed_scale_axis
-                         : evaluate(plan.scale_axis, nt.scale_axis, t, h ? h + 3 : nullptr);
-    out.animated = true;
+    out = detail::sample_parts(plan, nt, t, h);
   }
   return true;
 }

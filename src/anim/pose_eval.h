@@ -190,4 +190,21 @@ template <class Track>
   return source == Source::kInterpolated ? interpolate(tr, t, hint) : sample(tr, t, hint);
 }
 
+// A tracked node's components at t (Max convention, animated): the plan's fixed
+// ones (most scale tracks, many positions; tested inline so they cost no call),
+// the others sampled with the track's four cursors `h` (null: none).
+[[gnu::always_inline]] inline NodeTransform sample_parts(const PoseBindings::TrackPlan& plan, const NodeTracks& nt,
+                                                         float t, std::uint32_t* h) {
+  NodeTransform x;
+  x.translation = plan.position == Source::kFixed ? plan.fixed_position
+                                                  : evaluate(plan.position, nt.position, t, h ? h + 0 : nullptr);
+  x.rotation = plan.rotation == Source::kFixed ? plan.fixed_rotation
+                                               : evaluate(plan.rotation, nt.rotation, t, h ? h + 1 : nullptr);
+  x.scale = plan.scale == Source::kFixed ? plan.fixed_scale : evaluate(plan.scale, nt.scale, t, h ? h + 2 : nullptr);
+  x.scale_axis = plan.scale_axis == Source::kFixed ? plan.fixed_scale_axis
+                                                   : evaluate(plan.scale_axis, nt.scale_axis, t, h ? h + 3 : nullptr);
+  x.animated = true;
+  return x;
+}
+
 }  // namespace asekit::anim::detail
