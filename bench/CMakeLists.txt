@@ -44,8 +44,13 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_convert.cpp AND TARGET asekit_gltf)
 endif()
 
 if(TARGET asekit_render)
+  # epoxy: glFinish ends each timed frame.
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(ASEKIT_BENCH_EPOXY REQUIRED epoxy)
   add_executable(bench_render bench_render.cpp)
-  target_link_libraries(bench_render PRIVATE asekit_render asekit_scene asekit_anim benchmark::benchmark)
+  target_link_libraries(bench_render PRIVATE asekit_render asekit_scene asekit_anim benchmark::benchmark
+                        ${ASEKIT_BENCH_EPOXY_LINK_LIBRARIES})
+  target_include_directories(bench_render PRIVATE ${ASEKIT_BENCH_EPOXY_INCLUDE_DIRS})
   target_compile_definitions(bench_render PRIVATE ASEKIT_CORPUS_DIR="${ASEKIT_CORPUS_DIR}"
                              ASEKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   asekit_warnings(bench_render)

@@ -3,7 +3,12 @@
 // (the lecture's clones): each instance at its own time, its pose evaluated
 // and uploaded every frame, the frame read back (glReadPixels ends the frame,
 // so the time is what the GPU took, not just command submission).
+// crowd_frame_time: issue 14's comparison, 100 GPU-skinned tiny.x on
+// staggered clocks drawn one after another (separate) or with one instanced
+// draw per skin batch (instanced); frames after a warm-up (shader compile,
+// first uploads), each ended by glFinish, without reading pixels back.
 #include <benchmark/benchmark.h>
+#include <epoxy/gl.h>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -98,13 +103,78 @@ void frame_time(benchmark::State& state, const std::string& path) {
   state.counters["draw_calls"] = static_cast<double>(hr->renderer().stats().draw_calls);
 }
 
+void crowd_frame_time(benchmark::State& state, render::InstanceDrawing drawing) {
+  const std::string path = std::string(ASEKIT_CORPUS_DIR) + "/directx-sdk/Media/Tiny/tiny.x";
+  const auto scene = load(path);
+  if (!scene) {
+    state.SkipWithError(("cannot load " + path).c_str());
+    return;
+  }
+  render::RenderOptions ro;
+  ro.width = 1280;
+  ro.height = 720;
+  Diagnostics diags(path);
+  std::string error;
+  auto hr = render::HeadlessRenderer::create(scene, ro, diags, &error);
+  if (!hr) {
+    state.SkipWithError(("no GL context: " + error).c_str());
+    return;
+  }
+  const auto count = static_cast<std::size_t>(state.range(0));
+  const Clip* clip = hr->clip();
+  const anim::PoseBindings bindings = anim::PoseBindings::build(*scene, clip);
+  const std::size_t n = scene->nodes.size();
+  const Bounds b = hr->bounds();
+  const Vec3 size = b.max - b.min;
+  const float step = 1.25f * std::max(size.x, size.z);
+  const auto side = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(count))));
+  std::vector<Mat4> locals(n), worlds(n * count);
+  std::vector<render::DrawInstance> draws(count);
+  Bounds all;
+  for (std::size_t i = 0; i < count; ++i) {
+    const Vec3 offset(step * static_cast<float>(i % side), 0.f, step * static_cast<float>(i / side));
+    draws[i].model = &hr->gpu();
+    draws[i].placement = glm::translate(Mat4(1.f), offset);
+    draws[i].worlds = std::span<const Mat4>(worlds.data() + i * n, n);
+    all.add(b.min + offset);
+    all.add(b.max + offset);
+  }
+  render::OrbitCamera cam;
+  cam.frame(all, 1280.f / 720.f);
+  render::FrameSettings fs;
+  fs.camera = cam.view_camera(all);
+  fs.scene_box = all;
+  fs.instancing = drawing;
+  const double start = hr->start_s(), length = std::max(1e-6, hr->end_s() - hr->start_s());
+  double t = 0.0;
+  auto frame = [&] {
+    t += 1.0 / 60.0;
+    for (std::size_t i = 0; i < count; ++i) {
+      const double ti = start + std::fmod(t + length * static_cast<double>(i) / static_cast<double>(count), length);
+      anim::PoseJob{scene.get(), clip, &bindings, ti, {}, locals, std::span<Mat4>(worlds.data() + i * n, n)}.Run();
+    }
+    render::Context& ctx = hr->context();
+    hr->renderer().render(ctx, fs, draws);
+    glFinish();
+  };
+  frame();  // warm-up: shader variants compiled, buffers allocated
+  for (auto _ : state) frame();
+  state.counters["instances"] = static_cast<double>(count);
+  state.counters["triangles"] = static_cast<double>(hr->renderer().stats().triangles);
+  state.counters["draw_calls"] = static_cast<double>(hr->renderer().stats().draw_calls);
+}
+
 }  // namespace
 
+BENCHMARK_CAPTURE(crowd_frame_time, tiny_separate, render::InstanceDrawing::kSeparate)
+    ->Arg(100)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(crowd_frame_time, tiny_instanced, render::InstanceDrawing::kInstanced)
+    ->Arg(100)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(frame_time, MotionCaptureROM, std::string(ASEKIT_CORPUS_DIR) + "/assimp/models/ASE/MotionCaptureROM.ase")
     ->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(frame_time, desk_lamp, std::string(ASEKIT_SOURCE_DIR) + "/samples/desk_lamp.ase")
     ->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
-// GPU-skinned: 100 tiny.x drawn one after another (issue 14's baseline for instancing).
+// GPU-skinned: 100 tiny.x drawn one after another (with their own times, read back).
 BENCHMARK_CAPTURE(frame_time, tiny, std::string(ASEKIT_CORPUS_DIR) + "/directx-sdk/Media/Tiny/tiny.x")
     ->Arg(1)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

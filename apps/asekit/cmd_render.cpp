@@ -30,6 +30,7 @@ struct RenderArgs {
   std::string clip;
   PoseArgs pose;
   int crowd = 0;
+  std::string crowd_draw = "instanced";  // or "separate" (one draw per instance and submesh)
   std::string show_weights;  // bone (node) name: colour skinned meshes by its weights
   bool hit_volumes = false;  // a character's hit volumes as wireframes
   bool wireframe = false, skeleton = false, no_grid = false, world_axes = false, bounds = false,
@@ -132,9 +133,9 @@ render::HeadlessRenderer::PoseFn pose_character(const LoadedInput& m, const Rend
 
 // `--crowd N`: N instances on a square grid, each with its own Animator playing the
 // clip from a staggered start (anim/crowd.h), updated in parallel, then advanced by
-// t seconds; drawn as N GPU-skinned instances.
+// t seconds; drawn as N GPU-skinned instances (instanced, or one after another).
 image::Image render_crowd(render::HeadlessRenderer& r, const std::shared_ptr<const Scene>& scene, std::size_t clip,
-                          int count, double t) {
+                          int count, double t, render::InstanceDrawing drawing) {
   auto set = anim::ClipSet::from_scene(scene);
   std::vector<anim::Animator> crowd;
   crowd.reserve(static_cast<std::size_t>(count));
@@ -158,7 +159,7 @@ image::Image render_crowd(render::HeadlessRenderer& r, const std::shared_ptr<con
     d.time_s = t;
     if (!one.empty()) box.add(one.min + offset), box.add(one.max + offset);
   }
-  return r.render_instances(draws, box);
+  return r.render_instances(draws, box, drawing);
 }
 
 int run_render(RenderArgs a) {
@@ -273,7 +274,9 @@ int run_render(RenderArgs a) {
     double t = 0.0;
     if (a.frame) t = *a.frame / fps;
     if (a.time_s) t = *a.time_s;
-    if (!write(a.output, render_crowd(*r, scene, ro.clip_index, a.crowd, t))) return kExitLoadFailed;
+    const auto drawing =
+        a.crowd_draw == "separate" ? render::InstanceDrawing::kSeparate : render::InstanceDrawing::kInstanced;
+    if (!write(a.output, render_crowd(*r, scene, ro.clip_index, a.crowd, t, drawing))) return kExitLoadFailed;
     return exit_code(m, a.in);
   }
 
@@ -321,11 +324,15 @@ void register_render(CLI::App& root, RunFn& run) {
   cmd->add_option("--camera", args->camera, "auto (frames the animated model) or a camera node's name");
   cmd->add_option("--clip", args->clip, "Clip to play (a character's clip for a character file; default: the first)");
   add_pose_options(*cmd, args->pose);
-  cmd->add_option("--crowd", args->crowd,
-                  "Draw N instances on a grid, each with its own animator on a staggered clock (1..10000)")
-      ->check(CLI::Range(1, 10000))
-      ->excludes(fr)
-      ->excludes(cs);
+  auto* crowd = cmd->add_option("--crowd", args->crowd,
+                                "Draw N instances on a grid, each with its own animator on a staggered clock (1..10000)")
+                    ->check(CLI::Range(1, 10000))
+                    ->excludes(fr)
+                    ->excludes(cs);
+  cmd->add_option("--crowd-draw", args->crowd_draw,
+                  "How --crowd draws: instanced (default; one draw per submesh for all instances) or separate")
+      ->check(CLI::IsMember({"instanced", "separate"}))
+      ->needs(crowd);
   cmd->add_option("--show-weights", args->show_weights,
                   "Colour skinned meshes by their weights for this bone (blue 0, green, red 1)");
   cmd->add_flag("--wireframe", args->wireframe, "Draw mesh edges over the shaded model");

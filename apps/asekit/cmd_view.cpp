@@ -17,6 +17,8 @@ void register_view(CLI::App& root, RunFn& run) {
   cmd->add_option("--frame", o->frame, "Start paused at this frame (fractional allowed)")->check(kFinite);
   cmd->add_option("--clip", o->clip, "Clip to play (default: the first)");
   cmd->add_option("--select", o->select, "Select (highlight) the node with this name at start");
+  cmd->add_option("--crowd", o->crowd, "Show N instances on a grid with staggered clocks, drawn instanced (1..400)")
+      ->check(CLI::Range(1, view::kMaxCrowd));
   auto* shot = cmd->add_option("--screenshot", o->screenshot, "Save the window's image to this PNG, then exit");
   auto* n = cmd->add_option("--exit-after-frames", o->exit_after_frames, "Render N frames, then exit (with --screenshot: save it first)")
                 ->check(CLI::Range(1, 1000000));

@@ -229,7 +229,7 @@ void Viewer::select_clip(std::size_t index) {
 
 void Viewer::frame_model() {
   Bounds b;
-  if (model_) b = model_->bounds;
+  if (model_) b = crowd_ ? crowd_->box : model_->bounds;
   // Frame into the part of the window the panels leave free, then shift the
   // view so the model sits in the middle of that part.
   int ww = 1, wh = 1;
@@ -302,7 +302,11 @@ void Viewer::draw_frame() {
     fs.overlays = overlays_;
     fs.shaded = shaded_;
     if (show_weights_) fs.weight_joint = overlays_.selected;  // kNone when nothing is selected
-    if (model_) {
+    if (const auto crowd = crowd_draws(); !crowd.empty()) {
+      fs.scene_box = crowd_->box;
+      fs.instancing = render::InstanceDrawing::kInstanced;
+      renderer_->render(*ctx_, fs, crowd);
+    } else if (model_) {
       fs.scene_box = model_->bounds;
       render::DrawInstance di;
       di.model = model_->gpu.get();
@@ -358,6 +362,7 @@ void Viewer::write_state_json(const std::string& path) const {
   j["window"] = {ctx_ ? ctx_->width() : 0, ctx_ ? ctx_->height() : 0};
   j["draw_calls"] = stats_.draw_calls;
   j["triangles"] = stats_.triangles;
+  j["crowd"] = crowd_count_;
   if (model_) {
     const auto& c = model_->instance->clock();
     j["playing"] = c.playing();

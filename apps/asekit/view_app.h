@@ -19,6 +19,7 @@
 
 #include <imgui.h>
 
+#include "asekit/anim/animator.h"
 #include "asekit/anim/model.h"
 #include "asekit/core/diagnostics.h"
 #include "asekit/render/camera.h"
@@ -39,7 +40,10 @@ struct ViewerOptions {
   std::string script;                   // keys injected one per frame ("W,G,space", docs/viewer.md)
   std::string state_json;               // on exit, write the viewer's state here (tests)
   int width = 1280, height = 720;
+  int crowd = 1;                        // instances shown (the Crowd field, view_crowd.cpp), 1..kMaxCrowd
 };
+
+inline constexpr int kMaxCrowd = 400;
 
 // Exit codes (docs/viewer.md): 0; 1 when no window can be opened, the
 // screenshot cannot be written, or FILE does not exist in automated mode.
@@ -62,7 +66,7 @@ enum class CameraMode { kOrbit, kFly, kFile };
 
 class Viewer {
  public:
-  explicit Viewer(ViewerOptions options) : opt_(std::move(options)) {}
+  explicit Viewer(ViewerOptions options) : opt_(std::move(options)), crowd_count_(opt_.crowd) {}
   ~Viewer();
   int run();
 
@@ -75,6 +79,7 @@ class Viewer {
 
  private:
   struct Loaded;    // a model and everything built from it
+  struct Crowd;     // the instances the Crowd field asks for
   struct Thumb {    // material map thumbnail (viewer-owned GL texture)
     std::string path;
     std::uint32_t texture = 0;
@@ -107,6 +112,10 @@ class Viewer {
   // view_fonts.cpp: merges a CJK font with the glyphs the file uses (between frames).
   void update_fonts();
 
+  // view_crowd.cpp: the Crowd field, and the crowd's draws for this frame (empty: one model).
+  void ui_crowd();
+  std::span<const render::DrawInstance> crowd_draws();
+
   // view_panels.cpp
   void draw_ui();
   void ui_menu();
@@ -130,6 +139,8 @@ class Viewer {
   char encoding_field_[32] = {};       // the open dialog's encoding field
 
   std::unique_ptr<Loaded> model_;      // null when nothing is loaded
+  std::unique_ptr<Crowd> crowd_;       // null unless crowd_count_ > 1 and a model is loaded
+  int crowd_count_ = 1;
   std::string path_;                   // what open() was last given
   Diagnostics diags_;                  // of the last open() (load + GPU upload)
   bool load_failed_ = false;
@@ -179,6 +190,18 @@ struct Viewer::Loaded {
   Bounds bounds;                        // animated bounds of the clip
   std::vector<std::int32_t> cameras;    // camera nodes, file order
   std::uint64_t triangles = 0;
+};
+
+// N instances of the model on a grid, each an Animator on a staggered clock
+// that follows the viewer's clock; rebuilt when the model, clip or count changes.
+struct Viewer::Crowd {
+  std::shared_ptr<const Scene> scene;   // the model it was built for
+  std::size_t clip = 0;
+  std::shared_ptr<const anim::ClipSet> set;
+  std::vector<anim::Animator> animators;
+  std::vector<render::DrawInstance> draws;
+  Bounds box;                           // every instance's animated bounds
+  double last_time_s = 0.0;             // the viewer clock at the last update
 };
 
 }  // namespace asekit::view

@@ -197,6 +197,7 @@ void Viewer::ui_scene_panel() {
     ui_node_details();
   }
   if (model_ && ImGui::CollapsingHeader("Materials")) ui_materials();
+  ui_crowd();
   if (model_ && model_->scene->animation.clips.size() > 1 &&
       ImGui::CollapsingHeader("Clips", ImGuiTreeNodeFlags_DefaultOpen)) {
     const auto& clips = model_->scene->animation.clips;

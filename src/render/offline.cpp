@@ -129,7 +129,8 @@ image::Image HeadlessRenderer::render(double time_s) {
   return context_->read_pixels();
 }
 
-image::Image HeadlessRenderer::render_instances(std::span<const DrawInstance> instances, const Bounds& box) {
+image::Image HeadlessRenderer::render_instances(std::span<const DrawInstance> instances, const Bounds& box,
+                                               InstanceDrawing drawing) {
   context_->make_current();
   FrameSettings fs;
   OrbitCamera orbit = orbit_;
@@ -140,6 +141,7 @@ image::Image HeadlessRenderer::render_instances(std::span<const DrawInstance> in
   fs.overlays = options_.overlays;
   fs.weight_joint = options_.weight_joint;
   fs.scene_box = box;
+  fs.instancing = drawing;
   renderer_->render(*context_, fs, instances);
   return context_->read_pixels();
 }

@@ -9,17 +9,18 @@
 using namespace asekit::image;
 
 TEST(Image, MetricCountsPixelsOverTolerance) {
+  constexpr int kGoldenChannelTolerance = 8;  // the golden tests' (tests/render/golden.h)
   Image a = make_image(10, 10, 0x808080ff);
   Image b = a;
-  EXPECT_EQ(compare_images(a, b).differing, 0u);
+  EXPECT_EQ(compare_images(a, b, kGoldenChannelTolerance).differing, 0u);
   b.pixel(3, 4)[1] = static_cast<std::uint8_t>(128 + kGoldenChannelTolerance);  // at the tolerance: same
-  EXPECT_EQ(compare_images(a, b).differing, 0u);
+  EXPECT_EQ(compare_images(a, b, kGoldenChannelTolerance).differing, 0u);
   b.pixel(5, 5)[2] = static_cast<std::uint8_t>(128 + kGoldenChannelTolerance + 1);
-  const ImageDiff d = compare_images(a, b);
+  const ImageDiff d = compare_images(a, b, kGoldenChannelTolerance);
   EXPECT_EQ(d.differing, 1u);
   EXPECT_DOUBLE_EQ(d.fraction, 0.01);
   EXPECT_EQ(d.visual.pixel(5, 5)[0], 255);
-  EXPECT_EQ(compare_images(a, make_image(10, 9)).fraction, 1.0);
+  EXPECT_EQ(compare_images(a, make_image(10, 9), kGoldenChannelTolerance).fraction, 1.0);
 }
 
 TEST(Image, PngRoundTrip) {

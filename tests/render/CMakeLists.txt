@@ -1,6 +1,6 @@
 # Render tests: golden images (tests/golden, docs/rendering.md) and checks that
 # need no goldens. Headless EGL; Mesa llvmpipe where there is no GPU.
-add_executable(test_render test_render.cpp test_skinning_gpu.cpp test_gltf_render.cpp)
+add_executable(test_render test_render.cpp test_skinning_gpu.cpp test_gltf_render.cpp test_instanced.cpp)
 target_link_libraries(test_render PRIVATE asekit_render asekit_scene asekit_anim asekit_gltf GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_render PRIVATE
   ASEKIT_CORPUS_DIR="${ASEKIT_CORPUS_DIR}"
@@ -9,7 +9,8 @@ target_compile_definitions(test_render PRIVATE
   ASEKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   ASEKIT_GOLDEN_DIR="${CMAKE_SOURCE_DIR}/tests/golden"
   ASEKIT_RENDER_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/render-out")
-target_include_directories(test_render PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+# asekit/render/testing.h: the renderer's test seams (not installed).
+target_include_directories(test_render PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/src/render/testing)
 asekit_warnings(test_render)
 # Mesa's driver (LLVM, the EGL loader) keeps allocations until exit, which
 # LeakSanitizer would report as ours; lsan.supp names only those libraries.

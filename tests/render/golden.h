@@ -16,14 +16,24 @@
 
 namespace asekit::test {
 
-using namespace asekit::image;  // Image, compare_images, the golden constants
+using namespace asekit::image;  // Image, compare_images
+
+// The golden metric's tolerance and threshold (docs/rendering.md): a pixel
+// differs when a channel is off by more than 8 of 255; an image fails when
+// 0.5 % or more of its pixels differ.
+inline constexpr int kGoldenChannelTolerance = 8;
+inline constexpr double kGoldenMaxFraction = 0.005;
+
+inline ImageDiff compare_golden(const Image& actual, const Image& expected) {
+  return compare_images(actual, expected, kGoldenChannelTolerance);
+}
 
 inline void expect_golden(const std::string& name, const Image& actual) {
   const std::string golden = std::string(ASEKIT_GOLDEN_DIR) + "/" + name + ".png";
   const bool update = std::getenv("ASEKIT_UPDATE_GOLDENS") != nullptr;
   std::string err;
   const Image expected = std::filesystem::exists(golden) ? load_image_file(golden, &err) : Image{};
-  const ImageDiff d = compare_images(actual, expected);
+  const ImageDiff d = compare_golden(actual, expected);
   if (d.fraction < kGoldenMaxFraction) return;
   if (update) {
     ASSERT_TRUE(write_png_file(golden, actual, &err)) << err;

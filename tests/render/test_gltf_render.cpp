@@ -17,11 +17,14 @@
 #include "asekit/render/offline.h"
 #include "asekit/scene/import_gltf.h"
 #include "asekit/scene/load.h"
+#include "golden.h"
 #include "test_paths.h"
 
 using namespace asekit;
 using namespace asekit::render;
 using namespace asekit::image;
+using asekit::test::compare_golden;
+using asekit::test::kGoldenMaxFraction;
 
 namespace {
 
@@ -91,7 +94,7 @@ TEST_P(GltfRender, ExportRendersLikeTheSource) {
       for (std::size_t p = 0; p < ia.rgba.size(); p += 4)
         off_background += std::memcmp(&ia.rgba[p], &ia.rgba[0], 3) != 0;
       EXPECT_GT(off_background, ia.rgba.size() / 4 / 50) << c.name << ": the source render is almost empty";
-      const ImageDiff diff = compare_images(ib, ia);
+      const ImageDiff diff = compare_golden(ib, ia);
       worst = std::max(worst, diff.fraction);
       if (diff.fraction >= kGoldenMaxFraction) {
         std::filesystem::create_directories(ASEKIT_RENDER_OUT_DIR);

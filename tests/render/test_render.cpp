@@ -20,6 +20,7 @@
 using namespace asekit;
 using namespace asekit::render;
 using namespace asekit::image;
+using asekit::test::compare_golden;
 using asekit::test::expect_golden;
 
 namespace {
@@ -164,7 +165,7 @@ TEST(Render, DifferentFramesOfAnimatedFileDiffer) {
     auto r = make(scene, small());
     const Image a = r->render(r->start_s());
     const Image b = r->render((r->start_s() + r->end_s()) * 0.5);
-    EXPECT_GT(compare_images(a, b).differing, 50u) << path;
+    EXPECT_GT(compare_golden(a, b).differing, 50u) << path;
   }
 }
 
@@ -197,8 +198,8 @@ TEST(Render, WireframeDiffersFromShaded) {
   const Image wire = make(scene, o)->render(0.0);
   o.shaded = false;
   const Image edges = make(scene, o)->render(0.0);
-  EXPECT_GT(compare_images(shaded, wire).differing, 100u);
-  EXPECT_GT(compare_images(shaded, edges).differing, 100u);
+  EXPECT_GT(compare_golden(shaded, wire).differing, 100u);
+  EXPECT_GT(compare_golden(shaded, edges).differing, 100u);
 }
 
 TEST(Render, BackgroundFillsCorners) {
@@ -301,7 +302,7 @@ TEST(Render, FileCameraIsUsableAndUnknownNameFails) {
   ASSERT_TRUE(r);
   const Image a = r->render(r->start_s());
   const Image b = r->render(r->end_s());
-  EXPECT_GT(compare_images(a, b).differing, 50u);  // the camera moves
+  EXPECT_GT(compare_golden(a, b).differing, 50u);  // the camera moves
   o.camera = "no such camera";
   Diagnostics d;
   std::string err;
@@ -316,7 +317,7 @@ TEST(Render, OverlaysDraw) {
   const Image plain = make(scene, o)->render(0.0);
   o.overlays.axes = o.overlays.bounds = o.overlays.normals = true;
   o.overlays.selected = scene->find_node("Arm");
-  EXPECT_GT(compare_images(plain, make(scene, o)->render(0.0)).differing, 100u);
+  EXPECT_GT(compare_golden(plain, make(scene, o)->render(0.0)).differing, 100u);
 }
 
 TEST(Render, ManyInstancesShareOneSceneGpu) {

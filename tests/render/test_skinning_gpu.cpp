@@ -1,6 +1,6 @@
 // GPU skinning (renderer.h) against CPU skinning (asekit/anim/skinning.h): the
 // mesh program's own vertex shader is run with transform feedback
-// (Renderer::skin_on_gpu) and its positions compared with skin_mesh's at
+// (RendererTesting::skin_on_gpu, asekit/render/testing.h) and its positions compared with skin_mesh's at
 // several times of every clip. Tolerance: 1e-4 of the skinned mesh's bounding
 // box diagonal per vertex (float rounding of two summation orders), normals
 // within 1e-3 (|gpu − cpu| of unit vectors). The split path (a skin with more
@@ -18,6 +18,7 @@
 #include "asekit/anim/pose.h"
 #include "asekit/anim/skinning.h"
 #include "asekit/render/offline.h"
+#include "asekit/render/testing.h"
 #include "asekit/scene/import_x.h"
 #include "golden.h"
 #include "test_paths.h"
@@ -25,6 +26,7 @@
 using namespace asekit;
 using namespace asekit::render;
 using namespace asekit::image;
+using asekit::test::compare_golden;
 using asekit::test::expect_golden;
 
 namespace {
@@ -84,7 +86,7 @@ std::size_t compare_at(HeadlessRenderer& r, const std::vector<Mat4>& worlds, con
     std::vector<Vec3> cp(n), cn(normals ? n : 0), gp(n), gn(normals ? n : 0);
     EXPECT_TRUE(anim::skin_mesh(s, skin, worlds, cp, cn));
     float copies = -1.f;
-    EXPECT_TRUE(r.renderer().skin_on_gpu(ctx, r.gpu(), mi, worlds, gp, gn, &copies)) << what;
+    EXPECT_TRUE(RendererTesting::skin_on_gpu(r.renderer(), ctx, r.gpu(), mi, worlds, gp, gn, &copies)) << what;
     Bounds box;
     for (const Vec3& p : cp) box.add(p);
     const float tol = 1e-4f * std::max(1e-6f, glm::length(box.max - box.min));
@@ -170,7 +172,7 @@ TEST(SkinningGpu, SplitDrawsTheSameImage) {
   const double t = (whole->start_s() + whole->end_s()) * 0.5;
   const Image a = whole->render(t), b = split->render(t);
   EXPECT_GT(split->stats().draw_calls, whole->stats().draw_calls);
-  const ImageDiff d = compare_images(a, b);
+  const ImageDiff d = compare_golden(a, b);
   EXPECT_LT(d.fraction, 0.001) << d.differing << " pixels differ";
 }
 

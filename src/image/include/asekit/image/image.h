@@ -55,19 +55,18 @@ std::string encode_png(const Image& img, bool keep_alpha = false);
 // Encodes and writes atomically (never a half-written file). False with reason.
 bool write_png_file(const std::string& path, const Image& img, std::string* error);
 
-// Golden-image metric (docs/rendering.md): a pixel differs when any of its
-// R, G, B channels differs by more than `channel_tolerance`; the result is the
-// fraction of differing pixels (1 when the sizes differ).
+// Image difference (the golden-image metric, docs/rendering.md): a pixel
+// differs when any of its R, G, B channels differs by more than
+// `channel_tolerance` (0..255); the result is the fraction of differing pixels
+// (1 when the sizes differ). The golden tests' tolerance and threshold are
+// theirs (tests/render/golden.h), not part of this contract.
 struct ImageDiff {
   double fraction = 1.0;        // differing pixels / all pixels
   std::size_t differing = 0;
   int max_channel_diff = 255;
   Image visual;                 // diff image: grey copy of `expected`, differing pixels red
 };
-inline constexpr int kGoldenChannelTolerance = 8;
-inline constexpr double kGoldenMaxFraction = 0.005;
-ImageDiff compare_images(const Image& actual, const Image& expected,
-                         int channel_tolerance = kGoldenChannelTolerance);
+ImageDiff compare_images(const Image& actual, const Image& expected, int channel_tolerance);
 
 // Tiles images into a grid `columns` wide (cells the size of the first image),
 // with `gap` pixels of `background` (0xRRGGBBAA) between cells.

@@ -79,8 +79,10 @@ class HeadlessRenderer {
 
   // Draws many posed instances of this scene (a crowd: each DrawInstance with its
   // own worlds and placement; model = &gpu()) with the auto camera framed on `box`
-  // (world space, covering every instance) and this renderer's settings.
-  image::Image render_instances(std::span<const DrawInstance> instances, const Bounds& box);
+  // (world space, covering every instance) and this renderer's settings;
+  // instanced by default (InstanceDrawing, renderer.h).
+  image::Image render_instances(std::span<const DrawInstance> instances, const Bounds& box,
+                                InstanceDrawing drawing = InstanceDrawing::kInstanced);
 
   const Scene& scene() const { return *scene_; }
   const Clip* clip() const { return clip_; }

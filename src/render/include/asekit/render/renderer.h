@@ -44,6 +44,21 @@ struct Overlays {
   std::int32_t selected = kNone;  // node drawn highlighted (edges and box), or kNone
 };
 
+// How DrawInstances that share a model are drawn (FrameSettings::instancing).
+//   kSeparate:  each instance's submeshes one after another, per-instance
+//               uniforms (model matrix, bone palette block): draw calls grow
+//               with the instance count.
+//   kInstanced: each run of consecutive instances with the same model is drawn
+//               with one instanced draw per submesh (per skin batch), the
+//               per-instance model matrices and bone palettes read by
+//               gl_InstanceID from a buffer texture (GL 3.3 core). Transparent
+//               submeshes (sorted back to front) and vertex-animated meshes
+//               (per-instance buffers) are still drawn per instance, as is a
+//               frame whose records exceed GL_MAX_TEXTURE_BUFFER_SIZE. The
+//               image equals kSeparate's (within the golden tolerance;
+//               tests/render); FrameStats counts fewer draw calls.
+enum class InstanceDrawing { kSeparate, kInstanced };
+
 struct FrameSettings {
   ViewCamera camera;
   Vec3 background{0.20f, 0.22f, 0.25f};  // sRGB, 0..1
@@ -62,6 +77,7 @@ struct FrameSettings {
   // (sRGB): e.g. a character's hit volumes as wireframes.
   std::vector<std::pair<Vec3, Vec3>> lines;
   Vec4 lines_color{1.f, 0.85f, 0.2f, 1.f};
+  InstanceDrawing instancing = InstanceDrawing::kSeparate;
 };
 
 // One model instance to draw. `worlds` has one matrix per Scene node (as
@@ -88,8 +104,8 @@ inline constexpr std::uint32_t kPaletteCapacity = 128;
 inline constexpr std::uint32_t kMinPaletteSize = 12;  // 3 corners × 4 influences: one triangle always fits
 
 struct FrameStats {
-  std::uint32_t draw_calls = 0;
-  std::uint64_t triangles = 0;
+  std::uint32_t draw_calls = 0;  // an instanced draw counts once
+  std::uint64_t triangles = 0;   // over all instances
 };
 
 class SceneGpu {
@@ -123,6 +139,7 @@ class SceneGpu {
  private:
   SceneGpu() = default;
   friend class Renderer;
+  friend struct RendererTesting;
   friend class InstanceGpu;
   const Scene* scene_ = nullptr;
   std::vector<MeshBuffers> meshes_;
@@ -163,21 +180,10 @@ class Renderer {
   void render(Context& ctx, const FrameSettings& settings, std::span<const DrawInstance> instances);
   const FrameStats& stats() const { return stats_; }
 
-  // Runs the mesh program's vertex shader (the same skinning code the draws
-  // use) on skinned mesh `mesh` of `model` with transform feedback and reads
-  // back the skinned positions and normals, world space before any placement,
-  // one per render vertex of Scene::meshes[mesh] (a vertex copied into several
-  // batches is written from each; all copies must agree). `worlds`: one per
-  // Scene node. out_normals may be empty. False when the mesh is not skinned
-  // or the spans do not fit. `ctx`: current, the context `model` lives in.
-  // For tests and tools; allocates.
-  bool skin_on_gpu(Context& ctx, const SceneGpu& model, std::size_t mesh, std::span<const Mat4> worlds,
-                   std::span<Vec3> out_positions, std::span<Vec3> out_normals = {},
-                   float* copies_max_diff = nullptr);
-
   struct Impl;
 
  private:
+  friend struct RendererTesting;  // the project's test seams (src/render/testing, not installed)
   Renderer() = default;
   std::unique_ptr<Impl> impl_;
   FrameStats stats_;
