@@ -50,8 +50,6 @@ bool is_transparent(const Scene& sc, const Submesh& sub) {
   return sub.material != kNone && sc.materials[static_cast<std::size_t>(sub.material)].opacity < 0.999f;
 }
 
-bool skinned(const SceneGpu::MeshBuffers& mb) { return mb.skin >= 0 && !mb.batches.empty(); }
-
 std::uint32_t batch_joints(const SkinBatch& b) {
   return static_cast<std::uint32_t>(std::min<std::size_t>(b.joints.size(), kPaletteCapacity));
 }
@@ -164,13 +162,13 @@ void Renderer::Impl::add_separate(const DrawInstance& di, std::size_t node, bool
   const SceneGpu::MeshBuffers& mb = di.model->meshes_[mi];
   const Mat4 wm = di.placement * di.worlds[node];
   // A skinned mesh is in world space already (its node matrix is not applied).
-  const Vec3 center = transform_point(skinned(mb) ? di.placement : wm,
+  const Vec3 center = transform_point(is_skinned(mb) ? di.placement : wm,
                                       mesh.bounds.empty() ? Vec3(0.f) : (mesh.bounds.min + mesh.bounds.max) * 0.5f);
   const float depth = glm::dot(center - v.eye, v.view_axis);
   std::int32_t block = -1;
   for (const Submesh& sub : mesh.submeshes) {
     if (sub.index_count == 0 || (only_uninstanced && instanceable(sc, mb, sub))) continue;
-    if (skinned(mb) && block < 0) block = add_palette(sc, mb, di.worlds, !di.skinning);
+    if (is_skinned(mb) && block < 0) block = add_palette(sc, mb, di.worlds, !di.skinning);
     (is_transparent(sc, sub) ? transparent : opaque)
         .push_back({&di, node, mi, &sub, depth, block, di.skinning ? 1u : 0u});
   }
@@ -190,9 +188,10 @@ bool Renderer::Impl::add_instanced(std::span<const DrawInstance> run, std::size_
     return true;
   }
   const auto first_region = static_cast<std::uint32_t>(regions.size());
-  const std::size_t batches = skinned(mb) ? mb.batches.size() : 1;
+  const std::size_t batches = is_skinned(mb) ? mb.batches.size() : 1;
   for (std::size_t b = 0; b < batches; ++b) {
-    const std::uint32_t stride = kRecordHeaderTexels + (skinned(mb) ? kJointTexels * batch_joints(mb.batches[b]) : 0);
+    const std::uint32_t joints = is_skinned(mb) ? batch_joints(mb.batches[b]) : 0;
+    const std::uint32_t stride = kRecordHeaderTexels + kJointTexels * joints;
     regions.push_back({static_cast<std::uint32_t>(texels), stride});
     texels += std::size_t{stride} * run.size();
   }
@@ -200,13 +199,13 @@ bool Renderer::Impl::add_instanced(std::span<const DrawInstance> run, std::size_
   if (instance_staging.size() < texels * 4) instance_staging.resize(texels * 4 * 2);
   for (std::size_t k = 0; k < run.size(); ++k) {
     const DrawInstance& di = run[k];
-    const Mat4 wm = skinned(mb) ? di.placement : di.placement * di.worlds[node];
+    const Mat4 wm = is_skinned(mb) ? di.placement : di.placement * di.worlds[node];
     const glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(wm)));
-    if (skinned(mb)) compute_palette(sc, mb, di.worlds, !di.skinning);
+    if (is_skinned(mb)) compute_palette(sc, mb, di.worlds, !di.skinning);
     for (std::size_t b = 0; b < batches; ++b) {
       const InstanceRegion& r = regions[first_region + b];
       float* dst = put(put(instance_staging.data() + (r.base + k * r.stride) * 4, wm), nm);
-      if (!skinned(mb)) continue;
+      if (!is_skinned(mb)) continue;
       const SkinBatch& batch = mb.batches[b];
       for (std::uint32_t q = 0; q < batch_joints(batch); ++q) {
         const std::uint32_t j = batch.joints[q];

@@ -106,7 +106,7 @@ void Renderer::Impl::draw_cmd(const DrawCmd& c, const Vec4& flat, const FrameSet
   const bool is_instanced = c.instance_count > 0;
   const MeshProgram& p = is_instanced ? instanced_prog : separate_prog;
   use(p);
-  const bool skinned = is_instanced ? mb.skin >= 0 && !mb.batches.empty() : c.palette_block >= 0;
+  const bool skinned = is_instanced ? is_skinned(mb) : c.palette_block >= 0;
   if (!is_instanced) {
     const Mat4 wm = skinned ? di.placement : di.placement * di.worlds[c.node];
     const glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(wm)));

@@ -142,6 +142,9 @@ struct Renderer::Impl {
 // meshes have per-instance buffers).
 bool instanceable(const Scene& sc, const SceneGpu::MeshBuffers& mb, const Submesh& sub);
 
+// Skinned on the GPU (a skin with batches); its node matrix is then not applied.
+inline bool is_skinned(const SceneGpu::MeshBuffers& mb) { return mb.skin >= 0 && !mb.batches.empty(); }
+
 float srgb_to_linear(float c);
 
 }  // namespace asekit::render

@@ -8,7 +8,8 @@
 // each checks the other. One instanced instance must also equal the ordinary
 // single-model render (HeadlessRenderer::render). Models: tiny.x (one skinned
 // mesh; also with the smallest palette, so instances read split batches),
-// desk_lamp.ase (rigid nodes in a hierarchy, per-instance node worlds).
+// desk_lamp.ase (rigid nodes in a hierarchy, per-instance node worlds, and a
+// transparent submesh, which stays per instance and sorted, between instanced ones).
 #include <gtest/gtest.h>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -132,7 +133,8 @@ TEST(Instanced, RigidHierarchyCrowdEqualsSeparateDraws) {
 }
 
 TEST(Instanced, OneInstanceEqualsSingleRender) {
-  for (const std::string& path : {test::corpus("directx-sdk/Media/Tiny/tiny.x"), test::source("samples/desk_lamp.ase")}) {
+  for (const std::string& path :
+       {test::corpus("directx-sdk/Media/Tiny/tiny.x"), test::source("samples/desk_lamp.ase")}) {
     if (!std::filesystem::exists(path)) ASEKIT_SKIP_UNLESS_CI("missing " + path);
     const auto scene = load(path);
     ASSERT_TRUE(scene) << path;

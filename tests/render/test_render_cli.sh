@@ -25,6 +25,15 @@ png "$out/crowd9.png" || fail "--crowd 9"
 ! cmp -s "$out/crowd1.png" "$out/crowd9.png" || fail "--crowd 9 draws more than one instance"
 rc=0; "$asekit" render "$src/samples/desk_lamp.ase" -o "$out/x.png" --crowd 0 2>/dev/null || rc=$?
 [[ $rc == 2 ]] || fail "--crowd 0 must be usage error 2 (got $rc)"
+# Both drawing paths (their images are compared in test_render's Instanced tests).
+"$asekit" render "$src/samples/desk_lamp.ase" -o "$out/crowd9s.png" --crowd 9 --crowd-draw separate --time 0.4 \
+  --size 96x64 >/dev/null
+png "$out/crowd9s.png" || fail "--crowd-draw separate"
+"$asekit" render --help | grep -q -- '--crowd-draw' || fail "--help names --crowd-draw"
+rc=0; "$asekit" render "$src/samples/desk_lamp.ase" -o "$out/x.png" --crowd 4 --crowd-draw both 2>/dev/null || rc=$?
+[[ $rc == 2 ]] || fail "--crowd-draw both must be usage error 2 (got $rc)"
+rc=0; "$asekit" render "$src/samples/desk_lamp.ase" -o "$out/x.png" --crowd-draw separate 2>/dev/null || rc=$?
+[[ $rc == 2 ]] || fail "--crowd-draw without --crowd must be usage error 2 (got $rc)"
 rc=0; "$asekit" render "$src/samples/desk_lamp.ase" -o "$out/x.png" --frames 0:4 2>/dev/null || rc=$?
 [[ $rc == 2 ]] || fail "--frames without {frame} must be usage error 2 (got $rc)"
 rc=0; "$asekit" render "$src/samples/desk_lamp.ase" -o "$out/x.png" --size 0x0 2>/dev/null || rc=$?

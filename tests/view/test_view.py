@@ -131,6 +131,24 @@ if png:
     check(distinct_colours(png) > 20, "sample: screenshot is not a flat colour")
 check(st is not None and st["loaded"] and st["triangles"] > 0, "sample: model loaded and drawn")
 
+# 1b. A crowd (--crowd, the Crowd field): 9 instances drawn instanced, so 9x the
+# triangles with far fewer than 9x the draw calls (opaque submeshes once for all;
+# the sample's one transparent submesh per instance), and a different picture.
+rc, pngc, stc = view("crowd", [sample, "--crowd", "9"])
+check(rc is not None and rc.returncode == 0, "crowd: exit 0")
+if st and stc:
+    check(stc["crowd"] == 9 and stc["triangles"] == 9 * st["triangles"],
+          "crowd: 9 instances drawn (%s triangles, one model %s)" % (stc["triangles"], st["triangles"]))
+    check(stc["draw_calls"] < 9 * st["draw_calls"] / 2,
+          "crowd: instanced, under half the draw calls of 9 models (%s, one model %s)"
+          % (stc["draw_calls"], st["draw_calls"]))
+else:
+    check(False, "crowd: state written")
+if png and pngc:
+    check(differing_pixels(png, pngc) > 100, "crowd: the picture shows more than the one model")
+rcb, _, _ = view("badcrowd", [sample, "--crowd", "401"])
+check(rcb is not None and rcb.returncode == 2, "crowd: --crowd 401 is a usage error (exit 2)")
+
 # 2. Keyboard: W (wireframe), G (grid off), B (skeleton), space (pause), H (help).
 r2, png2, st2 = view("keys", [sample, "--frame", "0", "--script", "W,G,B,H,right,right,right"])
 check(r2 is not None and r2.returncode == 0, "keys: exit 0")
