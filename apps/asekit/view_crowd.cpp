@@ -23,7 +23,9 @@ void Viewer::ui_crowd() {
 
 std::span<const render::DrawInstance> Viewer::crowd_draws() {
   if (!model_ || crowd_count_ <= 1) {
+    const bool had_crowd = crowd_ != nullptr;
     crowd_.reset();
+    if (had_crowd && model_) frame_model();  // back on the one model
     return {};
   }
   const auto count = static_cast<std::size_t>(std::min(crowd_count_, kMaxCrowd));
@@ -35,7 +37,6 @@ std::span<const render::DrawInstance> Viewer::crowd_draws() {
     crowd_->last_time_s = now_s;
     return crowd_->draws;
   }
-  const bool reframe = !crowd_ || crowd_->animators.size() != count;
   auto c = std::make_unique<Crowd>();
   c->scene = model_->scene;
   c->clip = model_->clip_index;
@@ -62,8 +63,9 @@ std::span<const render::DrawInstance> Viewer::crowd_draws() {
     d.placement = glm::translate(Mat4(1.f), offset);
     if (!one.empty()) c->box.add(one.min + offset), c->box.add(one.max + offset);
   }
+  // A new model, clip or count: the camera frames the whole grid.
   crowd_ = std::move(c);
-  if (reframe) frame_model();
+  frame_model();
   return crowd_->draws;
 }
 

@@ -7,7 +7,8 @@
 //                 instance drawn from it (one upload per model);
 //   InstanceGpu — what one instance needs on top: buffers for vertex-animated
 //                 meshes, allocated once and updated in place each frame;
-//   Renderer    — shaders and overlay buffers; render() draws a frame.
+//   Renderer    — shaders and overlay buffers; render() draws a frame, its
+//                 instances one by one or instanced (FrameSettings::instancing).
 // Scene axes: any, but cameras and the grid assume Y up, so import with
 // Axes::kGL. Lighting is computed in linear light from the material's colours
 // (taken as sRGB), and written sRGB-encoded.
