@@ -361,4 +361,8 @@ bool RendererTesting::skin_on_gpu(Renderer& renderer, Context& ctx, const SceneG
   return true;
 }
 
+void RendererTesting::set_max_instance_texels(Renderer& renderer, std::size_t texels) {
+  renderer.impl_->max_texels = texels;
+}
+
 }  // namespace asekit::render

@@ -10,6 +10,9 @@
 // mesh; also with the smallest palette, so instances read split batches),
 // desk_lamp.ase (rigid nodes in a hierarchy, per-instance node worlds, and a
 // transparent submesh, which stays per instance and sorted, between instanced ones).
+// Also with the bone weight view, edges and a selected node (the flat-colour
+// passes), and with the records' limit lowered (RendererTesting), where the
+// frame must fall back to separate draws.
 #include <gtest/gtest.h>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -23,6 +26,7 @@
 
 #include "asekit/anim/pose.h"
 #include "asekit/render/offline.h"
+#include "asekit/render/testing.h"
 #include "asekit/scene/load.h"
 #include "golden.h"
 #include "test_paths.h"
@@ -34,6 +38,8 @@ using asekit::test::compare_golden;
 using asekit::test::kGoldenMaxFraction;
 
 namespace {
+
+const char* const kTiny = "directx-sdk/Media/Tiny/tiny.x";
 
 std::shared_ptr<const Scene> load(const std::string& path) {
   auto scene = std::make_shared<Scene>();
@@ -87,20 +93,39 @@ void write_pair(const std::string& name, const Image& a, const Image& b) {
   write_png_file(dir + "/" + name + ".separate.png", b, &err);
 }
 
-void expect_same_crowd(const std::string& path, const std::string& name, std::uint32_t palette_size,
-                       std::size_t count) {
+// Options of the crowd renders, and which draw-call relation to expect.
+struct CrowdCase {
+  std::uint32_t palette_size = kPaletteCapacity;
+  std::size_t count = 9;
+  std::string weight_bone;            // bone weight colours for this joint (RenderOptions::weight_joint)
+  bool wireframe = false;
+  std::string selected;               // node drawn highlighted
+  std::size_t max_texels = 0;         // > 0: lower the records' limit (the separate fallback)
+};
+
+void expect_same_crowd(const std::string& path, const std::string& name, const CrowdCase& cc) {
   if (!std::filesystem::exists(path)) ASEKIT_SKIP_UNLESS_CI("missing " + path);
   const auto scene = load(path);
   ASSERT_TRUE(scene) << path;
   RenderOptions o;
   o.width = 320;
   o.height = 180;
-  o.palette_size = palette_size;
+  o.palette_size = cc.palette_size;
+  o.overlays.wireframe = cc.wireframe;
+  if (!cc.weight_bone.empty()) {
+    o.weight_joint = scene->find_node(cc.weight_bone);
+    ASSERT_NE(o.weight_joint, kNone) << cc.weight_bone;
+  }
+  if (!cc.selected.empty()) {
+    o.overlays.selected = scene->find_node(cc.selected);
+    ASSERT_NE(o.overlays.selected, kNone) << cc.selected;
+  }
   Diagnostics diags;
   std::string err;
   auto r = HeadlessRenderer::create(scene, o, diags, &err);
   ASSERT_TRUE(r) << err;
-  const Crowd c = make_crowd(*r, count);
+  if (cc.max_texels > 0) RendererTesting::set_max_instance_texels(r->renderer(), cc.max_texels);
+  const Crowd c = make_crowd(*r, cc.count);
   const Image instanced = r->render_instances(c.draws, c.box, InstanceDrawing::kInstanced);
   const FrameStats si = r->stats();
   const Image separate = r->render_instances(c.draws, c.box, InstanceDrawing::kSeparate);
@@ -113,28 +138,60 @@ void expect_same_crowd(const std::string& path, const std::string& name, std::ui
                                             << d.max_channel_diff << ")";
   if (d.fraction >= kGoldenMaxFraction) write_pair(name, instanced, separate);
   EXPECT_EQ(si.triangles, ss.triangles) << name;
-  EXPECT_LT(si.draw_calls, ss.draw_calls) << name;
+  if (cc.max_texels > 0) {
+    EXPECT_EQ(si.draw_calls, ss.draw_calls) << name << ": records over the limit draw separately";
+  } else {
+    EXPECT_LT(si.draw_calls, ss.draw_calls) << name;
+  }
 }
 
 }  // namespace
 
 TEST(Instanced, SkinnedCrowdEqualsSeparateDraws) {
-  expect_same_crowd(test::corpus("directx-sdk/Media/Tiny/tiny.x"), "instanced_tiny", kPaletteCapacity, 25);
+  CrowdCase cc;
+  cc.count = 25;
+  expect_same_crowd(test::corpus(kTiny), "instanced_tiny", cc);
 }
 
 TEST(Instanced, SplitSkinCrowdEqualsSeparateDraws) {
   // The smallest palette splits tiny's skin into batches: each instanced batch
   // reads its own joints' records.
-  expect_same_crowd(test::corpus("directx-sdk/Media/Tiny/tiny.x"), "instanced_tiny_split", kMinPaletteSize, 9);
+  CrowdCase cc;
+  cc.palette_size = kMinPaletteSize;
+  expect_same_crowd(test::corpus(kTiny), "instanced_tiny_split", cc);
 }
 
 TEST(Instanced, RigidHierarchyCrowdEqualsSeparateDraws) {
-  expect_same_crowd(test::source("samples/desk_lamp.ase"), "instanced_desk_lamp", kPaletteCapacity, 16);
+  CrowdCase cc;
+  cc.count = 16;
+  expect_same_crowd(test::source("samples/desk_lamp.ase"), "instanced_desk_lamp", cc);
+}
+
+TEST(Instanced, WeightsEdgesAndSelectionEqualSeparateDraws) {
+  // The flat-colour passes (edges, the selection over everything) and the bone
+  // weight view go through the instanced draws too.
+  CrowdCase cc;
+  cc.weight_bone = "Bip01_L_Thigh";
+  cc.wireframe = true;
+  cc.selected = "frame2";  // the skinned mesh node
+  expect_same_crowd(test::corpus(kTiny), "instanced_tiny_overlays", cc);
+  CrowdCase lamp;
+  lamp.wireframe = true;
+  lamp.selected = "Forearm";
+  expect_same_crowd(test::source("samples/desk_lamp.ase"), "instanced_desk_lamp_overlays", lamp);
+}
+
+TEST(Instanced, RecordsOverTheLimitDrawSeparately) {
+  // 9 tiny records need far more than 64 texels: the frame falls back to the
+  // separate path (same draw calls), with the same image.
+  CrowdCase cc;
+  cc.max_texels = 64;
+  expect_same_crowd(test::corpus(kTiny), "instanced_tiny_fallback", cc);
 }
 
 TEST(Instanced, OneInstanceEqualsSingleRender) {
   for (const std::string& path :
-       {test::corpus("directx-sdk/Media/Tiny/tiny.x"), test::source("samples/desk_lamp.ase")}) {
+       {test::corpus(kTiny), test::source("samples/desk_lamp.ase")}) {
     if (!std::filesystem::exists(path)) ASEKIT_SKIP_UNLESS_CI("missing " + path);
     const auto scene = load(path);
     ASSERT_TRUE(scene) << path;

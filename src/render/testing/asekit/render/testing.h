@@ -27,6 +27,10 @@ struct RendererTesting {
   static bool skin_on_gpu(Renderer& renderer, Context& ctx, const SceneGpu& model, std::size_t mesh,
                           std::span<const Mat4> worlds, std::span<Vec3> out_positions,
                           std::span<Vec3> out_normals = {}, float* copies_max_diff = nullptr);
+
+  // Lowers the instance records' limit (texels; normally GL_MAX_TEXTURE_BUFFER_SIZE)
+  // so a test can reach the fallback: a frame needing more draws separately.
+  static void set_max_instance_texels(Renderer& renderer, std::size_t texels);
 };
 
 }  // namespace asekit::render
