@@ -166,10 +166,12 @@ void crowd_frame_time(benchmark::State& state, render::InstanceDrawing drawing) 
 
 }  // namespace
 
+// CPU: all threads of the process (llvmpipe's rasteriser threads included),
+// which a loaded machine distorts less than the wall-clock frame time.
 BENCHMARK_CAPTURE(crowd_frame_time, tiny_separate, render::InstanceDrawing::kSeparate)
-    ->Arg(100)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Arg(100)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK_CAPTURE(crowd_frame_time, tiny_instanced, render::InstanceDrawing::kInstanced)
-    ->Arg(100)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Arg(100)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 BENCHMARK_CAPTURE(frame_time, MotionCaptureROM, std::string(ASEKIT_CORPUS_DIR) + "/assimp/models/ASE/MotionCaptureROM.ase")
     ->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(frame_time, desk_lamp, std::string(ASEKIT_SOURCE_DIR) + "/samples/desk_lamp.ase")
