@@ -1,6 +1,6 @@
 // Frame time on the headless context (llvmpipe without a GPU) at 1280x720 for
 // 1, 10 and 100 animated instances of a model sharing one set of GPU buffers
-// (the lecture's clones): each instance at its own time, its pose evaluated
+// (clones of one model): each instance at its own time, its pose evaluated
 // and uploaded every frame, the frame read back (glReadPixels ends the frame,
 // so the time is what the GPU took, not just command submission).
 // crowd_frame_time: issue 14's comparison, 100 GPU-skinned tiny.x on

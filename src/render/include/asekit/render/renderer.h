@@ -2,7 +2,7 @@
 //
 // The renderer consumes a Scene plus per-node world matrices (from
 // asekit/anim/pose.h or anim::Instance) and never reads files other than the
-// textures a Scene's materials resolved. Split as the lecture's model / clone:
+// textures a Scene's materials resolved. Split as a shared model and cheap clones:
 //   SceneGpu    — the GPU buffers and textures of one Scene, shared by every
 //                 instance drawn from it (one upload per model);
 //   InstanceGpu — what one instance needs on top: buffers for vertex-animated
