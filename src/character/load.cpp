@@ -27,7 +27,7 @@ std::string frame_text(double f) {
 }
 
 struct Binder {
-  const LoadOptions& options;
+  LoadOptions options;  // once the model is loaded: its axes, for every other file
   Diagnostics& diags;  // the character file's
   Diagnostics& files;  // the model files' own diagnostics
   ModelCache& cache;
@@ -190,7 +190,9 @@ struct Binder {
       if (a.model.empty() || la.bone == kNone) continue;
       la.model = load_file(a.model, ptr + "/model", "attachment model");
       if (!la.model) continue;
-      la.offset = offset_matrix(a.translation, a.rotation_deg, a.scale);
+      // Written in the model file's own axes: conjugated into the loaded ones.
+      const Mat4 basis = native_basis(*out.model);
+      la.offset = basis * offset_matrix(a.translation, a.rotation_deg, a.scale) * glm::inverse(basis);
       la.clips = anim::ClipSet::from_scene(la.model);
       out.attachments.push_back(std::move(la));
     }
@@ -242,6 +244,34 @@ Mat4 offset_matrix(const Vec3& translation, const Vec3& rotation_deg, float scal
   m = glm::rotate(m, glm::radians(rotation_deg.y), Vec3(0.f, 1.f, 0.f));
   m = glm::rotate(m, glm::radians(rotation_deg.x), Vec3(1.f, 0.f, 0.f));
   return glm::scale(m, Vec3(scale));
+}
+
+Axes native_axes(const Scene& model) {
+  switch (model.format) {
+    case SourceFormat::kX: return Axes::kD3D;
+    case SourceFormat::kGltf: return Axes::kGL;
+    case SourceFormat::kAse: break;
+  }
+  return Axes::kMax;
+}
+
+Mat4 native_basis(const Scene& model) {
+  // Column i: the image of the native axis i; both conversions are signed
+  // permutations, so this is exact and orthonormal.
+  const Axes native = native_axes(model);
+  Mat4 b(1.f);
+  for (int i = 0; i < 3; ++i) {
+    Vec3 e(0.f);
+    e[i] = 1.f;
+    b[i] = Vec4(convert_point(model.axes, to_max_point(native, e)), 0.f);
+  }
+  return b;
+}
+
+WorldShape pose_hit_volume(const LoadedCharacter& c, const LoadedHitVolume& h, std::span<const Mat4> worlds) {
+  const HitVolume& doc = c.doc.hit_volumes[h.index];
+  if (h.bone < 0 || static_cast<std::size_t>(h.bone) >= worlds.size()) return pose_hit_volume(doc, native_basis(*c.model));
+  return pose_hit_volume(doc, worlds[static_cast<std::size_t>(h.bone)] * native_basis(*c.model));
 }
 
 Mat4 attachment_world(const LoadedAttachment& a, std::span<const Mat4> worlds) {
@@ -331,6 +361,9 @@ bool load_character(const std::string& path, const LoadOptions& options, LoadedC
   if (ok && !out.doc.model.empty()) out.model = b.load_file(out.doc.model, "/model", "model");
   ok = ok && out.model != nullptr;
   if (ok) {
+    // Sources and attachments share the model's axes, whatever their own format's.
+    b.options.axes = out.model->axes;
+    b.options.axes_from_format = false;
     b.bind_clips();
     for (std::size_t i = 0; i < out.doc.masks.size(); ++i) out.masks.push_back(b.mask_nodes(i));
     b.bind_attachments();

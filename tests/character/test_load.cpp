@@ -243,7 +243,10 @@ TEST_F(CharacterFiles, PistolFollowsTheRightHand) {
   const LoadedAttachment& a = c.attachments[0];
   EXPECT_EQ(c.model->nodes[static_cast<std::size_t>(a.bone)].name, "Bip01_R_Hand");
   EXPECT_FALSE(a.model->nodes.empty());
-  const Mat4 offset = reference_offset({3, -2, 1}, {90, 30, -45}, 2.5f);
+  // tiny.x is Direct3D (left-handed, Y up), loaded here as GL (right-handed, Y
+  // up): the file's offset is conjugated by that change of basis, z → −z.
+  const Mat4 flip_z(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1);
+  const Mat4 offset = flip_z * reference_offset({3, -2, 1}, {90, 30, -45}, 2.5f) * flip_z;
   EXPECT_TRUE(near(a.offset, offset));
   // The X rotation by +90° turns +Y into +Z.
   EXPECT_TRUE(near(offset_matrix(Vec3(0.f), {90, 0, 0}, 1.f) * Mat4(1.f), reference_offset({0, 0, 0}, {90, 0, 0}, 1.f)));
@@ -260,12 +263,128 @@ TEST_F(CharacterFiles, PistolFollowsTheRightHand) {
       EXPECT_FALSE(near(w, previous));
       previous = w;
       // Hit volume: the sphere's centre is the bone's world times the centre.
-      const HitVolume& h = c.doc.hit_volumes[0];
-      const WorldShape ws = pose_hit_volume(h, worlds[static_cast<std::size_t>(c.hit_volumes[0].bone)]);
-      const Vec3 want = Vec3(worlds[static_cast<std::size_t>(c.hit_volumes[0].bone)] * Vec4(1, 2, 3, 1));
+      const WorldShape ws = pose_hit_volume(c, c.hit_volumes[0], worlds);
+      const Vec3 want = Vec3(worlds[static_cast<std::size_t>(c.hit_volumes[0].bone)] * Vec4(1, 2, -3, 1));
       EXPECT_NEAR(glm::length(ws.center - want), 0.f, 1e-3f);
     }
   }
+}
+
+// The change of basis from Max's axes to `a`, written out by hand from
+// core/axes.h's table (columns: the images of Max's X, Y, Z).
+Mat4 from_max(Axes a) {
+  if (a == Axes::kD3D) return Mat4(1, 0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 1);   // (x, z, y)
+  if (a == Axes::kGL) return Mat4(1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1);   // (x, z, −y)
+  return Mat4(1.f);
+}
+
+// A world matrix of a scene loaded in `loaded` axes, expressed in `native` axes.
+Mat4 to_native(const Mat4& m, Axes loaded, Axes native) {
+  const Mat4 b = from_max(loaded) * glm::inverse(from_max(native));  // native → loaded
+  return glm::inverse(b) * m * b;
+}
+
+struct AxesCase {
+  const char* character;
+  const char* bone;
+  Axes native;
+};
+
+// The same character file poses its attachment the same, in the model file's own
+// axes, whatever axes it is loaded in (the offset is in those axes, docs/character.md).
+TEST_F(CharacterFiles, AttachmentOffsetMeansTheSameForEveryLoadAxes) {
+  const AxesCase cases[] = {
+      {R"({"asekit_character": 1, "model": "tiny.x",
+          "animation_sources": [{"file": "tiny_4anim.x", "prefix": "4anim/"}],
+          "clips": [{"name": "walk", "source": "4anim/Walk"}],
+          "attachments": [{"name": "pistol", "model": "pistol.x", "bone": "Bip01_R_Hand",
+                           "translation": [3, -2, 1], "rotation_deg": [90, 30, -45], "scale": 2.5}],
+          "hit_volumes": [{"name": "hand", "bone": "Bip01_R_Hand", "shape": "box", "center": [1, 2, 3],
+                           "half_extents": [1, 2, 4], "rotation_deg": [20, 0, 70]}]})",
+       "Bip01_R_Hand", Axes::kD3D},
+      {R"({"asekit_character": 1, "model": "MotionCaptureROM.ase", "clips": [{"name": "all"}],
+          "attachments": [{"name": "pistol", "model": "pistol.x", "bone": "Bip01 R Hand",
+                           "translation": [3, -2, 1], "rotation_deg": [90, 30, -45], "scale": 2.5}],
+          "hit_volumes": [{"name": "hand", "bone": "Bip01 R Hand", "shape": "box", "center": [1, 2, 3],
+                           "half_extents": [1, 2, 4], "rotation_deg": [20, 0, 70]}]})",
+       "Bip01 R Hand", Axes::kMax},
+  };
+  for (const AxesCase& k : cases) {
+    const std::string path = write("c.character.json", k.character);
+    std::vector<Mat4> attached, hand;
+    std::vector<Vec3> corners;
+    for (Axes axes : {Axes::kMax, Axes::kD3D, Axes::kGL}) {
+      LoadOptions o;
+      o.axes = axes;
+      o.search_dirs = {kTinyDir, kAnimDir, kPistolDir, kMocapDir};
+      LoadedCharacter c;
+      Diagnostics d;
+      ASSERT_TRUE(load_character(path, o, c, d)) << all(d);
+      ASSERT_FALSE(d.has_errors()) << all(d);
+      ASSERT_EQ(c.attachments.size(), 1u);
+      ASSERT_EQ(c.attachments[0].model->axes, axes);
+      std::vector<Mat4> locals(c.model->nodes.size()), worlds(c.model->nodes.size());
+      for (double t : {0.0, 0.4}) {
+        ASSERT_TRUE(c.clips->sample(0, t, locals, worlds));
+        attached.push_back(to_native(attachment_world(c.attachments[0], worlds), axes, k.native));
+        hand.push_back(to_native(worlds[static_cast<std::size_t>(c.model->find_node(k.bone))], axes, k.native));
+        const WorldShape box = pose_hit_volume(c, c.hit_volumes[0], worlds);
+        const Mat4 back = glm::inverse(from_max(axes) * glm::inverse(from_max(k.native)));
+        corners.push_back(Vec3(back * Vec4(box.center + box.axes[0] - box.axes[1] + box.axes[2], 1.f)));
+      }
+    }
+    ASSERT_EQ(attached.size(), 6u);
+    for (std::size_t i = 2; i < attached.size(); ++i) {
+      EXPECT_TRUE(near(hand[i], hand[i % 2])) << k.bone << " load " << i / 2;
+      EXPECT_TRUE(near(attached[i], attached[i % 2])) << k.bone << " load " << i / 2;
+      EXPECT_NEAR(glm::length(corners[i] - corners[i % 2]), 0.f, 1e-3f * std::max(1.f, glm::length(corners[i % 2])));
+    }
+    // By hand, in the native axes: the attachment is the hand's world times the
+    // offset built from explicit rotations.
+    EXPECT_TRUE(near(attached[1], hand[1] * reference_offset({3, -2, 1}, {90, 30, -45}, 2.5f)));
+  }
+}
+
+// A 90° rotation_deg about X turns the attachment's +Y into the bone's +Z, in the
+// model file's own axes, also when tiny.x (Direct3D, left-handed) is loaded as GL.
+TEST_F(CharacterFiles, NinetyDegreesAboutXTurnsYIntoZInTheFilesAxes) {
+  const std::string path = write("c.character.json", R"({"asekit_character": 1, "model": "tiny.x",
+      "attachments": [{"name": "pistol", "model": "pistol.x", "bone": "Bip01_R_Hand", "rotation_deg": [90, 0, 0]}]})");
+  for (Axes axes : {Axes::kD3D, Axes::kGL, Axes::kMax}) {
+    LoadOptions o;
+    o.axes = axes;
+    o.search_dirs = {kTinyDir, kPistolDir};
+    LoadedCharacter c;
+    Diagnostics d;
+    ASSERT_TRUE(load_character(path, o, c, d)) << all(d);
+    ASSERT_EQ(c.attachments.size(), 1u);
+    std::vector<Mat4> locals(c.model->nodes.size()), worlds(c.model->nodes.size());
+    const anim::PoseBindings rest = anim::PoseBindings::build(*c.model, nullptr);
+    ASSERT_TRUE((anim::PoseJob{c.model.get(), nullptr, &rest, 0.0, {}, locals, worlds}.Run()));
+    const Mat4 w = to_native(attachment_world(c.attachments[0], worlds), axes, Axes::kD3D);
+    const Mat4 bone = to_native(worlds[static_cast<std::size_t>(c.attachments[0].bone)], axes, Axes::kD3D);
+    const Vec3 y_turned = Vec3(w * Vec4(0, 1, 0, 0));
+    const Vec3 bone_z = Vec3(bone * Vec4(0, 0, 1, 0));
+    EXPECT_NEAR(glm::length(y_turned - bone_z), 0.f, 1e-4f * glm::length(bone_z)) << to_string(axes);
+    // The origin stays at the bone's (no translation).
+    EXPECT_NEAR(glm::length(Vec3(w[3]) - Vec3(bone[3])), 0.f, 1e-3f);
+  }
+}
+
+// Without --axes the model keeps its own convention, and what it names (an X
+// attachment on an ASE model) is loaded in the model's, not its own.
+TEST_F(CharacterFiles, AttachmentsLoadInTheModelsAxes) {
+  const std::string path = write("c.character.json", R"({"asekit_character": 1, "model": "MotionCaptureROM.ase",
+      "attachments": [{"name": "pistol", "model": "pistol.x", "bone": "Bip01 R Hand"}]})");
+  LoadOptions o;
+  o.axes_from_format = true;
+  o.search_dirs = {kPistolDir, kMocapDir};
+  LoadedCharacter c;
+  Diagnostics d;
+  ASSERT_TRUE(load_character(path, o, c, d)) << all(d);
+  ASSERT_EQ(c.attachments.size(), 1u);
+  EXPECT_EQ(c.model->axes, Axes::kMax);
+  EXPECT_EQ(c.attachments[0].model->axes, Axes::kMax);
 }
 
 TEST_F(CharacterFiles, AttachmentModelsAreSharedThroughTheCache) {

@@ -78,7 +78,7 @@ struct LoadOptions {
 struct LoadedAttachment {
   std::string name;
   std::int32_t bone = kNone;       // model node
-  Mat4 offset{1.f};                // offset_matrix() of the attachment
+  Mat4 offset{1.f};                // offset_matrix() of the attachment, in the model's loaded axes
   std::shared_ptr<const Scene> model;               // shared through the ModelCache
   std::shared_ptr<const anim::ClipSet> clips;       // the attached model's own clips
 };
@@ -118,14 +118,27 @@ struct LoadedCharacter {
 // cannot be read, is not a character, or its model cannot be loaded.
 bool load_character(const std::string& path, const LoadOptions& options, LoadedCharacter& out, Diagnostics& diags);
 
-// scale, then rotation (X, Y, Z Euler degrees, docs/character.md), then translation.
+// scale, then rotation (X, Y, Z Euler degrees, docs/character.md), then translation,
+// in whatever axes the components are in (a positive X angle turns +Y toward +Z).
 Mat4 offset_matrix(const Vec3& translation, const Vec3& rotation_deg, float scale);
+
+// Offsets and hit volumes are written in the CHARACTER MODEL FILE's own axes
+// (Max for ASE, Direct3D for X, GL for glTF: native_axes), whatever axes it was
+// loaded in. native_basis is the change of basis B from those axes to
+// Scene::axes (a signed permutation, column-vector glm terms: v_loaded = B · v_native);
+// LoadedAttachment::offset is B · offset_matrix(...) · B⁻¹, so an attachment poses
+// the same for every load axes.
+Axes native_axes(const Scene& model);
+Mat4 native_basis(const Scene& model);
 
 // The attached model's root: bone world × offset. `worlds`: one per model node.
 Mat4 attachment_world(const LoadedAttachment& a, std::span<const Mat4> worlds);
 
-// A hit volume posed with its bone.
+// A hit volume posed with `bone_world`, its values taken in the axes that matrix
+// maps from (pass bone world × native_basis for a file's values; the overload below).
 WorldShape pose_hit_volume(const HitVolume& h, const Mat4& bone_world);
+// Hit volume `h` of `c` (values in the model file's own axes) at the pose `worlds`.
+WorldShape pose_hit_volume(const LoadedCharacter& c, const LoadedHitVolume& h, std::span<const Mat4> worlds);
 
 // A wireframe of a world shape as line segments appended to `out`: a box's 12
 // edges; a sphere's three great circles (24 segments each) in the world axes'
