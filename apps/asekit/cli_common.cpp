@@ -3,6 +3,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
+#include <tuple>
+#include <algorithm>
 #include <fmt/format.h>
 
 #include "asekit/core/file.h"
@@ -67,7 +70,9 @@ bool resolve_time(const Scene& s, const TimeArgs& a, const Clip*& clip, double& 
       if (c.name == a.clip) clip = &c;
     }
     if (!clip) {
-      std::fprintf(stderr, "asekit: error: no clip named \"%s\"\n", printable(a.clip).c_str());
+      std::vector<std::string> names;
+      for (const Clip& c : s.animation.clips) names.push_back(c.name);
+      usage_error(unknown_name_message("clip", a.clip, names, false));
       return false;
     }
   }
@@ -86,7 +91,8 @@ bool is_character_file(const std::string& path) {
   return bytes.open(path, &err) && character::looks_like_character(bytes.view());
 }
 
-// The frame rate --frame counts in for view `clip` (its source scene's).
+}  // namespace
+
 double clip_fps(const anim::ClipSet& set, std::int32_t clip) {
   if (clip < 0) return set.model().time.frames_per_second;
   const anim::ClipView& v = set.clips()[static_cast<std::size_t>(clip)];
@@ -94,15 +100,13 @@ double clip_fps(const anim::ClipSet& set, std::int32_t clip) {
   return set.sources()[static_cast<std::size_t>(v.source)].scene->time.frames_per_second;
 }
 
-}  // namespace
-
 Loaded load_model(const InputOptions& in) {
   Loaded m;
   m.diags.set_file(in.path);
   if (is_character_file(in.path)) {
     m.diags.error("cli.character", {}, "a character file: this command does not read characters yet "
                                        "(info, sample, mesh, render, convert, events and character check do)");
-    print_diagnostics(m.diags);
+    if (in.print_diagnostics) print_diagnostics(m.diags);
     return m;
   }
   ImportOptions opt;
@@ -116,7 +120,7 @@ Loaded load_model(const InputOptions& in) {
   opt.axes = axes.value_or(Axes::kMax);
   opt.axes_from_format = !axes;
   m.ok = load_model_file(in.path, opt, m.scene, m.diags);
-  print_diagnostics(m.diags);
+  if (in.print_diagnostics) print_diagnostics(m.diags);
   return m;
 }
 
@@ -142,7 +146,7 @@ LoadedInput load_input(const InputOptions& in) {
   opt.ticks_per_second = in.ticks_per_second;
   auto c = std::make_shared<character::LoadedCharacter>();
   m.ok = character::load_character(in.path, opt, *c, m.diags);
-  print_diagnostics(m.diags);
+  if (in.print_diagnostics) print_diagnostics(m.diags);
   if (m.ok) {
     m.scene = c->model;
     m.clips = c->clips;
@@ -163,7 +167,9 @@ bool resolve_clip_time(const LoadedInput& m, const TimeArgs& a, std::int32_t& cl
   if (!a.clip.empty()) {
     clip = set.find_clip(a.clip);
     if (clip < 0) {
-      std::fprintf(stderr, "asekit: error: no clip named \"%s\"\n", printable(a.clip).c_str());
+      std::vector<std::string> names;
+      for (const anim::ClipView& v : set.clips()) names.push_back(v.name);
+      usage_error(unknown_name_message("clip", a.clip, names, false));
       return false;
     }
   }
@@ -192,12 +198,96 @@ int exit_code(const Loaded& m, const InputOptions& in) {
   return kExitOk;
 }
 
+void usage_error(const std::string& message) { std::fprintf(stderr, "asekit: error: %s\n", message.c_str()); }
+
+std::string diagnostic_line(const Diagnostic& d) { return d.code.empty() ? format(d) : format(d) + " [" + d.code + "]"; }
+
+std::string file_error_line(const std::string& path, const std::string& code, const std::string& message) {
+  return printable(path) + ": error: " + message + " [" + code + "]";
+}
+
+void file_error(const std::string& path, const std::string& code, const std::string& message) {
+  std::fprintf(stderr, "%s\n", file_error_line(path, code, message).c_str());
+}
+
 void print_diagnostics(const Diagnostics& diags) {
-  for (const Diagnostic& d : diags.entries()) std::fprintf(stderr, "%s\n", format(d).c_str());
+  for (const Diagnostic& d : diags.entries()) std::fprintf(stderr, "%s\n", diagnostic_line(d).c_str());
   if (diags.suppressed() != 0) {
     std::fprintf(stderr, "%s: note: %zu more diagnostics not shown\n",
                  printable(diags.file()).c_str(), diags.suppressed());
   }
+}
+
+std::vector<std::string> collapsed_diagnostics(const Diagnostics& diags) {
+  struct Group {
+    const Diagnostic* first;
+    std::size_t count;
+  };
+  std::vector<Group> groups;
+  std::map<std::tuple<Severity, std::string, std::string, std::string>, std::size_t> index;
+  for (const Diagnostic& d : diags.entries()) {
+    const auto it = index.try_emplace({d.severity, d.file, d.code, d.message}, groups.size()).first;
+    if (it->second == groups.size()) groups.push_back({&d, 0});
+    ++groups[it->second].count;
+  }
+  std::vector<std::string> lines;
+  for (const Group& g : groups) {
+    std::string l = diagnostic_line(*g.first);
+    if (g.count > 1) l += " (" + std::to_string(g.count - 1) + " more like this)";
+    lines.push_back(std::move(l));
+  }
+  if (diags.suppressed() != 0)
+    lines.push_back(printable(diags.file()) + ": note: " + std::to_string(diags.suppressed()) + " more diagnostics not shown");
+  return lines;
+}
+
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Levenshtein distance, case-insensitive (names are short: a row of ints).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+std::string unknown_name_message(const char* what, const std::string& name, const std::vector<std::string>& known,
+                                 bool closest_only) {
+  constexpr std::size_t kListed = 5;
+  std::string msg = fmt::format("no {} named \"{}\"", what, printable(name));
+  if (known.empty()) return msg + fmt::format(" (there are no {}s)", what);
+  std::vector<std::string> shown = known;
+  if (closest_only) {
+    // Names containing the given one (case-insensitive) first, then by edit distance.
+    const std::string want = lower(name);
+    std::vector<std::pair<std::size_t, std::string>> ranked;
+    for (const std::string& k : known) {
+      const std::string l = lower(k);
+      ranked.emplace_back(l.find(want) != std::string::npos ? 0 : 1 + edit_distance(want, l), k);
+    }
+    std::stable_sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    shown.clear();
+    for (std::size_t i = 0; i < ranked.size() && i < kListed; ++i) shown.push_back(ranked[i].second);
+  }
+  std::string list;
+  for (std::size_t i = 0; i < shown.size() && i < 20; ++i) list += (i ? ", \"" : "\"") + printable(shown[i]) + "\"";
+  if (shown.size() > 20) list += fmt::format(", ... ({} in all)", shown.size());
+  return msg + (closest_only ? "; closest: " : fmt::format("; the {}s are: ", what)) + list;
 }
 
 nlohmann::json diagnostics_json(const Diagnostics& diags) {

@@ -33,6 +33,7 @@ struct InputOptions {
   std::string encoding;             // --encoding: the strings' code page; empty: detected
   bool strict = false;
   double ticks_per_second = 0.0;    // X: overrides AnimTicksPerSecond; 0 = the file's
+  bool print_diagnostics = true;    // false: load_* leave printing to the caller
 };
 void add_input_options(CLI::App& cmd, InputOptions& in, bool with_axes);
 // --encoding NAME, checked against iconv (part of add_input_options).
@@ -90,8 +91,25 @@ int exit_code(const LoadedInput& m, const InputOptions& in);
 // are clip time (--frame F = F / fps of the clip's source). `clip` is -1 for a
 // model without clips. False, with a message on stderr, for an unknown name.
 bool resolve_clip_time(const LoadedInput& m, const TimeArgs& a, std::int32_t& clip, double& clip_time_s);
+// The frame rate --frame counts in for view `clip` of `set` (its source scene's).
+double clip_fps(const anim::ClipSet& set, std::int32_t clip);
 
+// Messages on stderr (docs/cli.md "Messages"): problems with the command line are
+// "asekit: error: MESSAGE"; problems with a file "PATH[:LINE:COL]: error: MESSAGE [CODE]".
+void usage_error(const std::string& message);  // prints "asekit: error: MESSAGE"
+std::string diagnostic_line(const Diagnostic& d);  // format(d) + " [CODE]"
+std::string file_error_line(const std::string& path, const std::string& code, const std::string& message);
+// Prints file_error_line to stderr.
+void file_error(const std::string& path, const std::string& code, const std::string& message);
 void print_diagnostics(const Diagnostics& diags);
+// The lines print_diagnostics would print, with repeats collapsed: diagnostics of
+// the same severity, code and message (at other positions) are printed once, at
+// the first, followed by " (N more like this)".
+std::vector<std::string> collapsed_diagnostics(const Diagnostics& diags);
+// "no clip named X" plus the clips there are; "no node named X" plus up to five
+// close names (shared prefix, then edit distance). For usage_error.
+std::string unknown_name_message(const char* what, const std::string& name, const std::vector<std::string>& known,
+                                 bool closest_only);
 nlohmann::json diagnostics_json(const Diagnostics& diags);
 nlohmann::json matrix_json(const Mat4& m);  // 4 rows; row i = m[i]
 nlohmann::json vec_json(const Vec3& v);

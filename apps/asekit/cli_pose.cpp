@@ -11,7 +11,7 @@ namespace asekit::cli {
 namespace {
 
 bool fail(const std::string& message) {
-  std::fprintf(stderr, "asekit: error: %s\n", message.c_str());
+  usage_error(message);
   return false;
 }
 

@@ -72,7 +72,7 @@ int run_init(const InitArgs& a) {
   }
   std::string err;
   if (!character::save_character(a.output, c, &err)) {
-    std::fprintf(stderr, "%s: error: cannot write: %s\n", printable(a.output).c_str(), err.c_str());
+    file_error(a.output, "cli.write", "cannot write: " + err);
     return kExitLoadFailed;
   }
   std::printf("%s\n", a.output.c_str());
@@ -82,8 +82,7 @@ int run_init(const InitArgs& a) {
 int run_check(const CheckArgs& a) {
   LoadedInput m = load_input(a.in);
   if (m.ok && !m.character) {
-    std::fprintf(stderr, "%s: error: not a character file (a JSON object with the key \"asekit_character\")\n",
-                 printable(a.in.path).c_str());
+    file_error(a.in.path, "cli.not-character", "not a character file (a JSON object with the key \"asekit_character\")");
     return kExitLoadFailed;
   }
   // The character's own errors fail the check; the model files' own errors

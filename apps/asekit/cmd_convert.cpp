@@ -11,6 +11,7 @@
 #include <mutex>
 #include <thread>
 
+#include "asekit/character/character.h"
 #include "asekit/core/file.h"
 #include "asekit/core/text.h"
 #include "asekit/gltf/export.h"
@@ -32,9 +33,24 @@ struct ConvertArgs {
   unsigned jobs = 0;
 };
 
+// What converting one file said: its diagnostic lines (collapsed, printed as a
+// block so parallel files do not interleave) and counts.
 struct Outcome {
   bool ok = false;
-  std::size_t warnings = 0;
+  bool skipped = false;  // a character with --format obj in a folder
+  std::size_t errors = 0, warnings = 0;
+  std::vector<std::string> lines;
+  std::string first_error;
+
+  void error(const std::string& path, const std::string& code, const std::string& message) {
+    lines.push_back(file_error_line(path, code, message));
+    if (first_error.empty()) first_error = message;
+    ++errors;
+  }
+  void warning(const std::string& path, const std::string& code, const std::string& message) {
+    lines.push_back(printable(path) + ": warning: " + message + " [" + code + "]");
+    ++warnings;
+  }
 };
 
 std::string lower_ext(const fs::path& p) {
@@ -63,21 +79,35 @@ std::string uri_stem(const std::string& stem) {
   return s.empty() ? std::string("model") : s;
 }
 
-Outcome convert_one(const ConvertArgs& a, const std::string& input, const fs::path& output, const std::string& format) {
+Outcome convert_one(const ConvertArgs& a, const std::string& input, const fs::path& output, const std::string& format,
+                    bool in_folder) {
   Outcome r;
   std::error_code ec;
   if (fs::exists(output, ec) && fs::equivalent(input, output, ec)) {
-    std::fprintf(stderr, "%s: error: the output would overwrite the input\n", printable(input).c_str());
+    r.error(input, "cli.overwrite", "the output would overwrite the input");
     return r;
   }
   InputOptions in = a.in;
   in.path = input;
   in.axes = "gl";  // glTF's convention (and the usual Y-up OBJ): converted once, at import
+  in.print_diagnostics = false;  // collapsed below, as one block per file
   LoadedInput m = load_input(in);
+  r.lines = collapsed_diagnostics(m.diags);
+  r.errors = m.diags.error_count();
   r.warnings = m.diags.warning_count();
-  if (exit_code(m, in) != kExitOk) return r;
+  for (const Diagnostic& d : m.diags.entries())
+    if (d.severity == Severity::kError && r.first_error.empty()) r.first_error = d.message;
+  if (exit_code(m, in) != kExitOk) {
+    if (r.first_error.empty()) r.first_error = m.ok ? "error diagnostics with --strict" : "could not be loaded";
+    return r;
+  }
   if (m.character && format == "obj") {
-    std::fprintf(stderr, "%s: error: a character converts to glTF (.glb / .gltf) only\n", printable(input).c_str());
+    if (in_folder) {
+      r.skipped = true;
+      r.lines.push_back(printable(input) + ": note: skipped: a character converts to glTF (.glb / .gltf) only");
+    } else {
+      r.error(input, "cli.format", "a character converts to glTF (.glb / .gltf) only");
+    }
     return r;
   }
   const Scene& scene = *m.scene;
@@ -92,7 +122,11 @@ Outcome convert_one(const ConvertArgs& a, const std::string& input, const fs::pa
     opt.read_file = [](const std::string& p, std::string& b) { return read_file(p, b); };
     if (a.time.given()) {
       opt.posed = true;
-      if (!resolve_time(scene, a.time, opt.clip, opt.time_s)) return r;
+      if (!resolve_time(scene, a.time, opt.clip, opt.time_s)) {
+        r.first_error = "no clip named \"" + printable(a.time.clip) + "\"";
+        ++r.errors;
+        return r;
+      }
     }
     obj::ExportResult e = obj::export_obj(scene, opt);
     if (!e.ok) error = e.error;
@@ -109,10 +143,9 @@ Outcome convert_one(const ConvertArgs& a, const std::string& input, const fs::pa
     for (gltf::OutputFile& f : e.files) files.emplace_back(std::move(f.name), std::move(f.bytes));
     warnings = std::move(e.warnings);
   }
-  for (const std::string& w : warnings) std::fprintf(stderr, "%s: warning: %s\n", printable(input).c_str(), w.c_str());
-  r.warnings += warnings.size();
+  for (const std::string& w : warnings) r.warning(input, "cli.export", w);
   if (!error.empty() || files.empty()) {
-    std::fprintf(stderr, "%s: error: %s\n", printable(input).c_str(), error.c_str());
+    r.error(input, "cli.export", error.empty() ? std::string("nothing to write") : error);
     return r;
   }
   // Nothing the model was read from may be replaced: the input itself, its
@@ -138,8 +171,8 @@ Outcome convert_one(const ConvertArgs& a, const std::string& input, const fs::pa
     if (!fs::exists(target, ec)) continue;
     for (const std::string& in_file : inputs) {
       if (fs::equivalent(target, in_file, ec)) {
-        std::fprintf(stderr, "%s: error: writing %s would overwrite a file the model was read from; nothing written\n",
-                     printable(input).c_str(), printable(target.string()).c_str());
+        r.error(input, "cli.overwrite",
+                "writing " + printable(target.string()) + " would overwrite a file the model was read from; nothing written");
         return r;
       }
     }
@@ -150,7 +183,7 @@ Outcome convert_one(const ConvertArgs& a, const std::string& input, const fs::pa
     const fs::path target = i == 0 ? output : dir / files[i].first;
     std::string err;
     if (!write_file_atomic(target.string(), files[i].second, &err)) {
-      std::fprintf(stderr, "%s: error: cannot write: %s\n", printable(target.string()).c_str(), err.c_str());
+      r.error(target.string(), "cli.write", "cannot write: " + err);
       return r;
     }
   }
@@ -158,10 +191,50 @@ Outcome convert_one(const ConvertArgs& a, const std::string& input, const fs::pa
   return r;
 }
 
-bool is_model_ext(const fs::path& p) {
+// Models by extension, character files (.json) by content.
+bool is_input(const fs::path& p) {
   const std::string e = lower_ext(p);
-  return e == "ase" || e == "x" || e == "gltf" || e == "glb";
+  if (e == "ase" || e == "x" || e == "gltf" || e == "glb") return true;
+  if (e != "json") return false;
+  FileBytes bytes;
+  return bytes.open(p.string(), nullptr) && character::looks_like_character(bytes.view());
 }
+
+// stderr for a folder conversion: each file's lines as one block; on a terminal
+// a progress line below them, redrawn with '\r' and cleared before each block;
+// no progress at all when stderr is not a terminal.
+class Console {
+ public:
+  explicit Console(std::size_t total) : total_(total), tty_(isatty(STDERR_FILENO) != 0) {}
+  void file_done(const std::vector<std::string>& lines) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++done_;
+    clear();
+    for (const std::string& l : lines) std::fprintf(stderr, "%s\n", l.c_str());
+    if (tty_) {
+      const std::size_t filled = total_ == 0 ? 30 : done_ * 30 / total_;
+      std::fprintf(stderr, "[%s%s] %zu/%zu", std::string(filled, '#').c_str(), std::string(30 - filled, ' ').c_str(),
+                   done_, total_);
+      shown_ = true;
+    }
+    std::fflush(stderr);
+  }
+  void finish() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    clear();
+  }
+
+ private:
+  void clear() {
+    if (shown_) std::fputs("\r\033[K", stderr);
+    shown_ = false;
+  }
+  std::mutex mutex_;
+  std::size_t done_ = 0;
+  const std::size_t total_;
+  const bool tty_;
+  bool shown_ = false;
+};
 
 int run_convert(const ConvertArgs& a) {
   std::error_code ec;
@@ -169,51 +242,41 @@ int run_convert(const ConvertArgs& a) {
   std::string format = a.format;
   if (format.empty()) format = dir_input ? "glb" : lower_ext(a.out);
   if (format != "glb" && format != "gltf" && format != "obj") {
-    std::fprintf(stderr, "asekit: error: cannot tell the output format from \"%s\": use .glb, .gltf or .obj, or --format\n",
-                 printable(a.out).c_str());
+    usage_error("cannot tell the output format from \"" + printable(a.out) + "\": use .glb, .gltf or .obj, or --format");
     return kExitUsage;
   }
   if (!dir_input) {
     const fs::path out(a.out);
     if (!out.parent_path().empty()) fs::create_directories(out.parent_path(), ec);
-    return convert_one(a, a.in.path, out, format).ok ? kExitOk : kExitLoadFailed;
+    const Outcome o = convert_one(a, a.in.path, out, format, false);
+    for (const std::string& l : o.lines) std::fprintf(stderr, "%s\n", l.c_str());
+    return o.ok ? kExitOk : kExitLoadFailed;
   }
 
   std::vector<fs::path> inputs;
   for (fs::recursive_directory_iterator it(a.in.path, fs::directory_options::skip_permission_denied, ec), end;
        !ec && it != end; it.increment(ec)) {
-    if (it->is_regular_file(ec) && is_model_ext(it->path())) inputs.push_back(it->path());
+    if (it->is_regular_file(ec) && is_input(it->path())) inputs.push_back(it->path());
   }
   std::sort(inputs.begin(), inputs.end());
   const fs::path out_root(a.out);
   fs::create_directories(out_root, ec);
   if (!fs::is_directory(out_root)) {
-    std::fprintf(stderr, "asekit: error: -o must be a folder when the input is one: %s\n", printable(a.out).c_str());
+    usage_error("-o must be a folder when the input is one: " + printable(a.out));
     return kExitLoadFailed;
   }
-  std::atomic<std::size_t> next{0}, done{0}, converted{0}, failed{0}, warnings{0};
-  std::mutex progress_mutex;
-  const bool tty = isatty(STDERR_FILENO) != 0;
-  const auto progress = [&] {
-    if (!tty) return;
-    std::lock_guard<std::mutex> lock(progress_mutex);
-    const std::size_t d = done.load(), n = inputs.size();
-    const std::size_t filled = n == 0 ? 30 : d * 30 / n;
-    std::fprintf(stderr, "\r[%s%s] %zu/%zu", std::string(filled, '#').c_str(), std::string(30 - filled, ' ').c_str(), d, n);
-    std::fflush(stderr);
-  };
+  std::atomic<std::size_t> next{0};
+  std::vector<Outcome> outcomes(inputs.size());
+  Console console(inputs.size());
   const auto worker = [&] {
     for (std::size_t i; (i = next++) < inputs.size();) {
-      const fs::path rel = fs::relative(inputs[i], a.in.path, ec);
+      std::error_code ec2;
+      const fs::path rel = fs::relative(inputs[i], a.in.path, ec2);
       fs::path out = out_root / (rel.empty() ? inputs[i].filename() : rel);
       out.replace_extension("." + format);
-      std::error_code ec2;
       fs::create_directories(out.parent_path(), ec2);
-      const Outcome o = convert_one(a, inputs[i].string(), out, format);
-      (o.ok ? converted : failed)++;
-      warnings += o.warnings;
-      done++;
-      progress();
+      outcomes[i] = convert_one(a, inputs[i].string(), out, format, true);
+      console.file_done(outcomes[i].lines);
     }
   };
   const unsigned n_threads =
@@ -222,9 +285,21 @@ int run_convert(const ConvertArgs& a) {
   std::vector<std::thread> pool;
   for (unsigned t = 0; t < n_threads; ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
-  if (tty) std::fputc('\n', stderr);
-  std::fprintf(stderr, "asekit convert: %zu converted, %zu warnings, %zu failed\n", converted.load(), warnings.load(),
-               failed.load());
+  console.finish();
+  std::size_t converted = 0, failed = 0, skipped = 0, errors = 0, warnings = 0;
+  for (const Outcome& o : outcomes) {
+    converted += o.ok, skipped += o.skipped, failed += !o.ok && !o.skipped;
+    errors += o.errors, warnings += o.warnings;
+  }
+  std::fprintf(stderr, "asekit convert: %zu converted, %zu failed, %zu skipped; %zu errors, %zu warnings\n", converted,
+               failed, skipped, errors, warnings);
+  if (failed != 0) {
+    std::fprintf(stderr, "failed:\n");
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+      const Outcome& o = outcomes[i];
+      if (!o.ok && !o.skipped) std::fprintf(stderr, "  %s: %s\n", printable(inputs[i].string()).c_str(), o.first_error.c_str());
+    }
+  }
   return failed == 0 ? kExitOk : kExitLoadFailed;
 }
 
@@ -234,8 +309,13 @@ void register_convert(CLI::App& root, RunFn& run) {
   auto args = std::make_shared<ConvertArgs>();
   CLI::App* cmd = root.add_subcommand(
       "convert", "Export to glTF 2.0 (.glb / .gltf + .bin) or OBJ + MTL; a folder converts every model inside");
+  cmd->footer(
+      "FILE may be a folder: every .ase, .x, .gltf, .glb and character (.json) file under it is converted, in\n"
+      "parallel, into -o FOLDER with the same structure (characters to glTF only). Each file's diagnostics are\n"
+      "printed as one block, repeats collapsed; a progress line on a terminal; a summary at the end names the\n"
+      "files that failed. Exit 1 when any file failed.");
   add_input_options(*cmd, args->in, false);
-  cmd->add_option("-o,--output", args->out, "Output file (.glb, .gltf, .obj), or a folder when FILE is one")->required();
+  cmd->add_option("-o,--output", args->out, "Output file (.glb, .gltf, .obj), or a folder when FILE is a folder")->required();
   cmd->add_option("--format", args->format, "Output format (default: from the output's extension; folders: glb)")
       ->check(CLI::IsMember({"glb", "gltf", "obj"}));
   cmd->add_option("-j,--jobs", args->jobs, "Worker threads for a folder (default: one per core)");

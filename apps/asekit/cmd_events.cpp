@@ -70,18 +70,20 @@ std::vector<Fired> play(const anim::ClipView& v, const EventsArgs& a) {
 
 int run_events(const EventsArgs& a) {
   if (!(a.step_s > 0.0) || !std::isfinite(a.from_s) || !std::isfinite(a.to_s)) {
-    std::fprintf(stderr, "error: --step must be > 0 and --from / --to finite\n");
+    usage_error("--step must be > 0 and --from / --to finite");
     return kExitUsage;
   }
   if ((a.to_s - a.from_s) / a.step_s > 1e7) {
-    std::fprintf(stderr, "error: more than 10^7 steps; use a larger --step\n");
+    usage_error("more than 10^7 steps; use a larger --step");
     return kExitUsage;
   }
   LoadedInput m = load_input(a.in);
   if (!m.ok) return exit_code(m, a.in);
   const std::int32_t ci = m.clips->find_clip(a.clip);
   if (ci < 0) {
-    std::fprintf(stderr, "asekit: error: no clip named \"%s\"\n", printable(a.clip).c_str());
+    std::vector<std::string> names;
+    for (const anim::ClipView& v : m.clips->clips()) names.push_back(v.name);
+    usage_error(unknown_name_message("clip", a.clip, names, false));
     return kExitUsage;
   }
   const auto c = static_cast<std::size_t>(ci);

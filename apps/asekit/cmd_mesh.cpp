@@ -93,8 +93,9 @@ int run_mesh(const MeshArgs& a) {
   if (!m.ok) return exit_code(m, a.in);
   const Scene& s = *m.scene;
   if (!a.node.empty() && s.find_node(a.node) == kNone) {
-    std::fprintf(stderr, "%s: error: no node named \"%s\"\n", printable(a.in.path).c_str(),
-                 printable(a.node).c_str());
+    std::vector<std::string> names;
+    for (const Node& n : s.nodes) names.push_back(n.name);
+    usage_error("--node: " + unknown_name_message("node", a.node, names, true));
     return kExitUsage;
   }
   // With a time, evaluate the pose once for all meshes (a character: its clip's pose).
@@ -108,8 +109,7 @@ int run_mesh(const MeshArgs& a) {
     if (r == PoseResult::kBadUsage) return kExitUsage;
     time_s = pose.source_time_s;
     if (r == PoseResult::kFailed) {
-      std::fprintf(stderr, "%s: error: cannot evaluate the pose at %g s\n", printable(a.in.path).c_str(),
-                   pose.clip_time_s);
+      file_error(a.in.path, "cli.pose", fmt::format("cannot evaluate the pose at {} s", pose.clip_time_s));
       return kExitLoadFailed;
     }
   }

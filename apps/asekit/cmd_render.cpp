@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "asekit/anim/crowd.h"
+#include "asekit/core/file.h"
 #include "asekit/render/offline.h"
 #include "cli_common.h"
 #include "cli_pose.h"
@@ -36,6 +37,7 @@ struct RenderArgs {
        normals = false, no_gizmos = false, no_shading = false;
   std::string background;
   int samples = 4;
+  std::string camera_json;  // --camera-json: the camera of a single image, for scripts
 };
 
 struct FrameRange {
@@ -82,10 +84,43 @@ std::string frame_name(const std::string& pattern, double frame) {
 bool write(const std::string& path, const image::Image& img) {
   std::string err;
   if (!image::write_png_file(path, img, &err)) {
-    std::fprintf(stderr, "%s: error: cannot write image: %s\n", printable(path).c_str(), err.c_str());
+    file_error(path, "cli.write", "cannot write image: " + err);
     return false;
   }
   std::printf("%s\n", path.c_str());
+  return true;
+}
+
+// A contact sheet cell's label, drawn into its top-left corner on a dark band,
+// scaled with the cell (about 1/16 of its height).
+void label_cell(image::Image& cell, const std::string& text) {
+  const int scale = std::max(1, cell.height / 192);
+  const image::TextSize size = image::text_size(text, scale);
+  const int pad = 2 * scale;
+  image::fill_rect(cell, 0, 0, size.width + 2 * pad, size.height + pad, 0x101214ff);
+  image::draw_text(cell, pad, pad, text, scale, 0xf0f0f0ff);
+}
+
+std::string cell_label(double frame, double time_s) {
+  return fmt::format("frame {:g}  {:.2f} s", std::round(frame * 100.0) / 100.0, time_s);
+}
+
+// The camera of one image as JSON (docs/cli.md): matrices in row-vector layout
+// as everywhere in asekit's JSON, clip = [x y z 1] · view · projection.
+bool write_camera_json(const std::string& path, const render::ViewCamera& cam, int w, int h, double time_s) {
+  nlohmann::json j;
+  j["width"] = w;
+  j["height"] = h;
+  j["time_s"] = time_s;
+  j["view"] = matrix_json(cam.view);
+  j["projection"] = matrix_json(cam.projection(static_cast<float>(w) / static_cast<float>(h)));
+  j["eye"] = vec_json(cam.eye);
+  j["fov_y"] = cam.fov_y;
+  std::string err;
+  if (!write_file_atomic(path, j.dump(1) + "\n", &err)) {
+    file_error(path, "cli.write", "cannot write: " + err);
+    return false;
+  }
   return true;
 }
 
@@ -97,7 +132,9 @@ render::HeadlessRenderer::PoseFn pose_character(const LoadedInput& m, const Rend
                                                 std::int32_t& clip) {
   clip = a.clip.empty() ? 0 : m.clips->find_clip(a.clip);
   if (clip < 0 || static_cast<std::size_t>(clip) >= m.clips->clips().size()) {
-    std::fprintf(stderr, "error: no clip named '%s'\n", printable(a.clip).c_str());
+    std::vector<std::string> names;
+    for (const anim::ClipView& v : m.clips->clips()) names.push_back(v.name);
+    usage_error(unknown_name_message("clip", a.clip, names, false));
     return {};
   }
   const auto c = static_cast<std::size_t>(clip);
@@ -121,10 +158,8 @@ render::HeadlessRenderer::PoseFn pose_character(const LoadedInput& m, const Rend
   if (a.hit_volumes) {
     auto character = m.character;
     ro.lines = [character](std::span<const Mat4> worlds, std::vector<std::pair<Vec3, Vec3>>& out) {
-      for (const character::LoadedHitVolume& h : character->hit_volumes) {
-        const Mat4& bone = worlds[static_cast<std::size_t>(h.bone)];
-        character::hit_volume_lines(character::pose_hit_volume(character->doc.hit_volumes[h.index], bone), out);
-      }
+      for (const character::LoadedHitVolume& h : character->hit_volumes)
+        character::hit_volume_lines(character::pose_hit_volume(*character, h, worlds), out);
     };
   }
   return pose;
@@ -167,7 +202,7 @@ int run_render(RenderArgs a) {
   char x = 0;
   if (std::sscanf(a.size.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w < 1 || h < 1 ||
       w > 16384 || h > 16384) {
-    std::fprintf(stderr, "error: --size must be WxH, e.g. 640x480\n");
+    usage_error("--size must be WxH (pixels; per cell with --contact-sheet), e.g. 640x480");
     return kExitUsage;
   }
   ro.width = w;
@@ -175,7 +210,7 @@ int run_render(RenderArgs a) {
   if (!a.background.empty()) {
     ro.background = render::parse_hex_color(a.background);
     if (!ro.background) {
-      std::fprintf(stderr, "error: --background must be RRGGBB (hex), e.g. 202830\n");
+      usage_error("--background must be RRGGBB (hex), e.g. 202830");
       return kExitUsage;
     }
   }
@@ -183,16 +218,16 @@ int run_render(RenderArgs a) {
   if (!a.frames.empty()) {
     range = parse_range(a.frames);
     if (!range) {
-      std::fprintf(stderr, "error: --frames must be A:B or A:B:STEP with A <= B and STEP > 0\n");
+      usage_error("--frames must be A:B or A:B:STEP with A <= B and STEP > 0");
       return kExitUsage;
     }
     if (a.output.find("{frame}") == std::string::npos) {
-      std::fprintf(stderr, "error: with --frames the output name must contain {frame}\n");
+      usage_error("with --frames the output name must contain {frame}");
       return kExitUsage;
     }
   }
   if (a.contact_sheet < 0 || a.contact_sheet > 1024) {
-    std::fprintf(stderr, "error: --contact-sheet takes 1..1024 frames\n");
+    usage_error("--contact-sheet takes 1..1024 frames");
     return kExitUsage;
   }
   ro.camera = a.camera;
@@ -227,12 +262,14 @@ int run_render(RenderArgs a) {
       }
     }
     if (!found) {
-      std::fprintf(stderr, "error: no clip named '%s'\n", printable(a.clip).c_str());
+      std::vector<std::string> names;
+      for (const Clip& c : scene->animation.clips) names.push_back(c.name);
+      usage_error(unknown_name_message("clip", a.clip, names, false));
       return kExitUsage;
     }
   }
   if (a.hit_volumes && !m.character) {
-    std::fprintf(stderr, "error: --hit-volumes needs a character file\n");
+    usage_error("--hit-volumes needs a character file");
     return kExitUsage;
   }
   if (!a.show_weights.empty()) {
@@ -242,7 +279,11 @@ int run_render(RenderArgs a) {
       is_joint |= std::find(skin.joints.begin(), skin.joints.end(), ro.weight_joint) != skin.joints.end();
     }
     if (ro.weight_joint == kNone || !is_joint) {
-      std::fprintf(stderr, "error: --show-weights: no bone named '%s'\n", printable(a.show_weights).c_str());
+      std::vector<std::string> names;
+      for (const Skin& skin : scene->skins)
+        for (std::int32_t j : skin.joints)
+          if (j >= 0 && static_cast<std::size_t>(j) < scene->nodes.size()) names.push_back(scene->nodes[static_cast<std::size_t>(j)].name);
+      usage_error("--show-weights: " + unknown_name_message("bone", a.show_weights, names, true));
       return kExitUsage;
     }
   }
@@ -251,8 +292,10 @@ int run_render(RenderArgs a) {
   auto r = render::HeadlessRenderer::create(scene, ro, rdiags, &err);
   print_diagnostics(rdiags);
   if (!r) {
-    std::fprintf(stderr, "%s: error: %s\n", printable(a.in.path).c_str(), err.c_str());
-    return err.rfind("no camera named", 0) == 0 ? kExitUsage : kExitLoadFailed;
+    const bool usage = err.rfind("no camera named", 0) == 0;
+    if (usage) usage_error("--camera: " + err);
+    else file_error(a.in.path, "cli.render", err);
+    return usage ? kExitUsage : kExitLoadFailed;
   }
   if (character_pose) r->set_pose(character_pose);
   if (a.pose.given()) {
@@ -278,8 +321,16 @@ int run_render(RenderArgs a) {
   }
 
   if (a.contact_sheet > 0) {
+    // --size is per cell; the figure is framed on its posed vertices over the
+    // sheet's frames (centred, filling the cell), each cell labelled.
+    const std::vector<double> times = render::spread_times(r->start_s(), r->end_s(), a.contact_sheet);
+    if (a.camera == "auto") r->frame_times(times);
+    const double frame_fps = character_clip >= 0 ? clip_fps(*m.clips, character_clip) : fps;
     std::vector<image::Image> frames;
-    for (double t : render::spread_times(r->start_s(), r->end_s(), a.contact_sheet)) frames.push_back(r->render(t));
+    for (double t : times) {
+      frames.push_back(r->render(t));
+      label_cell(frames.back(), cell_label(t * frame_fps, t));
+    }
     const int cols = a.columns > 0 ? a.columns
                                    : static_cast<int>(std::ceil(std::sqrt(static_cast<double>(a.contact_sheet))));
     const image::Image sheet = image::make_contact_sheet(frames, cols, 4, 0x101214ff);
@@ -299,6 +350,7 @@ int run_render(RenderArgs a) {
   if (a.frame) t = *a.frame / fps;
   if (a.time_s) t = *a.time_s;
   if (!write(a.output, r->render(t))) return kExitLoadFailed;
+  if (!a.camera_json.empty() && !write_camera_json(a.camera_json, r->camera(t), w, h, t)) return kExitLoadFailed;
   return exit_code(m, a.in);
 }
 
@@ -312,12 +364,19 @@ void register_render(CLI::App& root, RunFn& run) {
   auto* f = cmd->add_option("--frame", args->frame, "Frame to render (fractional allowed; default: the clip's first)")->check(kFinite);
   auto* t = cmd->add_option("--time", args->time_s, "Time in seconds on the clip's timeline")->check(kFinite);
   auto* fr = cmd->add_option("--frames", args->frames, "Sequence A:B[:STEP] of frames, {frame} in OUT (zero-padded to 4)");
-  auto* cs = cmd->add_option("--contact-sheet", args->contact_sheet, "One PNG with N frames of the animation in a grid");
+  auto* cs = cmd->add_option("--contact-sheet", args->contact_sheet,
+                             "One PNG with N frames of the clip in a grid (each cell --size, labelled with its frame and "
+                             "time; the figure framed to fill the cells)");
   f->excludes(t);
   fr->excludes(f)->excludes(t)->excludes(cs);
   cs->excludes(f)->excludes(t);
   cmd->add_option("--columns", args->columns, "Contact sheet columns (default: about the square root of N)");
-  cmd->add_option("--size", args->size, "Image size WxH in pixels (default 640x480)");
+  cmd->add_option("--size", args->size,
+                  "Image size WxH in pixels (default 640x480); with --contact-sheet the size of EACH cell");
+  cmd->add_option("--camera-json", args->camera_json,
+                  "Also write the camera of the (single) image as JSON: view and projection matrices (docs/cli.md)")
+      ->excludes(fr)
+      ->excludes(cs);
   cmd->add_option("--camera", args->camera, "auto (frames the animated model) or a camera node's name");
   cmd->add_option("--clip", args->clip, "Clip to play (a character's clip for a character file; default: the first)");
   add_pose_options(*cmd, args->pose);

@@ -1,4 +1,4 @@
-// asekit sample FILE (--frame F | --time S | --tick T) [--clip NAME] [--blend ..] [--layer ..]
+// asekit sample FILE (--frame F | --time S | --tick T) [--clip NAME] [--node NAME] [--blend ..] [--layer ..]
 // [--transition ..] [--axes A] [--json]:
 // the evaluated pose, one entry per node in file order (docs/cli.md).
 #include <fmt/format.h>
@@ -20,6 +20,7 @@ struct SampleArgs {
   InputOptions in;
   TimeArgs time;
   PoseArgs pose;
+  std::string node;  // --node: print only this one
   bool json = false;
 };
 
@@ -31,6 +32,17 @@ int run_sample(const SampleArgs& a) {
   LoadedInput m = load_input(a.in);
   if (!m.ok) return exit_code(m, a.in);
   const Scene& s = *m.scene;
+  std::int32_t only = kNone;
+  if (!a.node.empty()) {
+    only = s.find_node(a.node);
+    if (only == kNone) {
+      std::vector<std::string> names;
+      for (const Node& n : s.nodes) names.push_back(n.name);
+      usage_error("--node: " + unknown_name_message("node", a.node, names, true));
+      return kExitUsage;
+    }
+  }
+  const auto shown = [only](std::size_t i) { return only == kNone || static_cast<std::int32_t>(i) == only; };
 
   std::vector<Mat4> locals(s.nodes.size()), worlds(s.nodes.size());
   CommandPose pose;
@@ -39,7 +51,7 @@ int run_sample(const SampleArgs& a) {
   const std::int32_t clip = pose.clip;
   const double clip_t = pose.clip_time_s;
   if (r == PoseResult::kFailed) {
-    fmt::print(stderr, "asekit sample: cannot evaluate the pose at time {}\n", clip_t);
+    usage_error(fmt::format("cannot evaluate the pose at time {}", clip_t));
     return kExitUsage;
   }
   // Plain models print the scene timeline (docs/cli.md), characters the clip's own.
@@ -56,7 +68,7 @@ int run_sample(const SampleArgs& a) {
     j["clip"] = view ? nlohmann::json(printable(view->name)) : nlohmann::json(nullptr);
     nlohmann::json nodes = nlohmann::json::array();
     for (std::size_t i = 0; i < s.nodes.size(); ++i)
-      nodes.push_back({{"name", s.nodes[i].name}, {"local", matrix_json(locals[i])},
+      if (shown(i)) nodes.push_back({{"name", s.nodes[i].name}, {"local", matrix_json(locals[i])},
                        {"world", matrix_json(worlds[i])}});
     j["nodes"] = nodes;
     print_json(j);
@@ -64,6 +76,7 @@ int run_sample(const SampleArgs& a) {
   }
   fmt::print("{}: time {} s (frame {}, tick {}), axes {}\n", printable(a.in.path), t, frame, tick, to_string(s.axes));
   for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+    if (!shown(i)) continue;
     fmt::print("{}\n  local:\n", printable(s.nodes[i].name));
     print_matrix(locals[i]);
     fmt::print("  world:\n");
@@ -76,10 +89,13 @@ int run_sample(const SampleArgs& a) {
 
 void register_sample(CLI::App& root, RunFn& run) {
   auto args = std::make_shared<SampleArgs>();
-  CLI::App* cmd = root.add_subcommand("sample", "Evaluate the pose (local and world matrices) at a time");
+  CLI::App* cmd = root.add_subcommand(
+      "sample", "Evaluate the pose (local and world matrices) at a time: one of --frame, --time, --tick is required");
   add_input_options(*cmd, args->in, true);
   add_time_options(*cmd, args->time, true);
   add_pose_options(*cmd, args->pose);
+  cmd->add_option("--node", args->node, "Print only this node (its name as info lists it)");
+  cmd->footer("One of --frame, --time or --tick is required.");
   cmd->add_flag("--json", args->json, "One JSON object (docs/cli.md)");
   cmd->callback([args, &run] {
     if (!args->time.given())

@@ -6,7 +6,12 @@
 #include "cli_common.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"asekit: load, inspect and animate 3ds Max ASCII Scene Export (.ase) models"};
+  CLI::App app{"asekit: load, inspect, animate, render and convert 3D models: 3ds Max ASCII Scene Export (ASE, .ase),\n"
+              "DirectX .X (text and binary), glTF 2.0 (.gltf / .glb) and asekit character files (.character.json)"};
+  // One prefix for every command-line error (docs/cli.md "Messages").
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("asekit: error: ") + e.what() + "\n(run with --help for the options)\n";
+  });
   app.set_version_flag("--version", std::string("asekit ") + ASEKIT_VERSION);
   app.require_subcommand(0, 1);
   asekit::cli::RunFn run;

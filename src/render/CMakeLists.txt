@@ -8,7 +8,7 @@ pkg_check_modules(ASEKIT_EGL REQUIRED egl)
 # so the installed CMake package needs nothing extra to re-create them.
 asekit_module(asekit_render
   SOURCES context_egl.cpp camera.cpp scene_gpu.cpp
-          renderer.cpp overlays.cpp offline.cpp
+          renderer.cpp overlays.cpp offline.cpp offline_framing.cpp
   DEPS asekit_core asekit_scene asekit_anim asekit_image
   PRIVATE_DEPS ${ASEKIT_EPOXY_LINK_LIBRARIES} ${ASEKIT_EGL_LINK_LIBRARIES})
 target_include_directories(asekit_render PRIVATE ${ASEKIT_EPOXY_INCLUDE_DIRS}

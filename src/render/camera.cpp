@@ -1,6 +1,7 @@
 #include "asekit/render/camera.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 #include <vector>
@@ -74,6 +75,36 @@ void OrbitCamera::frame(const Bounds& box, float aspect, float margin) {
     d = std::max({d, z + std::abs(x) / tx, z + std::abs(y) / ty});
   }
   // Keep the eye clear of the box so the near plane does not cut the model.
+  distance = std::max(d, box_radius(box) * 0.2f);
+}
+
+void OrbitCamera::frame_points(std::span<const Vec3> points, float aspect, float margin) {
+  const Vec3 f = forward();
+  const Vec3 right = glm::normalize(glm::cross(f, Vec3(0.f, 1.f, 0.f)));
+  const Vec3 up = glm::cross(right, f);
+  Vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  Bounds box;
+  for (const Vec3& p : points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    const Vec3 c(glm::dot(p, right), glm::dot(p, up), glm::dot(p, f));
+    lo = glm::min(lo, c), hi = glm::max(hi, c);
+    box.add(p);
+  }
+  if (box.empty()) {
+    frame(box, aspect, margin);
+    return;
+  }
+  const Vec3 mid = (lo + hi) * 0.5f;
+  target = right * mid.x + up * mid.y + f * mid.z;
+  const float ty = std::tan(fov_y * 0.5f) * (1.f - margin);
+  const float tx = std::tan(fov_y * 0.5f) * std::max(aspect, 1e-4f) * (1.f - margin);
+  float d = 1e-4f;
+  for (const Vec3& p : points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    const Vec3 rel = p - target;
+    const float x = glm::dot(rel, right), y = glm::dot(rel, up), z = -glm::dot(rel, f);
+    d = std::max({d, z + std::abs(x) / tx, z + std::abs(y) / ty});
+  }
   distance = std::max(d, box_radius(box) * 0.2f);
 }
 

@@ -83,13 +83,27 @@ double HeadlessRenderer::end_s() const {
 }
 const FrameStats& HeadlessRenderer::stats() const { return renderer_->stats(); }
 
-image::Image HeadlessRenderer::render(double time_s) {
+void HeadlessRenderer::pose_model(double time_s) {
   const Scene& sc = *scene_;
-  context_->make_current();
   anim::PoseJob job{&sc, clip_, bindings_.get(), time_s, cache_, locals_, worlds_};
   if (pose_ ? !pose_(time_s, locals_, worlds_) : !job.Run()) {
     for (std::size_t i = 0; i < sc.nodes.size(); ++i) worlds_[i] = sc.nodes[i].world;
   }
+}
+
+void HeadlessRenderer::pose_attached(std::size_t i, double time_s, std::vector<Mat4>& worlds) const {
+  const Scene& as = attached_gpu_[i]->scene();
+  worlds.clear();
+  for (const Node& n : as.nodes) worlds.push_back(n.world);
+  if (options_.attached[i].pose && !options_.attached[i].pose(time_s, worlds)) {
+    for (std::size_t k = 0; k < as.nodes.size(); ++k) worlds[k] = as.nodes[k].world;
+  }
+}
+
+image::Image HeadlessRenderer::render(double time_s) {
+  const Scene& sc = *scene_;
+  context_->make_current();
+  pose_model(time_s);
   FrameSettings fs;
   const float aspect = static_cast<float>(context_->width()) / static_cast<float>(std::max(1, context_->height()));
   if (camera_node_ != kNone) {
@@ -112,11 +126,7 @@ image::Image HeadlessRenderer::render(double time_s) {
   std::vector<std::vector<Mat4>> attached_worlds(attached_gpu_.size());
   for (std::size_t i = 0; i < attached_gpu_.size(); ++i) {
     if (!attached_gpu_[i]) continue;
-    const Scene& as = attached_gpu_[i]->scene();
-    for (const Node& n : as.nodes) attached_worlds[i].push_back(n.world);
-    if (options_.attached[i].pose && !options_.attached[i].pose(time_s, attached_worlds[i])) {
-      for (std::size_t k = 0; k < as.nodes.size(); ++k) attached_worlds[i][k] = as.nodes[k].world;
-    }
+    pose_attached(i, time_s, attached_worlds[i]);
     DrawInstance di;
     di.model = attached_gpu_[i].get();
     di.worlds = attached_worlds[i];

@@ -13,3 +13,11 @@ set_tests_properties(cli_character PROPERTIES TIMEOUT 600)
 add_test(NAME cli_encoding COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_encoding_cli.py
          $<TARGET_FILE:asekit_cli> ${CMAKE_SOURCE_DIR} ${ASEKIT_CORPUS_DIR})
 set_tests_properties(cli_encoding PROPERTIES TIMEOUT 300)
+# pistol.x in tiny.x's hand: render goldens and a projection check that does not trust the picture.
+add_test(NAME cli_attachment_render COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_attachment_render.py
+         $<TARGET_FILE:asekit_cli> ${CMAKE_SOURCE_DIR} ${ASEKIT_CORPUS_DIR})
+set_tests_properties(cli_attachment_render PROPERTIES TIMEOUT 600)
+# Help, error prefixes, sample --node, folder convert (progress, collapsed diagnostics, characters), contact sheets.
+add_test(NAME cli_ux COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_ux.py
+         $<TARGET_FILE:asekit_cli> ${CMAKE_SOURCE_DIR} ${ASEKIT_CORPUS_DIR} ${CMAKE_BINARY_DIR}/node/node_modules)
+set_tests_properties(cli_ux PROPERTIES TIMEOUT 600)

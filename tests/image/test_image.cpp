@@ -1,6 +1,7 @@
 // Image helpers: the golden metric, PNG round trip, DDS decoding.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "asekit/image/image.h"
@@ -95,4 +96,64 @@ TEST(Image, FlipRowsReversesRowOrder) {
     flip_rows(img);
     for (int y = 0; y < h; ++y) EXPECT_EQ(img.pixel(1, y)[0], 10 + (h - 1 - y)) << "height " << h << " row " << y;
   }
+}
+
+// Text drawn into images (contact sheet labels): inside its measured box, scaled,
+// different for different text, '?' for what the font lacks, clipped at the edges.
+namespace {
+struct Ink {
+  int count = 0, x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+};
+Ink ink(const Image& img) {
+  Ink k;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x)
+      if (img.pixel(x, y)[0] != 0) {
+        ++k.count;
+        k.x0 = std::min(k.x0, x), k.y0 = std::min(k.y0, y), k.x1 = std::max(k.x1, x), k.y1 = std::max(k.y1, y);
+      }
+  return k;
+}
+}  // namespace
+
+TEST(Text, DrawsInsideItsMeasuredBox) {
+  for (int scale : {1, 3}) {
+    Image img = make_image(400, 80, 0x000000ff);
+    const TextSize size = text_size("frame 12  0.40 s", scale);
+    EXPECT_GT(size.width, 0);
+    EXPECT_GT(size.height, 0);
+    draw_text(img, 5, 7, "frame 12  0.40 s", scale, 0xffffffff);
+    const Ink k = ink(img);
+    EXPECT_GT(k.count, 20 * scale * scale);
+    EXPECT_GE(k.x0, 5);
+    EXPECT_GE(k.y0, 7);
+    EXPECT_LT(k.x1, 5 + size.width);
+    EXPECT_LT(k.y1, 7 + size.height);
+    // The ink spans most of the measured width (the box is not just a bound).
+    EXPECT_GT(k.x1 - k.x0, size.width * 3 / 4);
+  }
+  EXPECT_EQ(text_size("abc", 2).width, 2 * text_size("abc", 1).width);
+}
+
+TEST(Text, DifferentTextDifferentPixelsAndUnknownBytesAsQuestionMarks) {
+  Image a = make_image(40, 20, 0x000000ff), b = a, c = a, q = a;
+  draw_text(a, 1, 1, "0", 1, 0xffffffff);
+  draw_text(b, 1, 1, "1", 1, 0xffffffff);
+  EXPECT_NE(a.rgba, b.rgba);
+  draw_text(c, 1, 1, "\xc3\xa9", 1, 0xffffffff);  // é: two bytes the font lacks
+  draw_text(q, 1, 1, "??", 1, 0xffffffff);
+  EXPECT_EQ(c.rgba, q.rgba);
+  EXPECT_GT(ink(q).count, 0);
+}
+
+TEST(Text, ClipsAtTheEdgesAndFillsRectangles) {
+  Image img = make_image(16, 8, 0x000000ff);
+  draw_text(img, -5, -3, "WWWWWWWW", 4, 0xffffffff);
+  draw_text(img, 100, 100, "x", 1, 0xffffffff);
+  fill_rect(img, -4, -4, 6, 6, 0x10203040);
+  EXPECT_EQ(img.pixel(1, 1)[0], 0x10);
+  EXPECT_EQ(img.pixel(1, 1)[3], 0x40);
+  Image empty;
+  draw_text(empty, 0, 0, "x", 1, 0xffffffff);  // no crash on an empty image
+  EXPECT_TRUE(empty.empty());
 }

@@ -73,4 +73,19 @@ ImageDiff compare_images(const Image& actual, const Image& expected,
 // with `gap` pixels of `background` (0xRRGGBBAA) between cells.
 Image make_contact_sheet(const std::vector<Image>& frames, int columns, int gap, std::uint32_t background);
 
+// Text drawn into an image with the small built-in font of Debian's
+// stb_easy_font: printable ASCII (any other byte is drawn as '?'), at most
+// kMaxLabelChars characters, `scale` (1..kMaxTextScale) pixels per font unit;
+// at scale 1 a line is 12 px tall and a character about 6 px wide. (x, y) is
+// the top-left corner in pixels; what falls outside the image is clipped.
+inline constexpr std::size_t kMaxLabelChars = 256;
+inline constexpr int kMaxTextScale = 16;
+struct TextSize {
+  int width = 0, height = 0;  // pixels
+};
+TextSize text_size(std::string_view text, int scale);
+void draw_text(Image& img, int x, int y, std::string_view text, int scale, std::uint32_t rgba);
+// Fills a rectangle (clipped to the image) with `rgba` (0xRRGGBBAA).
+void fill_rect(Image& img, int x, int y, int w, int h, std::uint32_t rgba);
+
 }  // namespace asekit::image

@@ -44,6 +44,12 @@ class OrbitCamera {
   // which all 8 corners lie inside the image (keeping `margin`, a fraction of
   // the half-extent, free on each side) for the current yaw / pitch.
   void frame(const Bounds& box, float aspect, float margin = 0.08f);
+  // The same for a point set (e.g. posed vertices), tighter than its box: the
+  // target is the middle of the points' extents along the view's right, up and
+  // forward axes (so the projected figure is centred to within perspective), the
+  // distance the smallest that keeps every point inside. Non-finite points are
+  // ignored; no points: as frame() of an empty box.
+  void frame_points(std::span<const Vec3> points, float aspect, float margin = 0.08f);
 
   Vec3 forward() const;  // unit view direction
   ViewCamera view_camera(const Bounds& scene_box) const;  // near / far fitted to the box

@@ -82,6 +82,14 @@ class HeadlessRenderer {
   // (world space, covering every instance) and this renderer's settings.
   image::Image render_instances(std::span<const DrawInstance> instances, const Bounds& box);
 
+  // Re-frames the auto camera on the model's posed vertices (skinned, plus the
+  // attached models') at each of `times`, posed as render() poses them, so
+  // those frames fill the image, centred (contact sheets). File cameras are
+  // unaffected. Nothing changes when no vertex is found.
+  void frame_times(std::span<const double> times);
+  // The camera render(time_s) uses: the auto camera, or the file camera at that time.
+  ViewCamera camera(double time_s);
+
   const Scene& scene() const { return *scene_; }
   const Clip* clip() const { return clip_; }
   double start_s() const;            // clip range, or the scene's frames
@@ -98,6 +106,8 @@ class HeadlessRenderer {
 
  private:
   HeadlessRenderer() = default;
+  void pose_model(double time_s);  // worlds_ at time_s (the pose function, else the clip)
+  void pose_attached(std::size_t i, double time_s, std::vector<Mat4>& worlds) const;
   std::shared_ptr<const Scene> scene_;
   const Clip* clip_ = nullptr;
   RenderOptions options_;
