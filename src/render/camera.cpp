@@ -98,14 +98,30 @@ void OrbitCamera::frame_points(std::span<const Vec3> points, float aspect, float
   target = right * mid.x + up * mid.y + f * mid.z;
   const float ty = std::tan(fov_y * 0.5f) * (1.f - margin);
   const float tx = std::tan(fov_y * 0.5f) * std::max(aspect, 1e-4f) * (1.f - margin);
-  float d = 1e-4f;
-  for (const Vec3& p : points) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
-    const Vec3 rel = p - target;
-    const float x = glm::dot(rel, right), y = glm::dot(rel, up), z = -glm::dot(rel, f);
-    d = std::max({d, z + std::abs(x) / tx, z + std::abs(y) / ty});
+  // The smallest distance keeping every point inside, then the target moved by
+  // the projected extents' off-centre (perspective shifts near points more); a
+  // few rounds converge for any set that fits in front of the camera.
+  constexpr int kRounds = 6;
+  for (int round = 0; round <= kRounds; ++round) {
+    float d = 1e-4f;
+    for (const Vec3& p : points) {
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+      const Vec3 rel = p - target;
+      const float x = glm::dot(rel, right), y = glm::dot(rel, up), z = -glm::dot(rel, f);
+      d = std::max({d, z + std::abs(x) / tx, z + std::abs(y) / ty});
+    }
+    distance = std::max(d, box_radius(box) * 0.2f);
+    if (round == kRounds) break;
+    float x0 = 1e30f, x1 = -1e30f, y0 = 1e30f, y1 = -1e30f;
+    for (const Vec3& p : points) {
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+      const Vec3 rel = p - target;
+      const float depth = std::max(distance + glm::dot(rel, f), 1e-6f);
+      const float u = glm::dot(rel, right) / depth, v = glm::dot(rel, up) / depth;
+      x0 = std::min(x0, u), x1 = std::max(x1, u), y0 = std::min(y0, v), y1 = std::max(y1, v);
+    }
+    target += right * ((x0 + x1) * 0.5f * distance) + up * ((y0 + y1) * 0.5f * distance);
   }
-  distance = std::max(d, box_radius(box) * 0.2f);
 }
 
 ViewCamera OrbitCamera::view_camera(const Bounds& scene_box) const {

@@ -5,10 +5,12 @@
 // written image by looking at it before committing it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <glm/gtc/matrix_transform.hpp>
 #include <memory>
+#include <vector>
 
 #include "asekit/anim/pose.h"
 #include "asekit/core/file.h"
@@ -144,6 +146,36 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<GoldenCase>& i) { return std::string(i.param.name); });
 
 // ---- Checks without goldens ----
+
+// OrbitCamera::frame_points (contact sheets): every point inside the margin, the
+// extremes at it (tight), the extents centred; for tall, wide and off-origin sets.
+TEST(Camera, FramePointsIsTightAndCentred) {
+  constexpr float kMargin = 0.08f, kAspect = 4.f / 3.f;
+  const std::vector<std::vector<Vec3>> sets = {
+      {{0, 0, 0}, {0.2f, 3, 0.1f}, {-0.3f, 1.5f, 0.2f}, {0.1f, 2.9f, -0.4f}},              // tall
+      {{10, 1, -5}, {14, 1.5f, -5}, {12, 1.2f, -4}, {11, 0.8f, -6}, {13.5f, 1, -4.5f}},    // wide, off the origin
+  };
+  for (const std::vector<Vec3>& pts : sets) {
+    OrbitCamera cam;
+    cam.frame_points(pts, kAspect, kMargin);
+    Bounds box;
+    for (const Vec3& p : pts) box.add(p);
+    const ViewCamera vc = cam.view_camera(box);
+    const Mat4 vp = vc.projection(kAspect) * vc.view;
+    float x0 = 2, x1 = -2, y0 = 2, y1 = -2;
+    for (const Vec3& p : pts) {
+      const Vec4 c = vp * Vec4(p, 1.f);
+      ASSERT_GT(c.w, 0.f);
+      x0 = std::min(x0, c.x / c.w), x1 = std::max(x1, c.x / c.w);
+      y0 = std::min(y0, c.y / c.w), y1 = std::max(y1, c.y / c.w);
+    }
+    const float limit = 1.f - kMargin + 1e-3f;
+    EXPECT_TRUE(x0 >= -limit && x1 <= limit && y0 >= -limit && y1 <= limit) << x0 << " " << x1 << " " << y0 << " " << y1;
+    EXPECT_GT(std::max({-x0, x1, -y0, y1}), 0.97f * (1.f - kMargin));  // tight in one direction
+    EXPECT_LT(std::abs(x0 + x1) * 0.5f, 0.05f);                           // centred (to within perspective)
+    EXPECT_LT(std::abs(y0 + y1) * 0.5f, 0.05f);
+  }
+}
 
 TEST(Render, SameFrameRendersIdenticallyTwice) {
   auto scene = load(test::source("samples/desk_lamp.ase"));

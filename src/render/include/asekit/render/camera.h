@@ -45,10 +45,10 @@ class OrbitCamera {
   // the half-extent, free on each side) for the current yaw / pitch.
   void frame(const Bounds& box, float aspect, float margin = 0.08f);
   // The same for a point set (e.g. posed vertices), tighter than its box: the
-  // target is the middle of the points' extents along the view's right, up and
-  // forward axes (so the projected figure is centred to within perspective), the
-  // distance the smallest that keeps every point inside. Non-finite points are
-  // ignored; no points: as frame() of an empty box.
+  // distance is the smallest that keeps every point inside (with `margin`), and
+  // the target is moved in the view plane until the points' projected extents are
+  // centred (a few fixed rounds). Non-finite points are ignored; no points: as
+  // frame() of an empty box.
   void frame_points(std::span<const Vec3> points, float aspect, float margin = 0.08f);
 
   Vec3 forward() const;  // unit view direction
