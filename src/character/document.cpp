@@ -1,4 +1,5 @@
 // The character file as a document: parse with positions (asekit/character/character.h).
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
@@ -267,6 +268,12 @@ const char* to_string(Shape s) {
     case Shape::kCapsule: return "capsule";
   }
   return "sphere";
+}
+
+bool Positions::operator==(const Positions& o) const {
+  return std::equal(locs_.begin(), locs_.end(), o.locs_.begin(), o.locs_.end(), [](const auto& a, const auto& b) {
+    return a.first == b.first && a.second.line == b.second.line && a.second.column == b.second.column;
+  });
 }
 
 SourceLoc Positions::at(std::string_view pointer) const {

@@ -316,20 +316,32 @@ void hit_volume_lines(const WorldShape& w, std::vector<std::pair<Vec3, Vec3>>& o
 bool load_character(const std::string& path, const LoadOptions& options, LoadedCharacter& out, Diagnostics& diags) {
   out = LoadedCharacter{};
   out.path = path;
-  Diagnostics doc_diags(path), file_diags;
+  Diagnostics doc_diags(path);
   std::string bytes, err;
   if (!read_file(path, bytes, &err)) {
     doc_diags.error("character.open", {}, "cannot read: " + err);
     diags.append(doc_diags);
     return false;
   }
-  bool ok = parse_character(bytes, out.doc, doc_diags);
+  Character doc;
+  const bool parsed = parse_character(bytes, doc, doc_diags);
+  diags.append(doc_diags);
+  if (!parsed) return false;
+  return bind_character(std::move(doc), path, options, out, diags);
+}
+
+bool bind_character(Character doc, const std::string& path, const LoadOptions& options, LoadedCharacter& out,
+                    Diagnostics& diags) {
+  out = LoadedCharacter{};
+  out.path = path;
+  out.doc = std::move(doc);
+  Diagnostics doc_diags(path), file_diags;
   std::error_code ec;
   out.folder = fs::weakly_canonical(fs::absolute(path, ec).parent_path(), ec).string();
   ModelCache own;
   Binder b{options, doc_diags, file_diags, options.cache ? *options.cache : own, out, {}, {}, {}};
-  if (ok && !out.doc.model.empty()) out.model = b.load_file(out.doc.model, "/model", "model");
-  ok = ok && out.model != nullptr;
+  if (!out.doc.model.empty()) out.model = b.load_file(out.doc.model, "/model", "model");
+  const bool ok = out.model != nullptr;
   if (ok) {
     b.bind_clips();
     for (std::size_t i = 0; i < out.doc.masks.size(); ++i) out.masks.push_back(b.mask_nodes(i));

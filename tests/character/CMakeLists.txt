@@ -1,3 +1,3 @@
 asekit_test(test_character
-  SOURCES test_document.cpp test_load.cpp
-  DEPS asekit_character asekit_scene asekit_anim)
+  SOURCES test_document.cpp test_load.cpp test_edit.cpp
+  DEPS asekit_character asekit_scene asekit_anim nlohmann_json::nlohmann_json)

@@ -39,12 +39,14 @@ inline constexpr int kFormatVersion = 1;
 struct KeptKeys {
   std::vector<std::string> order;
   std::vector<std::pair<std::string, std::string>> unknown;  // key, JSON text
+  bool operator==(const KeptKeys&) const = default;
 };
 
 struct AnimationSource {
   std::string file;    // relative to the character's folder
   std::string prefix;  // prepended to the source's clip names
   KeptKeys kept;
+  bool operator==(const AnimationSource&) const = default;
 };
 
 struct Event {
@@ -53,6 +55,7 @@ struct Event {
   std::string bone;       // empty: none
   std::string data_json;  // the "data" object as compact JSON text; empty when absent
   KeptKeys kept;
+  bool operator==(const Event&) const = default;
 };
 
 // keep (default) or in_place: the one definition is the runtime's.
@@ -68,18 +71,21 @@ struct Clip {
   RootMotion root_motion = RootMotion::kKeep;
   std::vector<Event> events;
   KeptKeys kept;
+  bool operator==(const Clip&) const = default;
 };
 
 struct Mask {
   std::string name;
   std::vector<std::string> include, exclude;  // node names: roots of subtrees
   KeptKeys kept;
+  bool operator==(const Mask&) const = default;
 };
 
 struct Transition {
   std::string from, to;  // clip names
   double duration_s = 0.25;
   KeptKeys kept;
+  bool operator==(const Transition&) const = default;
 };
 
 struct Attachment {
@@ -90,6 +96,7 @@ struct Attachment {
   Vec3 rotation_deg{0.f};  // X, then Y, then Z (docs/character.md)
   float scale = 1.f;
   KeptKeys kept;
+  bool operator==(const Attachment&) const = default;
 };
 
 enum class Shape : std::uint8_t { kSphere, kBox, kCapsule };
@@ -105,6 +112,7 @@ struct HitVolume {
   Vec3 rotation_deg{0.f};      // box
   Vec3 a{0.f}, b{0.f};         // capsule segment
   KeptKeys kept;
+  bool operator==(const HitVolume&) const = default;
 };
 
 // Where each value starts in the file, by JSON pointer ("/clips/0/source").
@@ -113,6 +121,7 @@ class Positions {
   void set(std::string pointer, SourceLoc loc) { locs_[std::move(pointer)] = loc; }
   // The value at `pointer`, else its nearest ancestor that has a position, else 1:1.
   SourceLoc at(std::string_view pointer) const;
+  bool operator==(const Positions& o) const;
 
  private:
   std::map<std::string, SourceLoc, std::less<>> locs_;
@@ -134,6 +143,7 @@ struct Character {
 
   std::int32_t find_clip(std::string_view clip_name) const;  // -1 when absent
   std::int32_t find_mask(std::string_view mask_name) const;
+  bool operator==(const Character&) const = default;
 };
 
 // By content: a JSON object whose first bytes (after white space) open an

@@ -118,6 +118,13 @@ struct LoadedCharacter {
 // cannot be read, is not a character, or its model cannot be loaded.
 bool load_character(const std::string& path, const LoadOptions& options, LoadedCharacter& out, Diagnostics& diags);
 
+// Binds a document held in memory (e.g. one being edited, asekit/character/edit.h)
+// as if it were the file at `path`: the paths it names are relative to that
+// file's folder. The same results and failures as load_character() after parsing;
+// positions in diagnostics are those of doc.positions (stale after edits).
+bool bind_character(Character doc, const std::string& path, const LoadOptions& options, LoadedCharacter& out,
+                    Diagnostics& diags);
+
 // scale, then rotation (X, Y, Z Euler degrees, docs/character.md), then translation.
 Mat4 offset_matrix(const Vec3& translation, const Vec3& rotation_deg, float scale);
 
