@@ -11,8 +11,8 @@ packages=(
   clang libclang-rt-14-dev   # libFuzzer target and the sanitizer build
   # Renderer: GL through libepoxy, headless EGL on Mesa (llvmpipe without a GPU), stb_image
   libepoxy-dev libegl-dev libgl-dev libstb-dev libgl1-mesa-dri libegl-mesa0
-  # Viewer: GLFW window, Dear ImGui, Xvfb for its tests
-  libglfw3-dev libimgui-dev xvfb xauth
+  # Viewer: GLFW window, Dear ImGui, Xvfb and xdotool (real input) for its tests
+  libglfw3-dev libimgui-dev xvfb xauth xdotool
   fonts-nanum       # the viewer's CJK font (Hangul, kana, kanji)
   # Another glTF reader for the tests: f3d (VTK's glTF importer) draws the skinned exports
   f3d

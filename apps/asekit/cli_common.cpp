@@ -101,7 +101,7 @@ Loaded load_model(const InputOptions& in) {
   m.diags.set_file(in.path);
   if (is_character_file(in.path)) {
     m.diags.error("cli.character", {}, "a character file: this command does not read characters yet "
-                                       "(info, sample, mesh, render, convert, events and character check do)");
+                                       "(info, sample, mesh, render, convert, events, view and character check do)");
     print_diagnostics(m.diags);
     return m;
   }
@@ -133,15 +133,8 @@ LoadedInput load_input(const InputOptions& in) {
     }
     return m;
   }
-  character::LoadOptions opt;
-  const std::optional<Axes> axes = parse_axes(in.axes);
-  opt.axes = axes.value_or(Axes::kMax);
-  opt.axes_from_format = !axes;
-  opt.search_dirs = in.texture_dirs;
-  opt.encoding = in.encoding;
-  opt.ticks_per_second = in.ticks_per_second;
   auto c = std::make_shared<character::LoadedCharacter>();
-  m.ok = character::load_character(in.path, opt, *c, m.diags);
+  m.ok = character::load_character(in.path, character_options(in), *c, m.diags);
   print_diagnostics(m.diags);
   if (m.ok) {
     m.scene = c->model;
@@ -149,6 +142,18 @@ LoadedInput load_input(const InputOptions& in) {
     m.character = std::move(c);
   }
   return m;
+}
+
+character::LoadOptions character_options(const InputOptions& in) {
+  character::LoadOptions opt;
+  const std::optional<Axes> axes = parse_axes(in.axes);
+  opt.axes = axes.value_or(Axes::kMax);
+  opt.axes_from_format = !axes;
+  opt.search_dirs = in.texture_dirs;
+  opt.encoding = in.encoding;
+  opt.ticks_per_second = in.ticks_per_second;
+  opt.cache = in.cache;
+  return opt;
 }
 
 int exit_code(const LoadedInput& m, const InputOptions& in) {

@@ -33,6 +33,7 @@ struct InputOptions {
   std::string encoding;             // --encoding: the strings' code page; empty: detected
   bool strict = false;
   double ticks_per_second = 0.0;    // X: overrides AnimTicksPerSecond; 0 = the file's
+  character::ModelCache* cache = nullptr;  // a character's models: shared through it (null: a private cache)
 };
 void add_input_options(CLI::App& cmd, InputOptions& in, bool with_axes);
 // --encoding NAME, checked against iconv (part of add_input_options).
@@ -81,6 +82,8 @@ struct LoadedInput {
   bool ok = false;  // the file (and a character's model) could be read and recognised
 };
 LoadedInput load_input(const InputOptions& in);
+// The character load options load_input uses for `in` (axes, --texture-dir, encoding, cache).
+character::LoadOptions character_options(const InputOptions& in);
 int exit_code(const LoadedInput& m, const InputOptions& in);
 
 // The clip view --clip names (default: the first) and the time on its own

@@ -1,13 +1,10 @@
 // asekit character init MODEL [-o FILE] | asekit character check FILE
 // (docs/cli.md, docs/character.md).
-#include <fmt/format.h>
-
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <set>
 
 #include "asekit/character/character.h"
+#include "asekit/character/edit.h"
 #include "cli_common.h"
 
 namespace asekit::cli {
@@ -34,37 +31,10 @@ std::string model_reference(const std::string& model, const std::string& output)
   return (ec || rel.empty() ? m : rel).generic_string();
 }
 
-// Frames written as integers when they are (almost) whole, to keep files tidy.
-double tidy_frame(double f) {
-  const double r = std::round(f);
-  return std::abs(f - r) < 1e-6 ? r : f;
-}
-
-character::Character init_character(const Scene& s, const std::string& model_ref) {
-  character::Character c;
-  c.name = fs::path(model_ref).stem().string();
-  c.model = model_ref;
-  std::set<std::string> used;
-  const double fps = s.time.frames_per_second > 0.0 ? s.time.frames_per_second : 30.0;
-  for (std::size_t i = 0; i < s.animation.clips.size(); ++i) {
-    const Clip& src = s.animation.clips[i];
-    character::Clip clip;
-    // An unnamed clip (an ASE scene's one clip) is named as X files' unnamed sets are.
-    std::string name = src.name.empty() ? fmt::format("clip{}", i) : src.name;
-    for (int n = 2; !used.insert(name).second; ++n) name = fmt::format("{}_{}", src.name, n);
-    clip.name = name;
-    if (i != 0 || !src.name.empty()) clip.source = src.name;
-    clip.start_frame = tidy_frame(src.start_s * fps);
-    clip.end_frame = tidy_frame(src.end_s * fps);
-    c.clips.push_back(std::move(clip));
-  }
-  return c;
-}
-
 int run_init(const InitArgs& a) {
   Loaded m = load_model(a.in);
   if (!m.ok) return exit_code(m, a.in);
-  const character::Character c = init_character(m.scene, model_reference(a.in.path, a.output));
+  const character::Character c = character::init_character(m.scene, model_reference(a.in.path, a.output));
   if (a.output.empty()) {
     const std::string text = character::to_json(c);
     std::fwrite(text.data(), 1, text.size(), stdout);

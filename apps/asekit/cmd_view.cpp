@@ -11,11 +11,11 @@ void register_view(CLI::App& root, RunFn& run) {
   auto o = std::make_shared<view::ViewerOptions>();
   auto size = std::make_shared<std::string>("1280x720");
   CLI::App* cmd = root.add_subcommand("view", "Interactive viewer (GLFW window, Dear ImGui panels)");
-  cmd->add_option("FILE", o->path, "Model file (.ase or .x); a bad or missing file opens the viewer showing the error");
+  cmd->add_option("FILE", o->path, "Model file (.ase, .x, glTF) or character file (.character.json), detected by content; a bad or missing file opens the viewer showing the error");
   cmd->add_option("--texture-dir", o->texture_dirs, "Extra folder to look for textures in (repeatable)");
   add_encoding_option(*cmd, o->encoding);
   cmd->add_option("--frame", o->frame, "Start paused at this frame (fractional allowed)")->check(kFinite);
-  cmd->add_option("--clip", o->clip, "Clip to play (default: the first)");
+  cmd->add_option("--clip", o->clip, "Clip to play (a character's clip for a character file; default: the first)");
   cmd->add_option("--select", o->select, "Select (highlight) the node with this name at start");
   auto* shot = cmd->add_option("--screenshot", o->screenshot, "Save the window's image to this PNG, then exit");
   auto* n = cmd->add_option("--exit-after-frames", o->exit_after_frames, "Render N frames, then exit (with --screenshot: save it first)")

@@ -91,6 +91,7 @@ bool Viewer::init_window(std::string* error) {
 void Viewer::shutdown() {
   if (ctx_) ctx_->make_current();
   free_thumbnails();
+  character_.reset();
   model_.reset();
   renderer_.reset();
   if (imgui_ready_) {
@@ -138,8 +139,12 @@ void Viewer::open(const std::string& path) {
   in.axes = "gl";  // the renderer's cameras and grid assume right-handed Y up
   in.texture_dirs = opt_.texture_dirs;
   in.encoding = opt_.encoding;
+  character_.reset();
   try {
-    cli::Loaded m = cli::load_model(in);
+    // A model or a character file, as every command reads them (cli::load_input).
+    auto cache = std::make_shared<character::ModelCache>();
+    in.cache = cache.get();
+    cli::LoadedInput m = cli::load_input(in);
     diags_.append(m.diags);
     if (!m.ok) {
       load_failed_ = true;
@@ -147,7 +152,8 @@ void Viewer::open(const std::string& path) {
       return;
     }
     auto l = std::make_unique<Loaded>();
-    l->scene = std::make_shared<const Scene>(std::move(m.scene));
+    l->scene = m.scene;
+    if (m.character) character_ = std::make_unique<CharacterTool>(m.character, cli::character_options(in), cache);
     const Scene& sc = *l->scene;
     if (!same && !opt_.clip.empty()) {
       for (std::size_t i = 0; i < sc.animation.clips.size(); ++i) {
@@ -172,6 +178,7 @@ void Viewer::open(const std::string& path) {
     }
     if (playing) clock.play(); else clock.pause();
     model_->instance->update_pose();
+    if (character_) start_character(same, time_s, playing);
     if (!same && !opt_.select.empty()) selected_name = opt_.select;
     if (!selected_name.empty()) overlays_.selected = sc.find_node(selected_name);
     if (!same) {
@@ -179,7 +186,9 @@ void Viewer::open(const std::string& path) {
       file_camera_ = kNone;
       frame_model();
     }
-    glfwSetWindowTitle(ctx_->window(), ("asekit view - " + printable(std::filesystem::path(path).filename().string())).c_str());
+    title_.clear();
+    update_title();
+    remember_recent(path);
     status(fmt::format("{} {}: {} nodes, {} meshes, {} triangles", same ? "reloaded" : "opened", printable(path),
                        sc.nodes.size(), sc.meshes.size(), model_->triangles));
   } catch (const std::exception& e) {
@@ -198,6 +207,12 @@ void Viewer::reload() {
 void Viewer::poll_file_change() {
   if (path_.empty() || now_s_ < next_poll_s_) return;
   next_poll_s_ = now_s_ + 0.5;
+  if (character_) {
+    // The character file: its edit history decides (view_character.h).
+    const std::string m = character_->poll_file();
+    if (!m.empty()) status(m);
+    return;
+  }
   const auto t = file_mtime(path_);
   if (t != mtime_) {
     // An editor may still be writing: reload on the poll after the time settled.
@@ -237,10 +252,11 @@ void Viewer::frame_model() {
   const float w = static_cast<float>(std::max(1, ww)), h = static_cast<float>(std::max(1, wh));
   const float left = show_panels_ ? std::min(kScenePanelWidth, w * 0.5f) : 0.f;
   const float bottom = show_panels_ ? std::min(kTimelineHeight, h * 0.5f) : 0.f;
-  orbit_.frame(b, (w - left) / std::max(1.f, h - bottom));
+  const float right = show_panels_ && character_ ? std::min(kCharacterPanelWidth, w * 0.3f) : 0.f;
+  orbit_.frame(b, (w - left - right) / std::max(1.f, h - bottom));
   const float scale = h / std::max(1.f, h - bottom);  // view height at the target over the free height
   orbit_.distance *= scale;
-  orbit_.pan(-0.5f * left / h, -0.5f * bottom / h);
+  orbit_.pan(-0.5f * (left - right) / h, -0.5f * bottom / h);
   if (camera_mode_ != CameraMode::kOrbit) camera_mode_ = CameraMode::kOrbit;
 }
 
@@ -283,6 +299,10 @@ render::ViewCamera Viewer::current_camera(float aspect) const {
 }
 
 void Viewer::advance(double dt_s) {
+  if (character_) {
+    character_->update(dt_s * speed_);
+    return;
+  }
   if (model_) model_->instance->frame_move(dt_s);
 }
 
@@ -309,7 +329,17 @@ void Viewer::draw_frame() {
       di.worlds = model_->instance->worlds();
       di.time_s = model_->instance->clock().time_s();
       di.dynamic = model_->dynamic.get();
-      renderer_->render(*ctx_, fs, std::span<const render::DrawInstance>(&di, 1));
+      std::vector<render::DrawInstance> draws;
+      if (character_) {
+        // The character's pose, its attachments on their bones, its hit volumes.
+        di.worlds = character_->worlds();
+        draws.push_back(di);
+        character_->add_draws(draws);
+        character_->add_lines(fs.lines);
+      } else {
+        draws.push_back(di);
+      }
+      renderer_->render(*ctx_, fs, draws);
     } else {
       renderer_->render(*ctx_, fs, {});
     }
@@ -366,6 +396,7 @@ void Viewer::write_state_json(const std::string& path) const {
     j["speed"] = c.speed();
     j["mode"] = c.mode() == anim::PlayMode::kLoop ? "loop" : c.mode() == anim::PlayMode::kOnce ? "once" : "ping-pong";
   }
+  if (character_) j["character"] = character_->state_json();
   const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp, std::ios::binary);
@@ -455,10 +486,15 @@ int Viewer::run() {
     if (!pending_open_.empty()) {
       const std::string p = std::move(pending_open_);
       pending_open_.clear();
-      open(p);
+      request_open(p);
     }
     if (script_pos_ < script_.size()) on_key(script_[script_pos_++]);
     poll_file_change();
+    // Interactive runs with --state-json keep it current (tests driving the window read it).
+    if (!automated && !opt_.state_json.empty() && now_s_ >= next_state_s_) {
+      next_state_s_ = now_s_ + 0.25;
+      write_state_json(opt_.state_json);
+    }
     fly_move(dt);
     advance(dt);
     draw_frame();
@@ -479,6 +515,7 @@ int Viewer::run() {
       if (!opt_.screenshot.empty() && !save_screenshot(opt_.screenshot)) exit_code_ = cli::kExitLoadFailed;
       break;
     }
+    if (glfwWindowShouldClose(w) && !automated && !confirm_close()) glfwSetWindowShouldClose(w, GLFW_FALSE);
     ctx_->swap();
   }
   if (!opt_.state_json.empty()) write_state_json(opt_.state_json);

@@ -24,6 +24,7 @@
 #include "asekit/render/camera.h"
 #include "asekit/render/glfw_context.h"
 #include "asekit/render/renderer.h"
+#include "view_character.h"
 
 namespace asekit::view {
 
@@ -104,6 +105,17 @@ class Viewer {
   // view_input.cpp
   void fly_move(double dt_s);
 
+  // Characters (view_character.h): hooks of the character tool.
+  ToolFrame tool_frame() const;
+  void request_open(const std::string& path);  // asks first when a character has unsaved edits
+  bool confirm_close();                        // false: asking first
+  void ui_unsaved_prompt();
+  void new_character();                        // from the open model, like `character init`
+  void update_title();
+  void start_character(bool same_file, double time_s, bool playing);
+  void remember_recent(const std::string& path);
+  void ui_recent_menu();
+
   // view_fonts.cpp: merges a CJK font with the glyphs the file uses (between frames).
   void update_fonts();
 
@@ -130,12 +142,18 @@ class Viewer {
   char encoding_field_[32] = {};       // the open dialog's encoding field
 
   std::unique_ptr<Loaded> model_;      // null when nothing is loaded
+  std::unique_ptr<CharacterTool> character_;  // when the file is a character (model_ is its model)
+  std::string prompt_open_;            // waiting for the unsaved-changes prompt: open this
+  bool prompt_close_ = false, close_confirmed_ = false;
+  std::string title_;                  // the window's, with "*" for unsaved edits
+  std::vector<std::string> recent_;     // most recent first (recent_files_path())
   std::string path_;                   // what open() was last given
   Diagnostics diags_;                  // of the last open() (load + GPU upload)
   bool load_failed_ = false;
   std::optional<std::filesystem::file_time_type> mtime_;
   std::optional<std::filesystem::file_time_type> changed_mtime_;  // seen once, not yet reloaded
   double next_poll_s_ = 0.0;
+  double next_state_s_ = 0.0;          // interactive --state-json: next rewrite
   std::vector<Thumb> thumbs_;
 
   render::Overlays overlays_;

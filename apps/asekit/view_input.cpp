@@ -94,6 +94,12 @@ void Viewer::on_key(const KeyEvent& e) {
   auto repose = [this] {
     if (model_) model_->instance->update_pose();
   };
+  // A character's keys first (edits, its own clock); not while flying.
+  if (character_ && !fly && character_->on_key(e, tool_frame())) return;
+  if (ctrl && shift && e.key == GLFW_KEY_N) {
+    new_character();
+    return;
+  }
   // In fly mode W/A/S/D/Q/E move the camera (polled in fly_move) instead.
   if (fly && !ctrl &&
       (e.key == GLFW_KEY_W || e.key == GLFW_KEY_A || e.key == GLFW_KEY_S || e.key == GLFW_KEY_D ||
@@ -151,7 +157,7 @@ void Viewer::on_key(const KeyEvent& e) {
     case GLFW_KEY_F12:
       want_screenshot_ = true;
       break;
-    case GLFW_KEY_R: reload(); break;
+    case GLFW_KEY_R: request_open(path_); break;
     case GLFW_KEY_H:
     case GLFW_KEY_F1: show_help_ = !show_help_; break;
     case GLFW_KEY_O: show_browser_ = !show_browser_; break;
@@ -205,6 +211,12 @@ void Viewer::on_key(const KeyEvent& e) {
 }
 
 void Viewer::on_mouse_button(int button, int action, int mods) {
+  const bool imgui_mouse = ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureMouse;
+  if (character_ && (action == GLFW_RELEASE || !imgui_mouse)) {
+    double x = 0, y = 0;
+    glfwGetCursorPos(ctx_->window(), &x, &y);
+    if (character_->on_mouse_button(button, action, mods, x, y)) return;
+  }
   if (action == GLFW_RELEASE) {
     dragging_orbit_ = dragging_pan_ = dragging_dolly_ = false;
     return;
@@ -221,6 +233,11 @@ void Viewer::on_mouse_button(int button, int action, int mods) {
 }
 
 void Viewer::on_cursor(double x, double y) {
+  if (character_ && character_->on_cursor(x, y, tool_frame())) {
+    mouse_x_ = x;
+    mouse_y_ = y;
+    return;
+  }
   const double dx = x - mouse_x_, dy = y - mouse_y_;
   mouse_x_ = x;
   mouse_y_ = y;

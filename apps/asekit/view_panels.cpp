@@ -86,7 +86,7 @@ void matrix_table(const char* id, const Mat4& m) {
 bool has_model_extension(const std::filesystem::path& p) {
   std::string e = p.extension().string();
   for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return e == ".ase" || e == ".x";
+  return e == ".ase" || e == ".x" || e == ".json";  // .json: character files
 }
 
 }  // namespace
@@ -95,8 +95,20 @@ void Viewer::draw_ui() {
   ui_menu();
   if (show_panels_) {
     ui_scene_panel();
-    ui_timeline();
+    if (character_) {
+      const ToolFrame f = tool_frame();
+      character_->ui_panel(f);
+      character_->ui_timeline(f, now_s_ < status_until_s_ ? status_ : std::string());
+    } else {
+      ui_timeline();
+    }
   }
+  ui_unsaved_prompt();
+  if (character_) {
+    const std::string m = character_->take_message();
+    if (!m.empty()) status(m);
+  }
+  update_title();
   ui_stats();
   if (load_failed_) {
     // A failed load is the one thing on screen: centred, with the reasons.
@@ -120,6 +132,8 @@ void Viewer::ui_menu() {
   if (!ImGui::BeginMainMenuBar()) return;
   if (ImGui::BeginMenu("File")) {
     if (ImGui::MenuItem("Open...", "O")) show_browser_ = true;
+    ui_recent_menu();
+    if (ImGui::MenuItem("New character from this model", "Ctrl+Shift+N", false, model_ && !character_)) new_character();
     if (ImGui::MenuItem("Reload", "R", false, !path_.empty())) reload();
     if (ImGui::MenuItem("Screenshot", "S")) want_screenshot_ = true;
     ImGui::Separator();

@@ -11,3 +11,9 @@ add_test(NAME view COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test
 # test_render, which runs headless.
 set_tests_properties(view PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/render/lsan.supp:print_suppressions=0;ASAN_OPTIONS=detect_leaks=0;ASEKIT_CORPUS_DIR=${ASEKIT_CORPUS_DIR}")
+# The character tool driven by real input (xdotool) in Xvfb, its saved file and
+# a golden of its panel (docs/viewer.md "Characters").
+add_test(NAME view_character COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_view_character.py
+         $<TARGET_FILE:asekit_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/view-character-out)
+set_tests_properties(view_character PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
+  ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")

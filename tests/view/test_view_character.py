@@ -1,0 +1,269 @@
+#!/usr/bin/env python3
+"""`asekit view` as the character tool, under Xvfb (docs/viewer.md "Characters").
+
+usage: test_view_character.py ASEKIT SOURCE_DIR OUT_DIR
+
+1. "New character" (Ctrl+Shift+N, through --script) on a copy of the sample writes
+   what `character init` would: compared with a file written here by hand from the
+   ASE header (scene name and frames).
+2. Real input with xdotool into a live window: step frames, mark a range (I / P),
+   Ctrl+N (a clip from the range), E (an event), click the attachment field, type a
+   model file and click "Attach", add a second event, Ctrl+Z (undo that one step),
+   Ctrl+S (save), Ctrl+Q. The saved JSON must equal the expected one written below
+   from those actions; the recent-files list must name the file.
+3. The character panel and the posed attachment / hit volumes: a screenshot, the
+   panel compared with tests/golden/view_character_panel.png (as the viewer's other
+   goldens), and independently: the 3D view changes with the attachment and shows
+   the hit volumes' wireframe colour.
+Exits 77 (CTest: skipped) only when xvfb-run or xdotool is missing, 1 then under CI=true.
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+asekit, source, out = sys.argv[1], sys.argv[2], os.path.abspath(sys.argv[3])
+asekit = os.path.abspath(asekit) if os.path.exists(asekit) else asekit
+os.makedirs(out, exist_ok=True)
+failures = []
+SIZE = (1280, 800)
+
+if os.environ.get("ASEKIT_VIEW_INNER") != "1":
+    missing = [t for t in ("xvfb-run", "xdotool") if not shutil.which(t)]
+    if missing:
+        why = "%s not found (apt-get install xvfb xauth xdotool, or scripts/install-deps.sh)" % ", ".join(missing)
+        if os.environ.get("CI") == "true":
+            print("FAIL: " + why)
+            sys.exit(1)
+        print("SKIP: " + why)
+        sys.exit(77)
+    # Everything below runs inside one virtual X server, so xdotool reaches the window.
+    env = dict(os.environ, ASEKIT_VIEW_INNER="1")
+    r = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1600x1200x24", sys.executable, *sys.argv], env=env)
+    sys.exit(r.returncode)
+
+from view_png import read_png, crop, write_png, far_pixels, differing_pixels  # noqa: E402
+
+
+def check(cond, what):
+    print(("ok   " if cond else "FAIL ") + what)
+    if not cond:
+        failures.append(what)
+
+
+# A folder of its own holding the sample model, the bulb (the attachment) and the
+# textures, so that the character's paths stay inside its folder.
+work = os.path.join(out, "character")
+shutil.rmtree(work, ignore_errors=True)
+os.makedirs(work)
+for f in ("desk_lamp.ase", "bulb.ase"):
+    shutil.copy(os.path.join(source, "samples", f), work)
+shutil.copytree(os.path.join(source, "samples", "textures"), os.path.join(work, "textures"))
+env = dict(os.environ, XDG_CONFIG_HOME=os.path.join(out, "config"))
+shutil.rmtree(env["XDG_CONFIG_HOME"], ignore_errors=True)
+
+
+def view(args, frames=5, state=None, shot=None, timeout=120):
+    cmd = [asekit, "view", *args, "--size", "%dx%d" % SIZE, "--exit-after-frames", str(frames)]
+    if state:
+        cmd += ["--state-json", state]
+    if shot:
+        cmd += ["--screenshot", shot]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=work, env=env)
+
+
+def load(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def scene_header(ase):
+    """The scene's file name and frames, read from the ASE text itself."""
+    name = first = last = None
+    with open(ase, errors="replace") as f:
+        for line in f:
+            w = line.split()
+            if w[:1] == ["*SCENE_FILENAME"]:
+                name = line.split('"')[1]
+            if w[:1] == ["*SCENE_FIRSTFRAME"]:
+                first = int(w[1])
+            if w[:1] == ["*SCENE_LASTFRAME"]:
+                last = int(w[1])
+    return name, first, last
+
+
+# 1. New character from the open model.
+scene_name, first, last = scene_header(os.path.join(work, "desk_lamp.ase"))
+r = view(["desk_lamp.ase", "--script", "ctrl+shift+n"], state=os.path.join(out, "new.json"))
+made = os.path.join(work, "desk_lamp.character.json")
+check(r.returncode == 0 and os.path.exists(made), "new character: written next to the model (%s)" % r.stderr[-300:])
+# An ASE scene is one clip over its frames, named after *SCENE_FILENAME (as `info` lists it);
+# `character init` names the character clip after it and takes it as the source.
+expect_new = {"asekit_character": 1, "name": "desk_lamp", "model": "desk_lamp.ase",
+              "clips": [{"name": scene_name, "source": scene_name, "start_frame": first, "end_frame": last,
+                         "loop": True}]}
+if os.path.exists(made):
+    check(load(made) == expect_new, "new character: the content of `character init` (%s)" % load(made))
+st = load(os.path.join(out, "new.json")) if os.path.exists(os.path.join(out, "new.json")) else {}
+check("character" in st and st["character"]["path"].endswith("desk_lamp.character.json"),
+      "new character: opened in the viewer")
+
+# 2. Real input. The character file to start from, by hand.
+start = {"asekit_character": 1, "name": "Lamp", "model": "desk_lamp.ase", "x_note": {"kept": True},
+         "clips": [{"name": "all", "start_frame": first, "end_frame": last, "loop": True}]}
+path = os.path.join(work, "lamp.character.json")
+with open(path, "w") as f:
+    json.dump(start, f, indent=2)
+state = os.path.join(out, "live.json")
+if os.path.exists(state):
+    os.remove(state)
+proc = subprocess.Popen([asekit, "view", "lamp.character.json", "--frame", "0", "--select", "Shade",
+                         "--size", "%dx%d" % SIZE, "--state-json", state], cwd=work, env=env,
+                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+def xdo(*args):
+    subprocess.run(["xdotool", *args], check=False, timeout=30)
+    time.sleep(0.15)
+
+
+def keys(*names):
+    for k in names:
+        xdo("key", "--clearmodifiers", k)
+
+
+def wait_state(pred, what, limit=20.0, required=True):
+    t0 = time.time()
+    while time.time() - t0 < limit:
+        try:
+            s = load(state)
+            if pred(s):
+                return s
+        except (OSError, ValueError):
+            pass
+        time.sleep(0.2)
+    if required:
+        check(False, "live: " + what)
+    return None
+
+
+wid = subprocess.run(["xdotool", "search", "--sync", "--name", "asekit view"], capture_output=True, text=True,
+                     timeout=60).stdout.split()
+check(bool(wid), "live: the window appeared")
+live = None
+if wid:
+    win = wid[0]
+    # No window manager: the pointer over the window gives it the keyboard.
+    xdo("mousemove", "--window", win, "640", "300")
+    wait_state(lambda s: s.get("character") is not None, "the character is loaded")
+    keys(*["Right"] * 5, "i", *["Right"] * 10, "p", "ctrl+n")
+    keys(*["Right"] * 3, "e")
+    s = wait_state(lambda s: s["character"]["clip"] == "clip2" and s["character"]["history"] == 2,
+                   "a clip from the range and an event (two edits)")
+    # The rectangles of a frame drawn after the edits (the panel's layout moved with them).
+    done = s["frames_drawn"] + 10 if s else 0
+    for attempt in range(3):
+        s = wait_state(lambda s: s["frames_drawn"] > done and "attach.model" in s["character"]["widgets"],
+                       "the attachment field is drawn")
+        if not s:
+            break
+        fx, fy, fw, fh = s["character"]["widgets"]["attach.model"]
+        xdo("mousemove", "--window", win, str(int(fx + fw / 2)), str(int(fy + fh / 2)))
+        xdo("click", "1")
+        time.sleep(0.3)
+        xdo("key", "ctrl+a")
+        xdo("type", "--delay", "60", "bulb.ase")
+        s = wait_state(lambda s: s["character"]["model_field"] == "bulb.ase", "typed", limit=5.0, required=False)
+        if not s:
+            continue
+        done = s["frames_drawn"] + 5
+        s = wait_state(lambda s: s["frames_drawn"] > done, "the attach button is drawn")
+        bx, by, bw, bh = s["character"]["widgets"]["attach.button"]
+        xdo("mousemove", "--window", win, str(int(bx + bw / 2)), str(int(by + bh / 2)))
+        time.sleep(0.3)
+        xdo("click", "1")
+        if wait_state(lambda s: s["character"]["attachments_drawn"] == 1, "attached", limit=5.0, required=False):
+            break
+    check(s is not None and load(state)["character"]["attachments_drawn"] == 1,
+          "live: typed into the field, clicked Attach: the bulb is attached and drawn (%d tries)" % (attempt + 1))
+    # Back over the 3D view, so the keys are the viewer's again.
+    xdo("mousemove", "--window", win, "640", "300")
+    time.sleep(0.3)
+    keys("Right", "Right", "e")
+    wait_state(lambda s: s["character"]["history"] == 4, "a second event")
+    keys("ctrl+z")
+    live = wait_state(lambda s: s["character"]["history"] == 4 and s["character"]["can_undo"] and
+                      s["character"]["dirty"], "undo (the step stays redoable)")
+    keys("ctrl+s")
+    wait_state(lambda s: not s["character"]["dirty"], "saved: no longer dirty")
+    keys("ctrl+q")
+try:
+    proc.wait(timeout=30)
+except subprocess.TimeoutExpired:
+    proc.kill()
+    check(False, "live: Ctrl+Q closed the saved window")
+log = proc.stdout.read() if proc.stdout else ""
+check(proc.returncode == 0, "live: exit 0 (%s)" % log[-400:])
+
+# What those actions make, by hand: frames 5..15 of the source marked (5 and 10
+# steps of one frame), the new clip named clip2 (the second clip) with the source
+# of the clip it was cut from; the event 3 frames into it = source frame 8; the bulb
+# on the selected node; the second event (frame 10) undone. Unknown keys kept.
+expected = {"asekit_character": 1, "name": "Lamp", "model": "desk_lamp.ase", "x_note": {"kept": True},
+            "clips": [{"name": "all", "start_frame": first, "end_frame": last, "loop": True},
+                      {"name": "clip2", "start_frame": 5, "end_frame": 15, "loop": True,
+                       "events": [{"frame": 8, "name": "event"}]}],
+            "attachments": [{"name": "bulb", "model": "bulb.ase", "bone": "Shade", "translation": [0, 0, 0],
+                             "rotation_deg": [0, 0, 0], "scale": 1}]}
+saved = load(path)
+check(saved == expected, "live: the saved file is the expected one\n  got      %s\n  expected %s"
+      % (json.dumps(saved), json.dumps(expected)))
+check(list(saved.keys())[:4] == ["asekit_character", "name", "model", "x_note"], "live: key order kept")
+recent = os.path.join(env["XDG_CONFIG_HOME"], "asekit", "recent.json")
+check(os.path.exists(recent) and path in load(recent), "recent files: %s names the file" % recent)
+
+# 3. The panel, the attachment and the hit volumes in a deterministic screenshot.
+full = dict(expected)
+full["hit_volumes"] = [{"name": "shade", "bone": "Shade", "shape": "sphere", "center": [0, 0, 0], "radius": 9}]
+bare = {k: v for k, v in full.items() if k not in ("attachments", "hit_volumes")}
+for name, doc in (("full", full), ("bare", bare)):
+    with open(os.path.join(work, name + ".character.json"), "w") as f:
+        json.dump(doc, f, indent=2)
+shots = {}
+for name in ("full", "bare"):
+    png = os.path.join(out, "character_%s.png" % name)
+    r = view([name + ".character.json", "--clip", "clip2", "--frame", "3", "--select", "Shade"], shot=png,
+             state=os.path.join(out, "character_%s.json" % name))
+    check(r.returncode == 0 and os.path.exists(png), "screenshot %s written (%s)" % (name, r.stderr[-300:]))
+    shots[name] = read_png(png) if os.path.exists(png) else None
+if shots["full"] and shots["bare"]:
+    view_box = (340, 60, SIZE[0] - 370, SIZE[1] - 100)
+    changed = differing_pixels(shots["full"], shots["bare"], view_box)
+    check(changed > 50, "attachment and hit volume drawn: the 3D view changes (%d sampled pixels)" % changed)
+    w, h, ch, rows = shots["full"]
+    yellow = sum(1 for y in range(view_box[1], view_box[3], 2) for x in range(view_box[0], view_box[2], 2)
+                 if rows[y][x * ch] > 200 and rows[y][x * ch + 1] > 170 and rows[y][x * ch + 2] < 110)
+    check(yellow > 20, "hit volume wireframe in its colour (%d pixels)" % yellow)
+    panel_box = (SIZE[0] - 360, 60, SIZE[0], 420)
+    got = crop(shots["full"], panel_box)
+    write_png(os.path.join(out, "character_panel.png"), got)
+    area = (panel_box[2] - panel_box[0]) * (panel_box[3] - panel_box[1])
+    ink = sum(1 for r_ in got[3] for i in range(0, len(r_), 3) if min(r_[i], r_[i + 1], r_[i + 2]) > 150)
+    check(ink > 800, "character panel: holds text (%d bright pixels)" % ink)
+    golden = os.path.join(source, "tests", "golden", "view_character_panel.png")
+    if os.environ.get("ASEKIT_UPDATE_GOLDEN") == "1":
+        write_png(golden, got)
+    want = read_png(golden) if os.path.exists(golden) else None
+    same = want is not None and (want[0], want[1]) == (got[0], got[1])
+    far = far_pixels(got, want) if same else None
+    check(same and far < 0.02 * area, "character panel matches tests/golden/view_character_panel.png "
+          "(%s of %d pixels differ by > 48)" % (far, area))
+
+if failures:
+    print("%d check(s) failed; images in %s" % (len(failures), out))
+    sys.exit(1)
+print("all character tool checks passed")
