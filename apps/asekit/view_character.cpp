@@ -355,7 +355,9 @@ void CharacterTool::take_external() {
 nlohmann::json CharacterTool::state_json() const {
   nlohmann::json j;
   j["path"] = path_;
+  j["name"] = doc_.name;
   j["dirty"] = dirty();
+  j["prompt"] = prompt_open_;
   j["clip"] = clip_ < doc_.clips.size() ? doc_.clips[clip_].name : "";
   j["time_s"] = time_s();
   j["playing"] = playing_;

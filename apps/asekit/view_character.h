@@ -12,13 +12,14 @@
 // main thread with the viewer's GL context current.
 #pragma once
 
+#include <imgui.h>
+
 #include <array>
 #include <filesystem>
-#include <imgui.h>
-#include <nlohmann/json.hpp>
-#include <span>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>

@@ -593,10 +593,13 @@ CharacterTool::Prompt CharacterTool::ui_prompt(const char* action) {
   if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::Text("%s has unsaved changes. Save them before you %s?", printable(path_).c_str(), action);
     if (ImGui::Button("Save")) choice = Prompt::kSave;
+    remember("prompt.save");
     ImGui::SameLine();
     if (ImGui::Button("Discard")) choice = Prompt::kDiscard;
+    remember("prompt.discard");
     ImGui::SameLine();
     if (ImGui::Button("Cancel")) choice = Prompt::kCancel;
+    remember("prompt.cancel");
     if (choice != Prompt::kNone) ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
   }

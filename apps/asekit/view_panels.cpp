@@ -134,7 +134,7 @@ void Viewer::ui_menu() {
     if (ImGui::MenuItem("Open...", "O")) show_browser_ = true;
     ui_recent_menu();
     if (ImGui::MenuItem("New character from this model", "Ctrl+Shift+N", false, model_ && !character_)) new_character();
-    if (ImGui::MenuItem("Reload", "R", false, !path_.empty())) reload();
+    if (ImGui::MenuItem("Reload", "R", false, !path_.empty())) request_open(path_);
     if (ImGui::MenuItem("Screenshot", "S")) want_screenshot_ = true;
     ImGui::Separator();
     if (ImGui::MenuItem("Quit", "Ctrl+Q")) glfwSetWindowShouldClose(ctx_->window(), GLFW_TRUE);

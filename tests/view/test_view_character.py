@@ -9,8 +9,10 @@ usage: test_view_character.py ASEKIT SOURCE_DIR OUT_DIR
 2. Real input with xdotool into a live window: step frames, mark a range (I / P),
    Ctrl+N (a clip from the range), E (an event), click the attachment field, type a
    model file and click "Attach", add a second event, Ctrl+Z (undo that one step),
-   Ctrl+S (save), Ctrl+Q. The saved JSON must equal the expected one written below
-   from those actions; the recent-files list must name the file.
+   Ctrl+Q (the unsaved-changes prompt opens; click Cancel), Ctrl+S (save), Ctrl+Q.
+   The saved JSON must equal the expected one written below from those actions; our
+   own save keeps the history, a change by another program reloads the file; the
+   recent-files list must name the file.
 3. The character panel and the posed attachment / hit volumes: a screenshot, the
    panel compared with tests/golden/view_character_panel.png (as the viewer's other
    goldens), and independently: the 3D view changes with the attachment and shows
@@ -154,7 +156,7 @@ def wait_state(pred, what, limit=20.0, required=True):
 wid = subprocess.run(["xdotool", "search", "--sync", "--name", "asekit view"], capture_output=True, text=True,
                      timeout=60).stdout.split()
 check(bool(wid), "live: the window appeared")
-live = None
+saved_text = "{}"
 if wid:
     win = wid[0]
     # No window manager: the pointer over the window gives it the keyboard.
@@ -196,10 +198,35 @@ if wid:
     keys("Right", "Right", "e")
     wait_state(lambda s: s["character"]["history"] == 4, "a second event")
     keys("ctrl+z")
-    live = wait_state(lambda s: s["character"]["history"] == 4 and s["character"]["can_undo"] and
+    wait_state(lambda s: s["character"]["history"] == 4 and s["character"]["can_undo"] and
                       s["character"]["dirty"], "undo (the step stays redoable)")
+    # Closing with unsaved edits asks first: Cancel keeps the window.
+    keys("ctrl+q")
+    s = wait_state(lambda s: s["character"]["prompt"] and "prompt.cancel" in s["character"]["widgets"],
+                   "Ctrl+Q with unsaved edits opens the prompt")
+    if s:
+        time.sleep(0.5)
+        cx, cy, cw, chh = load(state)["character"]["widgets"]["prompt.cancel"]
+        xdo("mousemove", "--window", win, str(int(cx + cw / 2)), str(int(cy + chh / 2)))
+        time.sleep(0.3)
+        xdo("click", "1")
+        wait_state(lambda s: not s["character"]["prompt"], "Cancel closes the prompt")
+        check(proc.poll() is None, "live: the window stayed open")
+        xdo("mousemove", "--window", win, "640", "300")
+        time.sleep(0.3)
     keys("ctrl+s")
     wait_state(lambda s: not s["character"]["dirty"], "saved: no longer dirty")
+    saved_text = open(path).read()
+    # Our own save does not reload (the history stays); another program's change does.
+    time.sleep(1.5)
+    wait_state(lambda s: s["character"]["history"] == 4, "our own save keeps the history")
+    changed = json.loads(saved_text)
+    changed["name"] = "Renamed elsewhere"
+    with open(path + ".tmp", "w") as f:
+        json.dump(changed, f, indent=2)
+    os.replace(path + ".tmp", path)
+    wait_state(lambda s: s["character"]["name"] == "Renamed elsewhere" and s["character"]["history"] == 0,
+               "an external change reloads the file (no unsaved edits: history cleared)")
     keys("ctrl+q")
 try:
     proc.wait(timeout=30)
@@ -219,7 +246,7 @@ expected = {"asekit_character": 1, "name": "Lamp", "model": "desk_lamp.ase", "x_
                        "events": [{"frame": 8, "name": "event"}]}],
             "attachments": [{"name": "bulb", "model": "bulb.ase", "bone": "Shade", "translation": [0, 0, 0],
                              "rotation_deg": [0, 0, 0], "scale": 1}]}
-saved = load(path)
+saved = json.loads(saved_text) if wid else {}
 check(saved == expected, "live: the saved file is the expected one\n  got      %s\n  expected %s"
       % (json.dumps(saved), json.dumps(expected)))
 check(list(saved.keys())[:4] == ["asekit_character", "name", "model", "x_note"], "live: key order kept")
