@@ -363,6 +363,7 @@ nlohmann::json CharacterTool::state_json() const {
   j["playing"] = playing_;
   j["history"] = history_.size();
   j["can_undo"] = history_.can_undo();
+  j["undo_label"] = history_.undo_label();
   j["mark_in"] = mark_in_ ? nlohmann::json(*mark_in_) : nlohmann::json();
   j["mark_out"] = mark_out_ ? nlohmann::json(*mark_out_) : nlohmann::json();
   j["model_field"] = std::string(model_field_);

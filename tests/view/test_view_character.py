@@ -8,7 +8,8 @@ usage: test_view_character.py ASEKIT SOURCE_DIR OUT_DIR
    ASE header (scene name and frames).
 2. Real input with xdotool into a live window: step frames, mark a range (I / P),
    Ctrl+N (a clip from the range), E (an event), click the attachment field, type a
-   model file and click "Attach", add a second event, Ctrl+Z (undo that one step),
+   model file and click "Attach", Ctrl + drag the gizmo and undo that drag (one
+   step), add a second event, Ctrl+Z (undo that one step),
    Ctrl+Q (the unsaved-changes prompt opens; click Cancel), Ctrl+S (save), Ctrl+Q.
    The saved JSON must equal the expected one written below from those actions; our
    own save keeps the history, a change by another program reloads the file; the
@@ -195,11 +196,23 @@ if wid:
     # Back over the 3D view, so the keys are the viewer's again.
     xdo("mousemove", "--window", win, "640", "300")
     time.sleep(0.3)
-    keys("Right", "Right", "e")
-    wait_state(lambda s: s["character"]["history"] == 4, "a second event")
+    # The gizmo: Ctrl + left drag moves the new attachment; the whole drag is one undo step.
+    xdo("keydown", "ctrl")
+    xdo("mousedown", "1")
+    for _ in range(6):
+        xdo("mousemove_relative", "--", "8", "-5")
+    xdo("mouseup", "1")
+    xdo("keyup", "ctrl")
+    wait_state(lambda s: s["character"]["history"] == 4 and s["character"]["undo_label"] == "move attachment",
+               "a gizmo drag is one edit (\"move attachment\")")
     keys("ctrl+z")
-    wait_state(lambda s: s["character"]["history"] == 4 and s["character"]["can_undo"] and
-                      s["character"]["dirty"], "undo (the step stays redoable)")
+    wait_state(lambda s: s["character"]["undo_label"] == "attach bulb", "the drag undone in one step")
+    keys("Right", "Right", "e")
+    wait_state(lambda s: s["character"]["history"] == 4 and s["character"]["undo_label"] == "add event event to clip2",
+               "a second event (the drag's redo step dropped)")
+    keys("ctrl+z")
+    wait_state(lambda s: s["character"]["history"] == 4 and s["character"]["undo_label"] == "attach bulb" and
+               s["character"]["dirty"], "undo one step (the second event)")
     # Closing with unsaved edits asks first: Cancel keeps the window.
     keys("ctrl+q")
     s = wait_state(lambda s: s["character"]["prompt"] and "prompt.cancel" in s["character"]["widgets"],
