@@ -18,6 +18,8 @@ usage: test_view_character.py ASEKIT SOURCE_DIR OUT_DIR
    panel compared with tests/golden/view_character_panel.png (as the viewer's other
    goldens), and independently: the 3D view changes with the attachment and shows
    the hit volumes' wireframe colour.
+4. Playback of the sample character: a looping clip wraps, a one-shot clip at half
+   speed holds its end, and the events that fire, against the numbers in the file.
 Exits 77 (CTest: skipped) only when xvfb-run or xdotool is missing, 1 then under CI=true.
 """
 import json
@@ -302,6 +304,29 @@ if shots["full"] and shots["bare"]:
     far = far_pixels(got, want) if same else None
     check(same and far < 0.02 * area, "character panel matches tests/golden/view_character_panel.png "
           "(%s of %d pixels differ by > 48)" % (far, area))
+
+# 4. Playback as the runtime plays it, on the sample character (samples/desk_lamp.character.json:
+# "raise" frames 0..30 looping with an event at frame 15, "spin" 30..60 one-shot at speed 0.5;
+# 30 fps). Automated runs advance 1/60 s a frame.
+shutil.copy(os.path.join(source, "samples", "desk_lamp.character.json"), work)
+sample_doc = load(os.path.join(work, "desk_lamp.character.json"))
+fps = 30.0
+for clip, frames in (("raise", 80), ("spin", 180)):  # away from event and end times
+    c = next(x for x in sample_doc["clips"] if x["name"] == clip)
+    duration = (c["end_frame"] - c["start_frame"]) / fps
+    played = frames / 60.0 * c.get("speed", 1.0)
+    want = played % duration if c["loop"] else min(played, duration)
+    st_path = os.path.join(out, "play_%s.json" % clip)
+    r = view(["desk_lamp.character.json", "--clip", clip], frames=frames, state=st_path)
+    st = load(st_path)["character"] if os.path.exists(st_path) else None
+    check(st is not None and st["clip"] == clip and abs(st["time_s"] - want) < 1e-6,
+          "playback %s: clip time %s after %d frames (expected %.6f: %s)"
+          % (clip, st and st["time_s"], frames, want, "wraps" if c["loop"] else "holds the last pose"))
+    if clip == "raise" and st is not None:
+        names = [f["name"] for f in st["fired"]]
+        want_fired = [e["name"] for e in c["events"] for k in range(3)
+                      if (e["frame"] - c["start_frame"]) / fps + k * duration <= played]
+        check(names == want_fired, "playback raise: events fired %s (expected %s)" % (names, want_fired))
 
 if failures:
     print("%d check(s) failed; images in %s" % (len(failures), out))
