@@ -397,6 +397,7 @@ void Viewer::write_state_json(const std::string& path) const {
     j["mode"] = c.mode() == anim::PlayMode::kLoop ? "loop" : c.mode() == anim::PlayMode::kOnce ? "once" : "ping-pong";
   }
   if (character_) j["character"] = character_->state_json();
+  j["title"] = title_;
   const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp, std::ios::binary);

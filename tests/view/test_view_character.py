@@ -214,7 +214,8 @@ if wid:
                "a second event (the drag's redo step dropped)")
     keys("ctrl+z")
     wait_state(lambda s: s["character"]["history"] == 4 and s["character"]["undo_label"] == "attach bulb" and
-               s["character"]["dirty"], "undo one step (the second event)")
+               s["character"]["dirty"] and s["title"] == "asekit view - lamp.character.json *",
+               "undo one step (the second event); the title marks unsaved edits")
     # Closing with unsaved edits asks first: Cancel keeps the window.
     keys("ctrl+q")
     s = wait_state(lambda s: s["character"]["prompt"] and "prompt.cancel" in s["character"]["widgets"],
@@ -230,7 +231,8 @@ if wid:
         xdo("mousemove", "--window", win, "640", "300")
         time.sleep(0.3)
     keys("ctrl+s")
-    wait_state(lambda s: not s["character"]["dirty"], "saved: no longer dirty")
+    wait_state(lambda s: not s["character"]["dirty"] and s["title"] == "asekit view - lamp.character.json",
+               "saved: no longer dirty, no * in the title")
     saved_text = open(path).read()
     # Our own save does not reload (the history stays); another program's change does.
     time.sleep(1.5)
