@@ -19,7 +19,7 @@ if(ASEKIT_BUILD_VIEWER AND TARGET asekit_render_glfw)
   pkg_check_modules(ASEKIT_IMGUI imgui)
   if(ASEKIT_IMGUI_FOUND)
     target_sources(asekit_cli PRIVATE cmd_view.cpp view_app.cpp view_panels.cpp view_input.cpp
-                view_fonts.cpp)
+                view_fonts.cpp view_inspect.cpp)
     # SYSTEM: ImGui's headers are not ours to keep warning-clean.
     target_include_directories(asekit_cli SYSTEM PRIVATE ${ASEKIT_IMGUI_INCLUDE_DIRS})
     # libimgui.a's backends call GLFW and dlopen libGL: GLFW after ImGui.

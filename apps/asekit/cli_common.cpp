@@ -7,6 +7,7 @@
 
 #include "asekit/core/file.h"
 #include "asekit/scene/load.h"
+#include "asekit/scene/reorient.h"
 #include "asekit/text/encoding.h"
 
 namespace asekit::cli {
@@ -27,6 +28,23 @@ void add_input_options(CLI::App& cmd, InputOptions& in, bool with_axes) {
                  "X files: ticks per second of the animation keys, overriding AnimTicksPerSecond "
                  "and the frame-keyed rule (docs/x-notes.md)")
       ->check(CLI::PositiveNumber);
+}
+
+void add_up_option(CLI::App& cmd, std::string& up) {
+  cmd.add_option("--up", up,
+                 "The content's up axis in the file's own coordinates when it is not the format's "
+                 "(ASE: z, X and glTF: y): y or z. The model is rotated to stand up (e.g. --up z "
+                 "for an .X file exported Z-up); model files only")
+      ->check(CLI::IsMember({"y", "z", "Y", "Z"}));
+}
+
+void apply_up(Scene& scene, const std::string& up) {
+  const std::optional<UpAxis> u = parse_up_axis(up);
+  if (!u) return;
+  const ModelFormat f = scene.format == SourceFormat::kAse ? ModelFormat::kAse
+                        : scene.format == SourceFormat::kX ? ModelFormat::kX
+                                                           : ModelFormat::kGltf;
+  reorient_up(scene, native_axes(f), *u);
 }
 
 const CLI::Validator kFinite(
@@ -116,6 +134,7 @@ Loaded load_model(const InputOptions& in) {
   opt.axes = axes.value_or(Axes::kMax);
   opt.axes_from_format = !axes;
   m.ok = load_model_file(in.path, opt, m.scene, m.diags);
+  if (m.ok) apply_up(m.scene, in.up);
   print_diagnostics(m.diags);
   return m;
 }
@@ -132,6 +151,9 @@ LoadedInput load_input(const InputOptions& in) {
       m.clips = anim::ClipSet::from_scene(m.scene);
     }
     return m;
+  }
+  if (!in.up.empty()) {
+    m.diags.warning("cli.up", {}, "--up applies to model files; a character file's models are read as they are");
   }
   character::LoadOptions opt;
   const std::optional<Axes> axes = parse_axes(in.axes);

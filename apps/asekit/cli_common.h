@@ -33,8 +33,15 @@ struct InputOptions {
   std::string encoding;             // --encoding: the strings' code page; empty: detected
   bool strict = false;
   double ticks_per_second = 0.0;    // X: overrides AnimTicksPerSecond; 0 = the file's
+  std::string up;                   // --up y|z: the content's up axis in the file's coordinates; empty: the format's
 };
 void add_input_options(CLI::App& cmd, InputOptions& in, bool with_axes);
+// --up y|z (render, convert, view): the model is rotated after loading so that
+// that axis of the file stands up (asekit/scene/reorient.h); model files only.
+void add_up_option(CLI::App& cmd, std::string& up);
+// Applies InputOptions::up to a loaded model (nothing when it is empty): the
+// rotation of asekit/scene/reorient.h for the file's own convention.
+void apply_up(Scene& scene, const std::string& up);
 // --encoding NAME, checked against iconv (part of add_input_options).
 void add_encoding_option(CLI::App& cmd, std::string& encoding);
 

@@ -235,6 +235,7 @@ void register_convert(CLI::App& root, RunFn& run) {
   CLI::App* cmd = root.add_subcommand(
       "convert", "Export to glTF 2.0 (.glb / .gltf + .bin) or OBJ + MTL; a folder converts every model inside");
   add_input_options(*cmd, args->in, false);
+  add_up_option(*cmd, args->in.up);
   cmd->add_option("-o,--output", args->out, "Output file (.glb, .gltf, .obj), or a folder when FILE is one")->required();
   cmd->add_option("--format", args->format, "Output format (default: from the output's extension; folders: glb)")
       ->check(CLI::IsMember({"glb", "gltf", "obj"}));

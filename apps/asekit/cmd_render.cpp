@@ -308,6 +308,7 @@ void register_render(CLI::App& root, RunFn& run) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = root.add_subcommand("render", "Render a model to PNG without a display (headless OpenGL)");
   add_input_options(*cmd, args->in, false);
+  add_up_option(*cmd, args->in.up);
   cmd->add_option("-o,--output", args->output, "Output PNG (with --frames: must contain {frame})")->required();
   auto* f = cmd->add_option("--frame", args->frame, "Frame to render (fractional allowed; default: the clip's first)")->check(kFinite);
   auto* t = cmd->add_option("--time", args->time_s, "Time in seconds on the clip's timeline")->check(kFinite);

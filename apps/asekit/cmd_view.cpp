@@ -14,6 +14,7 @@ void register_view(CLI::App& root, RunFn& run) {
   cmd->add_option("FILE", o->path, "Model file (.ase or .x); a bad or missing file opens the viewer showing the error");
   cmd->add_option("--texture-dir", o->texture_dirs, "Extra folder to look for textures in (repeatable)");
   add_encoding_option(*cmd, o->encoding);
+  add_up_option(*cmd, o->up);
   cmd->add_option("--frame", o->frame, "Start paused at this frame (fractional allowed)")->check(kFinite);
   cmd->add_option("--clip", o->clip, "Clip to play (default: the first)");
   cmd->add_option("--select", o->select, "Select (highlight) the node with this name at start");

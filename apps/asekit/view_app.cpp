@@ -138,6 +138,8 @@ void Viewer::open(const std::string& path) {
   in.axes = "gl";  // the renderer's cameras and grid assume right-handed Y up
   in.texture_dirs = opt_.texture_dirs;
   in.encoding = opt_.encoding;
+  in.up = opt_.up;
+  if (!same) show_browser_ = false;  // the dialog would cover the model it opened
   try {
     cli::Loaded m = cli::load_model(in);
     diags_.append(m.diags);
@@ -218,31 +220,12 @@ void Viewer::select_clip(std::size_t index) {
   model_->model = anim::Model::create(model_->scene, index);
   model_->instance = std::make_unique<anim::Instance>(model_->model, play_mode_);
   model_->instance->clock().set_speed(speed_);
-  const Clip* clip = model_->model->clip();
-  int samples = 32;
-  if (clip) {
-    const double frames = (clip->end_s - clip->start_s) * sc.time.frames_per_second;
-    samples = static_cast<int>(std::clamp(std::ceil(frames) + 1.0, 32.0, 256.0));
-  }
-  model_->bounds = render::animated_bounds(sc, clip, samples);
+  model_->bounds = render::animated_bounds(sc, model_->model->clip());
 }
 
-void Viewer::frame_model() {
-  Bounds b;
-  if (model_) b = model_->bounds;
-  // Frame into the part of the window the panels leave free, then shift the
-  // view so the model sits in the middle of that part.
-  int ww = 1, wh = 1;
-  glfwGetWindowSize(ctx_->window(), &ww, &wh);
-  const float w = static_cast<float>(std::max(1, ww)), h = static_cast<float>(std::max(1, wh));
-  const float left = show_panels_ ? std::min(kScenePanelWidth, w * 0.5f) : 0.f;
-  const float bottom = show_panels_ ? std::min(kTimelineHeight, h * 0.5f) : 0.f;
-  orbit_.frame(b, (w - left) / std::max(1.f, h - bottom));
-  const float scale = h / std::max(1.f, h - bottom);  // view height at the target over the free height
-  orbit_.distance *= scale;
-  orbit_.pan(-0.5f * left / h, -0.5f * bottom / h);
-  if (camera_mode_ != CameraMode::kOrbit) camera_mode_ = CameraMode::kOrbit;
-}
+// Framed once this frame's panels are laid out (view_inspect.cpp), into the
+// part of the window they leave free.
+void Viewer::frame_model() { request_frame(kNone); }
 
 void Viewer::cycle_camera() {
   // Orbit → each file camera → orbit. Fly mode counts as the orbit slot.
@@ -294,6 +277,7 @@ void Viewer::draw_frame() {
   ImGui::NewFrame();
   draw_ui();
   ImGui::Render();
+  apply_frame_request();
 
   const int w = ctx_->width(), h = ctx_->height();
   if (w > 0 && h > 0) {
@@ -301,6 +285,7 @@ void Viewer::draw_frame() {
     fs.camera = current_camera(static_cast<float>(w) / static_cast<float>(h));
     fs.overlays = overlays_;
     fs.shaded = shaded_;
+    inspect_overlay_lines(fs);
     if (show_weights_) fs.weight_joint = overlays_.selected;  // kNone when nothing is selected
     if (model_) {
       fs.scene_box = model_->bounds;
@@ -366,6 +351,7 @@ void Viewer::write_state_json(const std::string& path) const {
     j["speed"] = c.speed();
     j["mode"] = c.mode() == anim::PlayMode::kLoop ? "loop" : c.mode() == anim::PlayMode::kOnce ? "once" : "ping-pong";
   }
+  inspect_state_json(j);
   const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp, std::ios::binary);
@@ -460,6 +446,7 @@ int Viewer::run() {
     if (script_pos_ < script_.size()) on_key(script_[script_pos_++]);
     poll_file_change();
     fly_move(dt);
+    turntable(dt);
     advance(dt);
     draw_frame();
     ++frames_drawn_;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include <imgui.h>
+#include <nlohmann/json.hpp>
 
 #include "asekit/anim/model.h"
 #include "asekit/core/diagnostics.h"
@@ -31,6 +32,7 @@ struct ViewerOptions {
   std::string path;                     // empty: start without a model
   std::vector<std::string> texture_dirs;
   std::string encoding;                 // --encoding / the open dialog's field; empty: detected
+  std::string up;                       // --up y|z (cli_common.h); empty: the format's own
   std::optional<double> frame;          // start paused at this frame
   std::string clip;                     // empty: the first
   std::string select;                   // node selected at start (by name)
@@ -54,7 +56,8 @@ struct KeyEvent {
 // message naming the bad token.
 bool parse_key_script(const std::string& script, std::vector<KeyEvent>& out, std::string* error);
 
-// Fixed panel sizes (screen coordinates), which framing leaves free.
+// Panel sizes (screen coordinates), which framing leaves free. The Scene
+// panel starts at kScenePanelWidth and can be resized.
 inline constexpr float kScenePanelWidth = 330.f;
 inline constexpr float kTimelineHeight = 96.f;
 
@@ -106,6 +109,24 @@ class Viewer {
 
   // view_fonts.cpp: merges a CJK font with the glyphs the file uses (between frames).
   void update_fonts();
+
+  // view_inspect.cpp: framing into the free viewport, picking, camera
+  // presets, turntable, the up axis, the curves and loop-match panels.
+  render::ScreenRect free_viewport() const;  // window coordinates the panels leave uncovered
+  void request_frame(std::int32_t node = kNone);  // frame the model (or a node) once the panels are laid out
+  void apply_frame_request();
+  void pick_at(double x, double y);
+  void camera_preset(int preset);             // 0 front, 1 side, 2 top, 3 reset (the default view)
+  void toggle_up_axis();
+  void turntable(double dt_s);
+  void ui_curves();
+  void ui_loop_match();
+  bool ui_node_filter();                      // the filter box; true (and the flat match list drawn) when it has text
+  bool inspect_key(const KeyEvent& e);        // the inspection keys; true when the key was one of them
+  void ui_view_menu_items();
+  void ui_camera_menu_items();
+  void inspect_state_json(nlohmann::json& j) const;
+  void inspect_overlay_lines(render::FrameSettings& fs) const;  // the loop-match worst bone marker
 
   // view_panels.cpp
   void draw_ui();
@@ -161,6 +182,31 @@ class Viewer {
   render::FrameStats stats_;
   std::uint64_t frames_drawn_ = 0;
   double now_s_ = 0.0;
+
+  // Inspection (view_inspect.cpp).
+  float scene_panel_width_ = kScenePanelWidth;  // as the user resized it (last frame)
+  float curves_height_ = 0.f;                    // the curves panel's height when open (above the timeline)
+  bool frame_pending_ = false;
+  std::int32_t frame_node_ = kNone;              // kNone: the whole model
+  bool turntable_ = false;
+  bool show_curves_ = false, show_loop_match_ = false;
+  bool curves_quaternion_ = false;               // rotation as quaternion components instead of Euler angles
+  char node_filter_[64] = {};
+  std::size_t filter_matches_ = 0;
+  Vec3 background_{0.20f, 0.22f, 0.25f};        // sRGB
+  bool mouse_moved_ = false;                     // since the last left press (a click picks, a drag orbits)
+  double press_x_ = 0, press_y_ = 0;
+  bool scroll_to_selected_ = false;              // the tree scrolls to a node picked in the viewport
+  // The selected node's local transform over the clip (curves panel), cached
+  // until the node, clip or loaded scene changes.
+  std::int32_t curve_node_ = kNone;
+  std::size_t curve_clip_ = 0;
+  const Scene* curve_scene_ = nullptr;
+  std::vector<double> curve_times_;
+  std::vector<Mat4> curve_locals_;
+  std::size_t loop_clip_ = 0;                    // what loop_list_ was computed for
+  const Scene* loop_scene_ = nullptr;
+  std::vector<std::pair<std::int32_t, Vec2>> loop_list_;  // node, (position distance, rotation angle rad), worst first
 
   std::vector<KeyEvent> script_;
   std::size_t script_pos_ = 0;

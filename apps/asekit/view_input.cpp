@@ -25,7 +25,7 @@ constexpr NamedKey kNamedKeys[] = {
     {"end", GLFW_KEY_END},         {"pageup", GLFW_KEY_PAGE_UP},    {"pagedown", GLFW_KEY_PAGE_DOWN},
     {"tab", GLFW_KEY_TAB},         {"escape", GLFW_KEY_ESCAPE},     {"esc", GLFW_KEY_ESCAPE},
     {"f1", GLFW_KEY_F1},           {"f12", GLFW_KEY_F12},           {"minus", GLFW_KEY_MINUS},
-    {"lbracket", GLFW_KEY_LEFT_BRACKET}, {"rbracket", GLFW_KEY_RIGHT_BRACKET},
+    {"lbracket", GLFW_KEY_LEFT_BRACKET}, {"rbracket", GLFW_KEY_RIGHT_BRACKET}, {"period", GLFW_KEY_PERIOD},
     {"wait", 0},
 };
 
@@ -76,7 +76,7 @@ bool parse_key_script(const std::string& script, std::vector<KeyEvent>& out, std
     }
     if (!found) {
       if (error) *error = "unknown key '" + tok + "' (letters, digits, space, left, right, up, down, home, end, "
-                          "pageup, pagedown, tab, escape, f1, f12, minus, lbracket, rbracket, wait; "
+                          "pageup, pagedown, tab, escape, f1, f12, minus, lbracket, rbracket, period, wait; "
                           "prefixes shift+ ctrl+)";
       return false;
     }
@@ -87,6 +87,7 @@ bool parse_key_script(const std::string& script, std::vector<KeyEvent>& out, std
 
 void Viewer::on_key(const KeyEvent& e) {
   if (e.key == 0) return;  // "wait" in a script
+  if (inspect_key(e)) return;
   const bool shift = (e.mods & GLFW_MOD_SHIFT) != 0;
   const bool ctrl = (e.mods & GLFW_MOD_CONTROL) != 0;
   const bool fly = camera_mode_ == CameraMode::kFly;
@@ -206,6 +207,10 @@ void Viewer::on_key(const KeyEvent& e) {
 
 void Viewer::on_mouse_button(int button, int action, int mods) {
   if (action == GLFW_RELEASE) {
+    // A left click that did not drag picks the bone or node under the cursor.
+    if (button == GLFW_MOUSE_BUTTON_LEFT && dragging_orbit_ && !mouse_moved_ && camera_mode_ != CameraMode::kFly) {
+      pick_at(mouse_x_, mouse_y_);
+    }
     dragging_orbit_ = dragging_pan_ = dragging_dolly_ = false;
     return;
   }
@@ -218,12 +223,15 @@ void Viewer::on_mouse_button(int button, int action, int mods) {
     dragging_dolly_ = true;
   }
   glfwGetCursorPos(ctx_->window(), &mouse_x_, &mouse_y_);
+  press_x_ = mouse_x_, press_y_ = mouse_y_;
+  mouse_moved_ = false;
 }
 
 void Viewer::on_cursor(double x, double y) {
   const double dx = x - mouse_x_, dy = y - mouse_y_;
   mouse_x_ = x;
   mouse_y_ = y;
+  if (std::abs(x - press_x_) + std::abs(y - press_y_) > 3.0) mouse_moved_ = true;
   int ww = 1, wh = 1;
   glfwGetWindowSize(ctx_->window(), &ww, &wh);
   const auto h = static_cast<float>(std::max(1, wh));

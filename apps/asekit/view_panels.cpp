@@ -43,7 +43,14 @@ constexpr Binding kBindings[] = {
     {"5", "bounding boxes"},
     {"N or 6", "normals"},
     {"7", "helper / camera / light gizmos"},
-    {"F", "frame the model (orbit camera)"},
+    {"F", "frame the model (orbit camera, into the uncovered viewport)"},
+    {"Shift+F or .", "frame the selected node"},
+    {"Ctrl+1 / Ctrl+3 / Ctrl+7", "camera front / side / top"},
+    {"Ctrl+0", "reset the view (default angle, framed)"},
+    {"T", "turntable (orbit automatically)"},
+    {"U", "up axis: the file's own, or stored Z-up (ASE: Y-up)"},
+    {"Y", "curves of the selected node"},
+    {"J", "loop match of the clip (worst bone marked in magenta)"},
     {"C", "cycle cameras: orbit, then each camera of the file"},
     {"V", "fly mode on / off"},
     {"W A S D / Q E", "fly: forward, left, back, right / down, up (Shift: faster)"},
@@ -54,6 +61,7 @@ constexpr Binding kBindings[] = {
     {"H or F1", "this help"},
     {"Esc", "close help / leave fly mode"},
     {"Ctrl+Q", "quit"},
+    {"Left click", "pick the bone / node under the cursor (mesh or skeleton)"},
     {"Left drag", "orbit (fly: look around)"},
     {"Shift+left or middle drag", "pan"},
     {"Right drag / wheel", "dolly"},
@@ -97,6 +105,8 @@ void Viewer::draw_ui() {
     ui_scene_panel();
     ui_timeline();
   }
+  ui_curves();
+  ui_loop_match();
   ui_stats();
   if (load_failed_) {
     // A failed load is the one thing on screen: centred, with the reasons.
@@ -136,6 +146,7 @@ void Viewer::ui_menu() {
     ImGui::MenuItem("Bounds", "5", &overlays_.bounds);
     ImGui::MenuItem("Normals", "N", &overlays_.normals);
     ImGui::MenuItem("Gizmos", "7", &overlays_.gizmos);
+    ui_view_menu_items();
     ImGui::Separator();
     ImGui::MenuItem("Panels", "Tab", &show_panels_);
     ImGui::EndMenu();
@@ -154,6 +165,7 @@ void Viewer::ui_menu() {
     }
     ImGui::Separator();
     if (ImGui::MenuItem("Frame model", "F")) frame_model();
+    ui_camera_menu_items();
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Help")) {
@@ -167,9 +179,13 @@ void Viewer::ui_scene_panel() {
   const ImVec2 ds = ImGui::GetIO().DisplaySize;
   const float top = ImGui::GetFrameHeight();
   ImGui::SetNextWindowPos(ImVec2(0.f, top), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(kScenePanelWidth, std::max(100.f, ds.y - top - kTimelineHeight)), ImGuiCond_Always);
+  // Resizable in width only (its right edge); framing follows the width.
+  const float height = std::max(100.f, ds.y - top - kTimelineHeight);
+  ImGui::SetNextWindowSize(ImVec2(kScenePanelWidth, height), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSizeConstraints(ImVec2(180.f, height), ImVec2(std::max(180.f, ds.x * 0.6f), height));
   ImGui::SetNextWindowBgAlpha(0.88f);
-  ImGui::Begin("Scene", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  ImGui::Begin("Scene", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse);
+  scene_panel_width_ = ImGui::GetWindowWidth();
   if (ImGui::CollapsingHeader("Scene info", ImGuiTreeNodeFlags_DefaultOpen)) {
     if (!model_) {
       ImGui::TextWrapped("%s", path_.empty() ? "No file. Drop an .ase or .x file here or press O."
@@ -190,8 +206,16 @@ void Viewer::ui_scene_panel() {
       }
     }
   }
-  if (model_ && ImGui::CollapsingHeader("Nodes", ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (model_ && ImGui::CollapsingHeader("Nodes", ImGuiTreeNodeFlags_DefaultOpen) && !ui_node_filter()) {
+    // Deep rigs (tiny.x's fingers are 12 levels down): a narrow indent, and a
+    // horizontal scrollbar instead of cutting names off.
+    ImGui::PushStyleVar(ImGuiStyleVar_IndentSpacing, 10.f);
+    ImGui::BeginChild("##tree", ImVec2(0.f, std::max(120.f, ImGui::GetContentRegionAvail().y * 0.55f)), true,
+                      ImGuiWindowFlags_HorizontalScrollbar);
     for (std::int32_t r : model_->scene->roots) ui_node_tree(r);
+    scroll_to_selected_ = false;
+    ImGui::EndChild();
+    ImGui::PopStyleVar();
   }
   if (model_ && overlays_.selected != kNone && ImGui::CollapsingHeader("Selected node", ImGuiTreeNodeFlags_DefaultOpen)) {
     ui_node_details();
@@ -230,8 +254,7 @@ void Viewer::ui_node_tree(std::int32_t node) {
       break;
     }
   }
-  ImGuiTreeNodeFlags flags = ImGuiTreeNodeFlags_OpenOnArrow | ImGuiTreeNodeFlags_DefaultOpen |
-                             ImGuiTreeNodeFlags_SpanAvailWidth;
+  ImGuiTreeNodeFlags flags = ImGuiTreeNodeFlags_OpenOnArrow | ImGuiTreeNodeFlags_DefaultOpen;
   if (leaf) flags |= ImGuiTreeNodeFlags_Leaf;
   if (overlays_.selected == node) flags |= ImGuiTreeNodeFlags_Selected;
   const bool animated = model_->model->bindings().track_of_node(static_cast<std::size_t>(node)) >= 0;
@@ -239,6 +262,7 @@ void Viewer::ui_node_tree(std::int32_t node) {
                                         animated ? " *" : "", node);
   const bool open = ImGui::TreeNodeEx(label.c_str(), flags);
   if (ImGui::IsItemClicked() && !ImGui::IsItemToggledOpen()) overlays_.selected = overlays_.selected == node ? kNone : node;
+  if (scroll_to_selected_ && overlays_.selected == node) ImGui::SetScrollHereY(0.3f);
   if (open) {
     for (std::size_t i = 0; i < sc.nodes.size(); ++i) {
       if (sc.nodes[i].parent == node) ui_node_tree(static_cast<std::int32_t>(i));

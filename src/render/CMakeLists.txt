@@ -7,7 +7,7 @@ pkg_check_modules(ASEKIT_EGL REQUIRED egl)
 # Libraries are linked by their full paths (not pkg-config imported targets)
 # so the installed CMake package needs nothing extra to re-create them.
 asekit_module(asekit_render
-  SOURCES context_egl.cpp camera.cpp scene_gpu.cpp
+  SOURCES context_egl.cpp camera.cpp picking.cpp scene_gpu.cpp
           renderer.cpp overlays.cpp offline.cpp
   DEPS asekit_core asekit_scene asekit_anim asekit_image
   PRIVATE_DEPS ${ASEKIT_EPOXY_LINK_LIBRARIES} ${ASEKIT_EGL_LINK_LIBRARIES})

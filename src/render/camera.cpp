@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "asekit/anim/pose.h"
+#include "asekit/anim/skinning.h"
 
 namespace asekit::render {
 
@@ -32,6 +33,14 @@ Mat4 ViewCamera::projection(float aspect) const {
 void OrbitCamera::orbit(float dyaw, float dpitch) {
   yaw += dyaw;
   pitch = std::clamp(pitch + dpitch, -kMaxPitch, kMaxPitch);
+}
+
+void OrbitCamera::basis(Vec3& right, Vec3& up) const {
+  const Vec3 f = forward();
+  // As view_camera(): near the poles lookAt's world-up is replaced by the yaw direction.
+  const Vec3 world_up = std::abs(pitch) > 1.55f ? Vec3(-std::sin(yaw), 0.f, -std::cos(yaw)) : Vec3(0.f, 1.f, 0.f);
+  right = glm::normalize(glm::cross(f, world_up));
+  up = glm::cross(right, f);
 }
 
 Vec3 OrbitCamera::forward() const {
@@ -75,6 +84,104 @@ void OrbitCamera::frame(const Bounds& box, float aspect, float margin) {
   }
   // Keep the eye clear of the box so the near plane does not cut the model.
   distance = std::max(d, box_radius(box) * 0.2f);
+}
+
+namespace {
+
+// One image axis of frame_in(): corners at lateral offsets `lat` and depths
+// `depth` (along the view, relative to the box centre) must land in NDC
+// [lo, hi] with `t` = tan of the half field of view along that axis. Returns
+// the least eye distance for which some lateral eye offset fits them all.
+float least_distance(const float* lat, const float* depth, int n, float lo, float hi, float t) {
+  // Corner i fits when lo·t·(z_i + d) ≤ x_i − e ≤ hi·t·(z_i + d); an offset e
+  // exists for all corners when every pair (i, j) agrees, linear in d.
+  float d = -1e30f;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      d = std::max(d, (lat[j] - lat[i] - hi * t * depth[j] + lo * t * depth[i]) / ((hi - lo) * t));
+    }
+  }
+  return d;
+}
+
+// The lateral offset, among those that fit every corner at distance d, that
+// leaves equal room on both sides of the projected extent. The projections
+// fall as the offset grows, so the balance is found by bisection.
+float centred_offset(const float* lat, const float* depth, int n, float lo, float hi, float t, float d) {
+  float emin = -1e30f, emax = 1e30f;
+  for (int i = 0; i < n; ++i) {
+    emin = std::max(emin, lat[i] - hi * t * (depth[i] + d));
+    emax = std::min(emax, lat[i] - lo * t * (depth[i] + d));
+  }
+  if (!(emax > emin)) return 0.5f * (emin + emax);
+  auto imbalance = [&](float e) {
+    float pmin = 1e30f, pmax = -1e30f;
+    for (int i = 0; i < n; ++i) {
+      const float p = (lat[i] - e) / (t * (depth[i] + d));
+      pmin = std::min(pmin, p), pmax = std::max(pmax, p);
+    }
+    return (pmin - lo) - (hi - pmax);  // room below minus room above
+  };
+  float a = emin, b = emax;
+  for (int k = 0; k < 60; ++k) {
+    const float m = 0.5f * (a + b);
+    if (imbalance(m) > 0.f) a = m; else b = m;
+  }
+  return 0.5f * (a + b);
+}
+
+}  // namespace
+
+void OrbitCamera::frame_in(const Bounds& box, float window_w, float window_h, const ScreenRect& free, float margin) {
+  const float mx = (free.x1 - free.x0) * margin, my = (free.y1 - free.y0) * margin;
+  const ScreenRect r{free.x0 + mx, free.y0 + my, free.x1 - mx, free.y1 - my};
+  if (box.empty() || !(window_w > 0.f) || !(window_h > 0.f) || !(r.x1 > r.x0) || !(r.y1 > r.y0)) {
+    frame(box, window_h > 0.f ? window_w / window_h : 1.f);
+    return;
+  }
+  const Vec3 centre = box_center(box);
+  const Vec3 f = forward();
+  Vec3 right, up;
+  basis(right, up);
+  float xs[8], ys[8], zs[8];
+  float nearest = 1e30f;
+  for (int i = 0; i < 8; ++i) {
+    const Vec3 c((i & 1) ? box.max.x : box.min.x, (i & 2) ? box.max.y : box.min.y, (i & 4) ? box.max.z : box.min.z);
+    const Vec3 rel = c - centre;
+    xs[i] = glm::dot(rel, right);
+    ys[i] = glm::dot(rel, up);
+    zs[i] = glm::dot(rel, f);
+    nearest = std::min(nearest, zs[i]);
+  }
+  // The rect in normalised device coordinates (y up).
+  const float ax0 = 2.f * r.x0 / window_w - 1.f, ax1 = 2.f * r.x1 / window_w - 1.f;
+  const float ay0 = 1.f - 2.f * r.y1 / window_h, ay1 = 1.f - 2.f * r.y0 / window_h;
+  const float ty = std::tan(fov_y * 0.5f), tx = ty * window_w / window_h;
+  float d = std::max(least_distance(xs, zs, 8, ax0, ax1, tx), least_distance(ys, zs, 8, ay0, ay1, ty));
+  // Every corner in front of the eye, with room for the near plane.
+  d = std::max({d, -nearest + box_radius(box) * 0.2f, 1e-4f});
+  const float ex = centred_offset(xs, zs, 8, ax0, ax1, tx, d);
+  const float ey = centred_offset(ys, zs, 8, ay0, ay1, ty, d);
+  target = centre + right * ex + up * ey;
+  distance = d;
+}
+
+Vec3 project_to_image(const ViewCamera& camera, float width, float height, const Vec3& world) {
+  const Vec4 eye = camera.view * Vec4(world, 1.f);
+  const Vec4 clip = camera.projection(width / std::max(height, 1e-4f)) * eye;
+  const float w = std::abs(clip.w) > 1e-20f ? clip.w : 1e-20f;
+  return Vec3((clip.x / w * 0.5f + 0.5f) * width, (0.5f - clip.y / w * 0.5f) * height, -eye.z);
+}
+
+Ray image_ray(const ViewCamera& camera, float width, float height, float x, float y) {
+  const float t = std::tan(camera.fov_y * 0.5f);
+  const float nx = (2.f * x / std::max(width, 1e-4f) - 1.f) * t * width / std::max(height, 1e-4f);
+  const float ny = (1.f - 2.f * y / std::max(height, 1e-4f)) * t;
+  const Mat4 inv = glm::inverse(camera.view);
+  Ray r;
+  r.origin = Vec3(inv[3]);
+  r.dir = glm::normalize(Vec3(inv * Vec4(nx, ny, -1.f, 0.f)));
+  return r;
 }
 
 ViewCamera OrbitCamera::view_camera(const Bounds& scene_box) const {
@@ -148,10 +255,21 @@ float camera_fov_x(const Scene& scene, const Clip* clip, std::int32_t node, doub
 Bounds posed_bounds(const Scene& scene, std::span<const Mat4> worlds) {
   Bounds out;
   if (worlds.size() < scene.nodes.size()) return out;
+  std::vector<Vec3> skinned;
   for (std::size_t i = 0; i < scene.nodes.size(); ++i) {
     const Node& n = scene.nodes[i];
     if (n.mesh == kNone) continue;
     const Mesh& m = scene.meshes[static_cast<std::size_t>(n.mesh)];
+    if (m.skin != kNone && static_cast<std::size_t>(m.skin) < scene.skins.size()) {
+      // Drawn skinned (the node's own matrix is not applied): bound the skinned vertices.
+      skinned.resize(m.positions.size());
+      if (anim::skin_mesh(scene, scene.skins[static_cast<std::size_t>(m.skin)], worlds, skinned)) {
+        for (const Vec3& p : skinned) {
+          if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) out.add(p);
+        }
+        continue;
+      }
+    }
     Bounds local = m.bounds;
     for (const Mesh::Snapshot& s : m.snapshots) {
       for (const Vec3& p : s.positions) local.add(p);
@@ -167,12 +285,20 @@ Bounds posed_bounds(const Scene& scene, std::span<const Mat4> worlds) {
   return out;
 }
 
+int default_bound_samples(const Scene& scene, const Clip* clip) {
+  if (!clip) return 1;
+  const double frames = (clip->end_s - clip->start_s) * scene.time.frames_per_second;
+  if (!std::isfinite(frames)) return 32;
+  return static_cast<int>(std::clamp(std::ceil(frames) + 1.0, 32.0, 256.0));
+}
+
 Bounds animated_bounds(const Scene& scene, const Clip* clip, int samples) {
   const std::size_t n = scene.nodes.size();
   std::vector<Mat4> locals(n), worlds(n);
   const anim::PoseBindings b = anim::PoseBindings::build(scene, clip);
   std::vector<std::uint32_t> cache(b.cache_size());
   Bounds out;
+  if (samples <= 0) samples = default_bound_samples(scene, clip);
   const int count = clip ? std::max(2, samples) : 1;
   for (int i = 0; i < count; ++i) {
     const double t = clip ? clip->start_s + (clip->end_s - clip->start_s) * i / (count - 1) : 0.0;

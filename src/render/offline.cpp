@@ -50,14 +50,9 @@ std::unique_ptr<HeadlessRenderer> HeadlessRenderer::create(std::shared_ptr<const
   r->cache_.assign(r->bindings_->cache_size(), 0);
   r->locals_.resize(sc.nodes.size());
   r->worlds_.resize(sc.nodes.size());
-  // Sample every frame of the clip (capped) so fast motion between samples
-  // cannot leave the framed box.
-  int samples = 32;
-  if (r->clip_) {
-    const double frames = (r->clip_->end_s - r->clip_->start_s) * sc.time.frames_per_second;
-    samples = static_cast<int>(std::clamp(std::ceil(frames) + 1.0, 32.0, 256.0));
-  }
-  r->bounds_ = animated_bounds(sc, r->clip_, samples);
+  // Every frame of the clip (capped) so fast motion between samples cannot
+  // leave the framed box.
+  r->bounds_ = animated_bounds(sc, r->clip_);
   r->orbit_.yaw = options.yaw;
   r->orbit_.pitch = options.pitch;
   r->orbit_.frame(r->bounds_, static_cast<float>(options.width) / static_cast<float>(std::max(1, options.height)));

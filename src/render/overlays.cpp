@@ -88,10 +88,13 @@ void build_overlays(const FrameSettings& s, std::span<const DrawInstance> instan
       const Vec3 origin(wm[3]);
       const bool selected = static_cast<std::int32_t>(i) == o.selected;
       if (o.skeleton && n.kind != NodeKind::kTarget) {
+        // The selected node's bones (its segments to its children) and joint in cyan.
+        const Vec4 cyan(0.2f, 0.95f, 1.f, 1.f);
         if (n.parent != kNone) {
-          line(out.on_top, Vec3(world(static_cast<std::size_t>(n.parent))[3]), origin, Vec4(1.f, 0.85f, 0.2f, 1.f));
+          line(out.on_top, Vec3(world(static_cast<std::size_t>(n.parent))[3]), origin,
+               n.parent == o.selected ? cyan : Vec4(1.f, 0.85f, 0.2f, 1.f));
         }
-        cross(out.on_top, origin, radius * 0.015f, Vec4(1.f, 0.45f, 0.1f, 1.f));
+        cross(out.on_top, origin, radius * (selected ? 0.04f : 0.015f), selected ? cyan : Vec4(1.f, 0.45f, 0.1f, 1.f));
       }
       if (n.mesh != kNone) {
         const Mesh& mesh = sc.meshes[static_cast<std::size_t>(n.mesh)];

@@ -13,3 +13,8 @@ set_tests_properties(cli_character PROPERTIES TIMEOUT 600)
 add_test(NAME cli_encoding COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_encoding_cli.py
          $<TARGET_FILE:asekit_cli> ${CMAKE_SOURCE_DIR} ${ASEKIT_CORPUS_DIR})
 set_tests_properties(cli_encoding PROPERTIES TIMEOUT 300)
+# --up: a Z-up .X file rendered and converted standing (docs/cli.md).
+add_test(NAME cli_up COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_up_axis.py
+         $<TARGET_FILE:asekit_cli> ${CMAKE_SOURCE_DIR} ${ASEKIT_CORPUS_DIR} ${CMAKE_BINARY_DIR}/node/node_modules
+         ${CMAKE_CURRENT_BINARY_DIR}/up-out)
+set_tests_properties(cli_up PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)

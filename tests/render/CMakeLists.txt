@@ -22,3 +22,15 @@ if(TARGET asekit_cli)
   set_tests_properties(render_cli PROPERTIES TIMEOUT 300
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 endif()
+
+# Camera math and the framing rule over the corpus (no GL context needed).
+add_executable(test_camera test_camera.cpp)
+target_link_libraries(test_camera PRIVATE asekit_render asekit_scene asekit_anim GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_camera PRIVATE
+  ASEKIT_CORPUS_DIR="${ASEKIT_CORPUS_DIR}"
+  ASEKIT_FIXTURES_DIR="${CMAKE_SOURCE_DIR}/tests/fixtures"
+  ASEKIT_SHARED_FIXTURES_DIR="${ASEKIT_CORPUS_DIR}/../fixtures"
+  ASEKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_include_directories(test_camera PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+asekit_warnings(test_camera)
+gtest_discover_tests(test_camera DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

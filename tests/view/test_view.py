@@ -232,7 +232,7 @@ if rc.returncode == 0:
 # crop, and checked independently: it must differ clearly from the same view
 # drawn with the default font only (ASEKIT_CJK_FONT pointing nowhere: '?'
 # placeholders), and the names' row must hold glyph ink.
-NODE_BOX = (8, 190, 200, 226)  # the two rows "받침대 [mesh]" / "전등갓 [mesh]" at 640x480
+NODE_BOX = (8, 222, 200, 258)  # the two rows "받침대 [mesh]" / "전등갓 [mesh]" at 640x480 (below the filter box)
 
 
 def crop(png, box):

@@ -41,7 +41,7 @@ struct Overlays {
   bool bounds = false;     // each mesh node's box
   bool normals = false;    // vertex normals as short lines
   bool gizmos = true;      // helpers, shapes, cameras and lights as line gizmos
-  std::int32_t selected = kNone;  // node drawn highlighted (edges and box), or kNone
+  std::int32_t selected = kNone;  // node drawn highlighted (edges, box; its joint and bones in the skeleton), or kNone
 };
 
 struct FrameSettings {
