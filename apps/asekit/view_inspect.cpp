@@ -28,6 +28,7 @@ constexpr float kCurvesHeight = 230.f;
 constexpr float kLoopPanelWidth = 320.f;
 constexpr int kCurveSamples = 121;
 constexpr float kTurntableRadPerS = 0.6f;
+const ImVec4 kWorstColour(0.3f, 1.f, 0.35f, 1.f);  // the loop-match list's worst row and its marker
 constexpr float kDefaultYaw = 0.6f, kDefaultPitch = 0.35f;  // OrbitCamera's defaults: "reset"
 
 std::string lower(std::string s) {
@@ -54,13 +55,18 @@ void draw_plot(const Plot& p, const std::vector<double>& times, double now_s, Im
                                    IM_COL32(100, 150, 255, 255), IM_COL32(230, 230, 230, 255)};
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 o = ImGui::GetCursorScreenPos();
-  ImGui::TextUnformatted(p.title);
+  ImGui::Dummy(size);  // the plot's whole area, so plots side by side line up
+  // Title and channel names on one line above the plot, clipped to its width.
+  dl->PushClipRect(o, ImVec2(o.x + size.x, o.y + size.y), true);
+  float x = o.x;
+  dl->AddText(ImVec2(x, o.y), IM_COL32(220, 220, 225, 255), p.title);
+  x += ImGui::CalcTextSize(p.title).x + 8.f;
   for (std::size_t c = 0; c < p.names.size(); ++c) {
-    ImGui::SameLine();
-    ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(kColours[c % 4]), "%s", p.names[c]);
+    dl->AddText(ImVec2(x, o.y), kColours[c % 4], p.names[c]);
+    x += ImGui::CalcTextSize(p.names[c]).x + 6.f;
   }
-  const float top = o.y + ImGui::GetTextLineHeightWithSpacing();
-  const ImVec2 a(o.x, top), b(o.x + size.x, o.y + size.y);
+  dl->PopClipRect();
+  const ImVec2 a(o.x, o.y + ImGui::GetTextLineHeightWithSpacing()), b(o.x + size.x, o.y + size.y);
   dl->AddRectFilled(a, b, IM_COL32(25, 27, 31, 255));
   dl->AddRect(a, b, IM_COL32(90, 90, 100, 255));
   float lo = 1e30f, hi = -1e30f;
@@ -68,7 +74,12 @@ void draw_plot(const Plot& p, const std::vector<double>& times, double now_s, Im
     for (float v : ch) lo = std::min(lo, v), hi = std::max(hi, v);
   }
   if (!(hi >= lo)) lo = 0.f, hi = 1.f;
-  if (hi - lo < 1e-6f) lo -= 0.5f, hi += 0.5f;
+  // Rounding noise on a constant channel must not fill the plot.
+  const float min_span = std::max(1e-3f, 0.02f * std::max(std::abs(lo), std::abs(hi)));
+  if (hi - lo < min_span) {
+    const float mid = 0.5f * (lo + hi);
+    lo = mid - 0.5f * min_span, hi = mid + 0.5f * min_span;
+  }
   const double t0 = times.empty() ? 0.0 : times.front(), t1 = times.empty() ? 1.0 : times.back();
   const double span = t1 > t0 ? t1 - t0 : 1.0;
   auto px = [&](double t) { return a.x + 4.f + static_cast<float>((t - t0) / span) * (b.x - a.x - 8.f); };
@@ -83,10 +94,9 @@ void draw_plot(const Plot& p, const std::vector<double>& times, double now_s, Im
     dl->AddLine(ImVec2(px(k), b.y - 5.f), ImVec2(px(k), b.y), IM_COL32(255, 210, 60, 255), 2.f);
   }
   dl->AddLine(ImVec2(px(now_s), a.y), ImVec2(px(now_s), b.y), IM_COL32(255, 255, 255, 200), 1.f);
-  dl->AddText(ImVec2(a.x + 3.f, a.y + 1.f), IM_COL32(160, 160, 170, 255), fmt::format("{:.3g}", hi).c_str());
+  dl->AddText(ImVec2(a.x + 3.f, a.y + 1.f), IM_COL32(160, 160, 170, 255), fmt::format("{:.4g}", hi).c_str());
   dl->AddText(ImVec2(a.x + 3.f, b.y - ImGui::GetTextLineHeight() - 6.f), IM_COL32(160, 160, 170, 255),
-              fmt::format("{:.3g}", lo).c_str());
-  ImGui::Dummy(ImVec2(size.x, size.y - ImGui::GetTextLineHeightWithSpacing()));
+              fmt::format("{:.4g}", lo).c_str());
 }
 
 }  // namespace
@@ -228,6 +238,8 @@ void Viewer::ui_camera_menu_items() {
 bool Viewer::ui_node_filter() {
   ImGui::SetNextItemWidth(-1.f);
   ImGui::InputTextWithHint("##nodefilter", "filter nodes (name contains)", node_filter_, sizeof node_filter_);
+  filter_box_ = ImVec4(ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y, ImGui::GetItemRectMax().x,
+                       ImGui::GetItemRectMax().y);
   const std::string f = lower(node_filter_);
   filter_matches_ = 0;
   if (f.empty() || !model_) return false;
@@ -259,7 +271,8 @@ void Viewer::ui_curves() {
   curves_height_ = kCurvesHeight;
   const float left = std::min(scene_panel_width_, ds.x * 0.6f);
   ImGui::SetNextWindowPos(ImVec2(left, ds.y - kTimelineHeight - kCurvesHeight), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(ds.x - left, kCurvesHeight), ImGuiCond_Always);
+  const float right = show_loop_match_ ? ds.x - kLoopPanelWidth : ds.x;
+  ImGui::SetNextWindowSize(ImVec2(std::max(200.f, right - left), kCurvesHeight), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(0.92f);
   ImGui::Begin("Curves", &show_curves_, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   const Clip* clip = model_ ? model_->model->clip() : nullptr;
@@ -287,7 +300,7 @@ void Viewer::ui_curves() {
     }
   }
   Plot pos{"position", {{}, {}, {}}, {"x", "y", "z"}, {}};
-  Plot rot{curves_quaternion_ ? "rotation (quaternion)" : "rotation (Euler XYZ, degrees)", {}, {}, {}};
+  Plot rot{curves_quaternion_ ? "rotation (quaternion)" : "rotation (Euler XYZ, deg)", {}, {}, {}};
   rot.channels.resize(curves_quaternion_ ? 4 : 3);
   rot.names = curves_quaternion_ ? std::vector<const char*>{"x", "y", "z", "w"} : std::vector<const char*>{"x", "y", "z"};
   Plot scl{"scale", {{}, {}, {}}, {"x", "y", "z"}, {}};
@@ -313,25 +326,19 @@ void Viewer::ui_curves() {
     const NodeTracks& t = clip->tracks[static_cast<std::size_t>(track)];
     pos.keys = t.position.times_s, rot.keys = t.rotation.times_s, scl.keys = t.scale.times_s;
   }
-  ImGui::Text("%s: local transform over clip %s (%.2f..%.2fs); ticks = keys, line = now",
+  ImGui::Checkbox("quaternion", &curves_quaternion_);
+  ImGui::SameLine();
+  ImGui::Text("%s, clip %s (%.2f..%.2fs): local transform; ticks: keys, line: now",
               printable(sc.nodes[static_cast<std::size_t>(node)].name).c_str(),
               clip->name.empty() ? "(unnamed)" : printable(clip->name).c_str(), clip->start_s, clip->end_s);
-  ImGui::SameLine();
-  ImGui::Checkbox("quaternion", &curves_quaternion_);
   const float w = (ImGui::GetContentRegionAvail().x - 2.f * ImGui::GetStyle().ItemSpacing.x) / 3.f;
   const float h = ImGui::GetContentRegionAvail().y - 4.f;
   const double now = model_->instance->clock().time_s();
-  ImGui::BeginGroup();
   draw_plot(pos, curve_times_, now, ImVec2(w, h));
-  ImGui::EndGroup();
   ImGui::SameLine();
-  ImGui::BeginGroup();
   draw_plot(rot, curve_times_, now, ImVec2(w, h));
-  ImGui::EndGroup();
   ImGui::SameLine();
-  ImGui::BeginGroup();
   draw_plot(scl, curve_times_, now, ImVec2(w, h));
-  ImGui::EndGroup();
   ImGui::End();
 }
 
@@ -361,6 +368,8 @@ void Viewer::ui_loop_match() {
   }
   ImGui::TextWrapped("Last frame vs first (%.2fs vs %.2fs), local transforms, worst first%s.", clip->end_s, clip->start_s,
                      play_mode_ == anim::PlayMode::kLoop ? "" : " (the clock does not loop now: L)");
+  const bool exact = loop_list_.empty() || (loop_list_.front().second.x == 0.f && loop_list_.front().second.y == 0.f);
+  if (exact) ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1.f), "The clip closes exactly: every difference is 0.");
   if (ImGui::BeginTable("loop", 3, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchProp)) {
     ImGui::TableSetupScrollFreeze(0, 1);
     ImGui::TableSetupColumn("node");
@@ -372,11 +381,12 @@ void Viewer::ui_loop_match() {
       ImGui::TableNextRow();
       ImGui::TableSetColumnIndex(0);
       const std::string label = fmt::format("{}##loop{}", printable(sc.nodes[static_cast<std::size_t>(node)].name), node);
-      if (k == 0) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.f, 0.35f, 0.9f, 1.f));
+      const bool worst = k == 0 && !exact;
+      if (worst) ImGui::PushStyleColor(ImGuiCol_Text, kWorstColour);
       if (ImGui::Selectable(label.c_str(), overlays_.selected == node, ImGuiSelectableFlags_SpanAllColumns)) {
         overlays_.selected = node;
       }
-      if (k == 0) ImGui::PopStyleColor();
+      if (worst) ImGui::PopStyleColor();
       ImGui::TableSetColumnIndex(1);
       ImGui::Text("%.2f deg", static_cast<double>(glm::degrees(d.y)));
       ImGui::TableSetColumnIndex(2);
@@ -390,17 +400,18 @@ void Viewer::ui_loop_match() {
 void Viewer::inspect_overlay_lines(render::FrameSettings& fs) const {
   fs.background = background_;
   if (!show_loop_match_ || !model_ || loop_list_.empty() || loop_scene_ != model_->scene.get()) return;
+  if (loop_list_.front().second == Vec2(0.f)) return;  // closes exactly: nothing is worst
   const auto worst = static_cast<std::size_t>(loop_list_.front().first);
   const auto worlds = model_->instance->worlds();
   if (worst >= worlds.size()) return;
-  // A magenta star around the worst joint.
+  // A star around the worst joint, in the colour of its row.
   const Vec3 c(worlds[worst][3]);
   const float r = model_->bounds.empty() ? 0.1f : glm::length(model_->bounds.max - model_->bounds.min) * 0.04f;
   for (const Vec3 d : {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), Vec3(0.577f, 0.577f, 0.577f),
                        Vec3(-0.577f, 0.577f, 0.577f), Vec3(0.577f, -0.577f, 0.577f), Vec3(0.577f, 0.577f, -0.577f)}) {
     fs.lines.emplace_back(c - d * r, c + d * r);
   }
-  fs.lines_color = Vec4(1.f, 0.35f, 0.9f, 1.f);
+  fs.lines_color = Vec4(kWorstColour.x, kWorstColour.y, kWorstColour.z, 1.f);
 }
 
 void Viewer::inspect_state_json(nlohmann::json& j) const {
@@ -408,6 +419,7 @@ void Viewer::inspect_state_json(nlohmann::json& j) const {
   j["viewport"] = {v.x0, v.y0, v.x1, v.y1};
   j["scene_panel_width"] = scene_panel_width_;
   j["node_filter"] = std::string(node_filter_);
+  j["filter_box"] = {filter_box_.x, filter_box_.y, filter_box_.z, filter_box_.w};
   j["filter_matches"] = filter_matches_;
   j["turntable"] = turntable_;
   j["up"] = opt_.up.empty() ? "file" : opt_.up;

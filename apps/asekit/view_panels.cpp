@@ -50,7 +50,7 @@ constexpr Binding kBindings[] = {
     {"T", "turntable (orbit automatically)"},
     {"U", "up axis: the file's own, or stored Z-up (ASE: Y-up)"},
     {"Y", "curves of the selected node"},
-    {"J", "loop match of the clip (worst bone marked in magenta)"},
+    {"J", "loop match of the clip (the worst bone marked in green)"},
     {"C", "cycle cameras: orbit, then each camera of the file"},
     {"V", "fly mode on / off"},
     {"W A S D / Q E", "fly: forward, left, back, right / down, up (Shift: faster)"},

@@ -11,3 +11,9 @@ add_test(NAME view COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test
 # test_render, which runs headless.
 set_tests_properties(view PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/render/lsan.supp:print_suppressions=0;ASAN_OPTIONS=detect_leaks=0;ASEKIT_CORPUS_DIR=${ASEKIT_CORPUS_DIR}")
+# The inspection tools (docs/viewer.md "Inspection"): framing, picking with
+# xdotool, node filter, camera presets, up axis, loop match, curves goldens.
+add_test(NAME view_inspect COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_inspect.py
+         $<TARGET_FILE:asekit_cli> ${CMAKE_SOURCE_DIR} ${ASEKIT_CORPUS_DIR} ${CMAKE_CURRENT_BINARY_DIR}/inspect-out)
+set_tests_properties(view_inspect PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77
+  ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
