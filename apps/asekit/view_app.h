@@ -192,7 +192,8 @@ class Viewer {
   bool show_curves_ = false, show_loop_match_ = false;
   bool curves_quaternion_ = false;               // rotation as quaternion components instead of Euler angles
   char node_filter_[64] = {};
-  ImVec4 filter_box_{};                          // the filter field's rect (x0, y0, x1, y1) last frame, for tests
+  ImVec4 filter_box_{};
+  std::vector<std::pair<std::string, ImVec4>> browser_rows_;  // the open dialog's file rows last frame, for tests                          // the filter field's rect (x0, y0, x1, y1) last frame, for tests
   std::size_t filter_matches_ = 0;
   Vec3 background_{0.20f, 0.22f, 0.25f};        // sRGB
   bool mouse_moved_ = false;                     // since the last left press (a click picks, a drag orbits)

@@ -427,6 +427,12 @@ void Viewer::inspect_state_json(nlohmann::json& j) const {
   j["orbit"] = {{"yaw", orbit_.yaw}, {"pitch", orbit_.pitch}, {"distance", orbit_.distance},
                 {"target", {orbit_.target.x, orbit_.target.y, orbit_.target.z}}};
   j["curves"] = show_curves_;
+  j["browser_open"] = show_browser_;
+  nlohmann::json rows = nlohmann::json::object();
+  if (show_browser_) {
+    for (const auto& [name, r] : browser_rows_) rows[name] = {r.x, r.y, r.z, r.w};
+  }
+  j["browser_rows"] = std::move(rows);
   j["loop_match"] = show_loop_match_;
   if (!model_) return;
   const Scene& sc = *model_->scene;

@@ -457,6 +457,7 @@ void Viewer::ui_file_browser() {
   std::sort(dirs.begin(), dirs.end());
   std::sort(files.begin(), files.end());
   ImGui::BeginChild("##entries");
+  browser_rows_.clear();
   if (browser_dir_.has_parent_path() && browser_dir_ != browser_dir_.root_path() && ImGui::Selectable("[..]")) {
     browser_dir_ = browser_dir_.parent_path();
   }
@@ -466,6 +467,8 @@ void Viewer::ui_file_browser() {
   for (const auto& f : files) {
     const bool current = !path_.empty() && std::filesystem::equivalent(f, path_, ec);
     if (ImGui::Selectable(printable(f.filename().string()).c_str(), current)) pending_open_ = f.string();
+    browser_rows_.emplace_back(f.filename().string(), ImVec4(ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y,
+                                                             ImGui::GetItemRectMax().x, ImGui::GetItemRectMax().y));
   }
   if (dirs.empty() && files.empty()) ImGui::TextDisabled("no .ase or .x files here");
   ImGui::EndChild();

@@ -68,17 +68,7 @@ DRIVE = r'''
 "$T_ASEKIT" view "$T_MODEL" $T_ARGS --size %dx%d --state-json "$T_STATE" & P=$!
 WIN=$(xdotool search --sync --name "asekit view" | head -1)
 sleep 2
-xdotool mousemove --window "$WIN" $T_X $T_Y
-sleep 0.3
-xdotool click 1
-sleep 0.5
-if [ -n "$T_TEXT" ]; then
-  # Type, then click an empty part of the Scene panel so the field lets keys go again.
-  xdotool type --delay 60 "$T_TEXT"
-  sleep 0.3
-  xdotool mousemove --window "$WIN" 150 %d click 1
-  sleep 0.8
-fi
+eval "$T_ACTIONS"
 xdotool key ctrl+q
 for i in 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20; do
   kill -0 $P 2>/dev/null || break
@@ -86,17 +76,26 @@ for i in 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20; do
 done
 kill $P 2>/dev/null
 wait $P
-''' % (W, H, H - 104)
+''' % (W, H)
 
 
-def drive(name, model, args, x, y, text=""):
-    """Real input: move, click, maybe type, then Ctrl+Q; returns the state at exit."""
+def click(x, y):
+    return 'xdotool mousemove --window "$WIN" %d %d; sleep 0.3; xdotool click 1; sleep 0.6\n' % (round(x), round(y))
+
+
+def drive(name, model, args, x=None, y=None, text="", actions=""):
+    """Real input: a click at (x, y), maybe typed text (then a click on an empty
+    part of the Scene panel, so the field lets keys go), or other xdotool
+    `actions` (shell, $WIN = the window); then Ctrl+Q. Returns the state at exit."""
     state = os.path.join(out, name + ".json")
     if os.path.exists(state):
         os.remove(state)
+    if x is not None:
+        actions = click(x, y) + actions
+    if text:
+        actions += 'xdotool type --delay 60 "%s"; sleep 0.3\n' % text + click(150, H - 104)
     # (xvfb-run's own script uses names such as ARGS: keep ours apart)
-    env = dict(os.environ, T_ASEKIT=asekit, T_MODEL=model, T_ARGS=" ".join(args), T_STATE=state,
-               T_X=str(int(round(x))), T_Y=str(int(round(y))), T_TEXT=text)
+    env = dict(os.environ, T_ASEKIT=asekit, T_MODEL=model, T_ARGS=" ".join(args), T_STATE=state, T_ACTIONS=actions)
     try:
         subprocess.run([xvfb, "-a", "-s", "-screen 0 1600x1200x24", "sh", "-c", DRIVE], env=env, capture_output=True,
                        text=True, timeout=120)
@@ -143,6 +142,31 @@ sf = drive("filter", tiny, ["--frame", "10"], (fb[0] + fb[2]) / 2, (fb[1] + fb[3
 want = sum(1 for n in names if "finger" in n.lower())
 check(sf is not None and sf["node_filter"] == "finger" and sf["filter_matches"] == want and want > 0,
       "filter: typing 'finger' lists the %d nodes info names (got %s)" % (want, sf and sf.get("filter_matches")))
+
+# The Scene panel resizes by its right edge, and framing follows it.
+sr = drive("resize", tiny, ["--frame", "10"], actions='xdotool mousemove --window "$WIN" 328 300; sleep 0.3; '
+           'xdotool mousedown 1; sleep 0.3; xdotool mousemove --window "$WIN" 420 300; sleep 0.3; '
+           'xdotool mousemove --window "$WIN" 500 300; sleep 0.3; xdotool mouseup 1; sleep 0.5; xdotool key f; sleep 0.8\n')
+check(sr is not None and sr["scene_panel_width"] > 450 and sr["viewport"][0] > 450 and
+      inside(sr["model_box_on_screen"], sr["viewport"]),
+      "resize: the Scene panel is %s px wide after dragging its edge, and F frames right of it"
+      % (sr and sr["scene_panel_width"]))
+
+# Open another file with the dialog (O): it closes, and the new model is framed.
+work = os.path.join(out, "browse")
+os.makedirs(work, exist_ok=True)
+shutil.copyfile(tiny, os.path.join(work, "a_tiny.x"))
+shutil.copyfile(os.path.join(source, "samples", "desk_lamp.ase"), os.path.join(work, "b_lamp.ase"))
+sb, _ = view("browse_probe", [os.path.join(work, "a_tiny.x"), "--script", "O"])
+row = sb["browser_rows"].get("b_lamp.ase") if sb else None
+if row:
+    so = drive("browse", os.path.join(work, "a_tiny.x"), ["--script", "O"], (row[0] + row[2]) / 2, (row[1] + row[3]) / 2)
+    check(so is not None and so["file"].endswith("b_lamp.ase") and not so["browser_open"],
+          "open dialog: clicking b_lamp.ase opens it and closes the dialog")
+    check(so is not None and inside(so["model_box_on_screen"], so["viewport"]) and
+          fills(so["model_box_on_screen"], so["viewport"]), "open dialog: the new model is framed in the viewport")
+else:
+    check(False, "open dialog: lists b_lamp.ase")
 
 # 3. Camera presets: front / side / top / reset.
 shots = {}
