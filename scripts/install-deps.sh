@@ -14,6 +14,7 @@ packages=(
   # Viewer: GLFW window, Dear ImGui, Xvfb for its tests
   libglfw3-dev libimgui-dev xvfb xauth
   fonts-nanum       # the viewer's CJK font (Hangul, kana, kanji)
+  xdotool           # real mouse and keyboard input for the viewer tests (tests/view/test_inspect.py)
   # Another glTF reader for the tests: f3d (VTK's glTF importer) draws the skinned exports
   f3d
 )

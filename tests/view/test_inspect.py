@@ -67,7 +67,8 @@ def view(name, args, frames=6):
 DRIVE = r'''
 "$T_ASEKIT" view "$T_MODEL" $T_ARGS --size %dx%d --state-json "$T_STATE" & P=$!
 WIN=$(xdotool search --sync --name "asekit view" | head -1)
-sleep 2
+# The title appears before the model is loaded and drawn; under load that takes a while.
+sleep 4
 eval "$T_ACTIONS"
 xdotool key ctrl+q
 for i in 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20; do
@@ -80,7 +81,7 @@ wait $P
 
 
 def click(x, y):
-    return 'xdotool mousemove --window "$WIN" %d %d; sleep 0.3; xdotool click 1; sleep 0.6\n' % (round(x), round(y))
+    return 'xdotool mousemove --window "$WIN" %d %d; sleep 0.5; xdotool click 1; sleep 1\n' % (round(x), round(y))
 
 
 def drive(name, model, args, x=None, y=None, text="", actions=""):
@@ -181,6 +182,25 @@ for a, b in (("ctrl+1", "ctrl+3"), ("ctrl+3", "ctrl+7"), ("ctrl+1", "ctrl+7")):
     if shots.get(a) and shots.get(b):
         d = far_pixels(crop(shots[a], box), crop(shots[b], box), 24)
         check(d > 2000, "presets %s and %s show different views (%d pixels differ)" % (a, b, d))
+
+# Turntable: the automated clock steps 1/60 s a frame, the orbit turns 0.6 rad/s.
+stt, _ = view("turntable", [tiny, "--frame", "10", "--script", "T"], frames=61)
+check(stt is not None and stt["turntable"] and abs(stt["orbit"]["yaw"] - (0.6 + 0.6 * 60 / 60)) < 0.05,
+      "turntable: T turns the orbit by 0.6 rad in 60 frames (yaw %s)" % (stt and stt["orbit"]["yaw"]))
+
+
+# The selected bone in the skeleton overlay: its joint and bones in cyan.
+def cyan(png):
+    w, h, ch, rows = png
+    return sum(1 for y in range(h) for x in range(330, w)
+               if rows[y][x * ch] < 90 and rows[y][x * ch + 1] > 200 and rows[y][x * ch + 2] > 220)
+
+
+_, ps = view("skeleton_selected", [tiny, "--frame", "10", "--select", "Bip01_L_UpperArm", "--script", "B"])
+_, pn = view("skeleton_plain", [tiny, "--frame", "10", "--script", "B"])
+if ps and pn:
+    check(cyan(ps) > 40 and cyan(pn) < 5, "skeleton: the selected bone is drawn in cyan (%d vs %d cyan pixels)"
+          % (cyan(ps), cyan(pn)))
 
 # 4. The up axis: tiny_4anim.x is stored Z-up.
 for name, args in (("up_option", [tiny4, "--up", "z", "--script", "ctrl+1"]), ("up_key", [tiny4, "--script", "U,ctrl+1"])):
