@@ -81,7 +81,10 @@ wait $P
 
 
 def click(x, y):
-    return 'xdotool mousemove --window "$WIN" %d %d; sleep 0.5; xdotool click 1; sleep 1\n' % (round(x), round(y))
+    # Held for a while: ImGui 1.86 reads the button state once a frame, and a
+    # busy machine draws few frames, so a quick click could fall between two.
+    return ('xdotool mousemove --window "$WIN" %d %d; sleep 0.5; xdotool mousedown 1; sleep 0.4; '
+            'xdotool mouseup 1; sleep 1\n' % (round(x), round(y)))
 
 
 def drive(name, model, args, x=None, y=None, text="", actions=""):
@@ -94,7 +97,7 @@ def drive(name, model, args, x=None, y=None, text="", actions=""):
     if x is not None:
         actions = click(x, y) + actions
     if text:
-        actions += 'xdotool type --delay 60 "%s"; sleep 0.3\n' % text + click(150, H - 104)
+        actions += 'xdotool type --delay 150 "%s"; sleep 0.5\n' % text + click(150, H - 104)
     # (xvfb-run's own script uses names such as ARGS: keep ours apart)
     env = dict(os.environ, T_ASEKIT=asekit, T_MODEL=model, T_ARGS=" ".join(args), T_STATE=state, T_ACTIONS=actions)
     try:
