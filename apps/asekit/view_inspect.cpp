@@ -29,7 +29,6 @@ constexpr float kLoopPanelWidth = 320.f;
 constexpr int kCurveSamples = 121;
 constexpr float kTurntableRadPerS = 0.6f;
 const ImVec4 kWorstColour(0.3f, 1.f, 0.35f, 1.f);  // the loop-match list's worst row and its marker
-constexpr float kDefaultYaw = 0.6f, kDefaultPitch = 0.35f;  // OrbitCamera's defaults: "reset"
 
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -162,8 +161,10 @@ void Viewer::camera_preset(int preset) {
   static const char* kNames[] = {"front", "side", "top", "reset"};
   if (preset < 0 || preset > 3) return;
   // Front looks along −Z (the renderer's front view), side along −X, top down.
-  const float yaw[] = {0.f, 1.5707963f, 0.f, kDefaultYaw};
-  const float pitch[] = {0.f, 0.f, 1.55f, kDefaultPitch};
+  // Reset: the angles a new OrbitCamera starts with.
+  const render::OrbitCamera start;
+  const float yaw[] = {0.f, 1.5707963f, 0.f, start.yaw};
+  const float pitch[] = {0.f, 0.f, 1.55f, start.pitch};
   orbit_.yaw = yaw[preset];
   orbit_.pitch = pitch[preset];
   turntable_ = false;
