@@ -315,6 +315,7 @@ void register_convert(CLI::App& root, RunFn& run) {
       "printed as one block, repeats collapsed; a progress line on a terminal; a summary at the end names the\n"
       "files that failed. Exit 1 when any file failed.");
   add_input_options(*cmd, args->in, false);
+  add_up_option(*cmd, args->in.up);
   cmd->add_option("-o,--output", args->out, "Output file (.glb, .gltf, .obj), or a folder when FILE is a folder")->required();
   cmd->add_option("--format", args->format, "Output format (default: from the output's extension; folders: glb)")
       ->check(CLI::IsMember({"glb", "gltf", "obj"}));
