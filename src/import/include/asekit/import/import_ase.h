@@ -19,7 +19,8 @@
 //     "scene.encoding" for each string with bytes that do not convert;
 //   - cameras, lights, helpers, shapes; the animation (asekit/scene/animation.h);
 //   - the axis convention applied once, at the end of each conversion, through
-//     asekit/core/axes.h.
+//     asekit/core/axes.h: the Scene is in ImportOptions::axes, its animation
+//     tracks in Max, the file's own convention (scene.h "Axes").
 //
 // Decisions (checked against the corpus, see tests/scene/):
 //   - Sub-materials: MESH_MTLID m of a face picks a child of its node's

@@ -62,11 +62,12 @@
 //     present so the timeline comes back, else from 0); LINEAR → Interp::kLinear,
 //     STEP → kStep, CUBICSPLINE → kLinear keys at 8 sub-steps per key
 //     interval (exact at the keys and at the interval midpoints); tracks
-//     are stored in the Max convention as asekit/scene/animation.h requires
-//     (to_max_* of asekit/core/axes.h);
+//     are stored in the Max convention, as for every format (scene.h "Axes"),
+//     by to_max_* of asekit/core/axes.h;
 //   - TimeInfo from asset.extras.asekit when present, else 30 fps and the
 //     animations' length.
-// The result is in ImportOptions::axes (kGL is glTF's own and needs no change).
+// The result is in ImportOptions::axes (kGL is glTF's own and needs no change),
+// its animation tracks in Max (scene.h "Axes").
 // Errors are diagnostics ("gltf.*" codes): JSON syntax errors carry the
 // file:line:column of the byte (.gltf) or its file byte offset (.glb, as GLB
 // header / chunk errors do); semantic ones name the JSON path

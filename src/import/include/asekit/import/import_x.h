@@ -7,8 +7,8 @@
 //     convention by the y/z swap (asekit/core/axes.h kD3D is its own inverse),
 //     then converted to ImportOptions::axes like ASE. With axes = kD3D the Scene
 //     holds the file's numbers exactly (matrices, positions, UVs, winding).
-//     Animation tracks are stored in Max convention (animation.h), so the pose
-//     job's single conversion gives the same result.
+//     Animation tracks are stored in the Max convention (scene.h "Axes"), so
+//     the pose job's single conversion gives the same result.
 //   - Frames → nodes, one per Frame in file order (Scene::nodes[i] is
 //     Document::frames[i]); kind kBone for frames named by any SkinWeights,
 //     else kFrame; unnamed frames are called "frame<i>". local =

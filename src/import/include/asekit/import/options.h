@@ -1,6 +1,8 @@
 // ImportOptions: what every importer (ASE, X, glTF) and load_model_file() take.
-// Axes: the Scene is built in `axes` (docs/architecture.md "Axes"); paths the
-// file names are resolved only inside the model's folder and `search_paths`.
+// Axes: the Scene is built in `axes`, except its animation tracks, which are
+// in the Max convention for every format (asekit/scene/scene.h "Axes",
+// docs/architecture.md "Axes"); paths the file names are resolved only inside
+// the model's folder and `search_paths`.
 #pragma once
 
 #include <string>

@@ -1,17 +1,21 @@
 // asekit/scene/animation.h — the animation a Scene carries, as data.
 //
 // Tracks describe each node's LOCAL (parent-relative) transform over time, in
-// the SOURCE file's own convention (ASE: Max, right-handed, Z up, row vectors;
-// rotations as ordinary Hamilton quaternions whose column-vector matrix, read
-// as a row-vector matrix, is Max's rotation rows — docs/ase-format.md). The
-// evaluator (asekit/anim/) converts its results to Scene::axes through
-// asekit/core/axes.h, so the import never converts keys.
+// the Max convention for every source format (the exception to scene.h's
+// "everything in Scene::axes" rule, stated there): right-handed, Z up, row
+// vectors; rotations as ordinary Hamilton quaternions whose column-vector
+// matrix, read as a row-vector matrix, is Max's rotation rows
+// (docs/ase-format.md). ASE keys are Max already; the X importer converts its
+// keys from Direct3D and the glTF importer from GL (asekit/core/axes.h
+// to_max_*). The evaluator (asekit/anim/pose.h) converts each evaluated local
+// matrix to Scene::axes.
 //
 // Times are seconds from the start of the scene timeline (tick / ticks per
-// second). Rotation keys are ABSOLUTE (relative ASE samples are accumulated by
-// the importer, as the lecture says). A node without some track keeps that
-// component of its static local transform (`Scene::nodes[i].local`, in Max
-// convention available as NodeTracks::rest_*).
+// second). Rotation keys are ABSOLUTE: relative ASE rotation samples are
+// accumulated by the importer (q_k = q_{k-1} * d_k, glm's quaternion product).
+// A node without some track keeps that component of its static local
+// transform: NodeTracks::rest_*, the decomposition of `Scene::nodes[i].local`
+// converted back to Max.
 #pragma once
 
 #include <algorithm>
@@ -67,7 +71,7 @@ struct NodeTracks {
   QuatTrack rotation;
   Vec3Track scale;
   QuatTrack scale_axis;            // rotation of the scale axes (keys parallel to `scale`)
-  // The static decomposition of the node's local matrix in the source
+  // The static decomposition of the node's local matrix in the Max
   // convention, used for components without a track.
   Vec3 rest_position{0.f};
   Quat rest_rotation{1.f, 0.f, 0.f, 0.f};

@@ -1,13 +1,26 @@
 // asekit/scene/scene.h — the render-ready, format-neutral scene.
 //
 // A Scene is what every consumer (animation, renderer, exporters, the CLI) reads.
-// It is built by an importer (asekit/import/import_ase.h) and is immutable after
-// that; many model instances may share one Scene (the lecture's clone source).
+// It is built by an importer (asekit/import/import_ase.h, import_x.h,
+// import_gltf.h) and is immutable after that; many model instances may share
+// one Scene (asekit/anim/model.h: one immutable model, cheap instances).
 //
-// Conventions:
-//   - Everything is expressed in `Scene::axes` (chosen at import, see
-//     asekit/core/axes.h). Matrices use the row-vector meaning of
-//     asekit/core/math.h (m[3] = translation; world = parent_world * local in glm).
+// Axes — the one rule, the same for every format (ASE, X, glTF; also
+// docs/architecture.md "Axes"):
+//   - Every geometric value of the Scene is in `Scene::axes`, the convention
+//     chosen at import (ImportOptions::axes, asekit/core/axes.h): Node::world and
+//     Node::local, Mesh positions, normals, UVs, winding and snapshots, Helper
+//     bounds, Shape points, Skin::offsets.
+//   - The one exception is Scene::animation (asekit/scene/animation.h): its
+//     tracks and NodeTracks::rest_* are in the Max convention (right-handed,
+//     Z up, row vectors) whatever the file's format and Scene::axes. The X
+//     importer converts its keys from Direct3D and the glTF importer from GL;
+//     the pose job (asekit/anim/pose.h) converts each evaluated local matrix to
+//     Scene::axes once, so posed matrices are in Scene::axes like the rest.
+//
+// Other conventions:
+//   - Matrices use the row-vector meaning of asekit/core/math.h (m[3] =
+//     translation; world = parent_world * local in glm).
 //   - Node::world is the bind / first-frame world matrix (ASE: NODE_TM);
 //     Node::local = world · inverse(parent world) (row-vector terms).
 //   - Mesh data is in the node's LOCAL (object) space: world vertex ·
