@@ -19,6 +19,7 @@ set(ASEKIT_CORPUS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/corpus" CACHE PATH 
 
 include(GNUInstallDirs)
 include(cmake/AsekitWarnings.cmake)
+include(cmake/AsekitLinkRules.cmake)
 
 if(ASEKIT_SANITIZE)
   add_compile_options(-fsanitize=${ASEKIT_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -49,6 +50,7 @@ if(ASEKIT_BUILD_RENDER)
   add_subdirectory(src/render)
 endif()
 add_subdirectory(apps/asekit)
+asekit_check_links()
 
 # asekit::asekit — the whole library for users of the installed package.
 add_library(asekit INTERFACE)
