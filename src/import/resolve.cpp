@@ -14,16 +14,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-char lower_ascii(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; }
-
-bool iequals_ascii(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (lower_ascii(a[i]) != lower_ascii(b[i])) return false;
-  }
-  return true;
-}
-
 bool file_at(const fs::path& p) {
   std::error_code ec;
   return fs::is_regular_file(p, ec);

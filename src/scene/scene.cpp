@@ -53,7 +53,7 @@ Bounds Scene::world_bounds() const {
       // NaN coordinates are kept in the data but must not poison the bounds.
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
       const Vec3 w = transform_point(n.world, p);
-      if (std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z)) b.add(w);
+      if (is_finite(w)) b.add(w);
     }
   }
   return b;

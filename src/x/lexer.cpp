@@ -9,6 +9,8 @@
 
 #include <fmt/format.h>
 
+#include "asekit/core/text.h"
+
 namespace asekit::x::detail {
 namespace {
 
@@ -28,15 +30,6 @@ constexpr std::array<std::uint8_t, 256> make_classes() {
   return c;
 }
 constexpr std::array<std::uint8_t, 256> kClass = make_classes();
-
-char lower(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c + 32) : c; }
-
-bool ieq(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (lower(a[i]) != lower(b[i])) return false;
-  return true;
-}
 
 std::uint32_t rd32(const char* p) {
   std::uint32_t v;
@@ -423,7 +416,7 @@ Token Lexer::next_text() {
     std::size_t e = pos_;
     while (e < n && (kClass[static_cast<unsigned char>(d[e])] & kCName)) ++e;
     t.text = data_.substr(pos_, e - pos_);
-    t.kind = ieq(t.text, "template") ? Tok::kTemplate : Tok::kName;
+    t.kind = iequals_ascii(t.text, "template") ? Tok::kTemplate : Tok::kName;
     pos_ = e;
     return t;
   }
@@ -486,7 +479,7 @@ Token Lexer::next_binary() {
       t.text = data_.substr(pos_, len);
       pos_ += len;
       t.kind = id == 1 ? Tok::kName : Tok::kString;
-      if (t.kind == Tok::kName && ieq(t.text, "template")) t.kind = Tok::kTemplate;
+      if (t.kind == Tok::kName && iequals_ascii(t.text, "template")) t.kind = Tok::kTemplate;
       return t;
     }
     case 3:  // TOKEN_INTEGER: DWORD

@@ -53,3 +53,24 @@ TEST(Text, OddByteAndLoneSurrogateAreFlagged) {
   EXPECT_TRUE(d.invalid_surrogates);
   EXPECT_EQ(d.text, "\xEF\xBF\xBD" "B");
 }
+
+// The one ASCII case-insensitive comparison (format keywords, X template names,
+// URI schemes, "none" texture paths): only 'A'..'Z' fold, whatever the locale.
+TEST(Text, AsciiCaseFoldsLettersOnly) {
+  static_assert(iequals_ascii("Template", "tEMPLATE"));
+  static_assert(!iequals_ascii("template", "templates"));
+  EXPECT_TRUE(iequals_ascii("", ""));
+  EXPECT_TRUE(iequals_ascii("MeshNormals", "meshnormals"));
+  EXPECT_FALSE(iequals_ascii("a[b", "a{b"));      // '[' + 32 would be '{': not letters
+  EXPECT_FALSE(iequals_ascii("\xC9", "\xE9"));     // Latin-1 É / é are not ASCII
+  EXPECT_FALSE(iequals_ascii("\xC3\x89", "\xC3\xA9"));  // neither are UTF-8 É / é
+  EXPECT_EQ(to_lower_ascii("DATA:Image/PNG;\xC3\x89"), "data:image/png;\xC3\x89");
+  for (int c = 0; c < 256; ++c) {
+    const char ch = static_cast<char>(c);
+    const char want = (c >= 'A' && c <= 'Z') ? static_cast<char>(c + ('a' - 'A')) : ch;
+    EXPECT_EQ(to_lower_ascii(ch), want) << c;
+  }
+  EXPECT_TRUE(istarts_with_ascii("DATA:application/octet-stream", "data:"));
+  EXPECT_FALSE(istarts_with_ascii("dat", "data:"));
+  EXPECT_TRUE(istarts_with_ascii("anything", ""));
+}

@@ -9,6 +9,8 @@
 // All angles are radians. Single precision throughout, like the files.
 #pragma once
 
+#include <cmath>
+
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
@@ -30,6 +32,26 @@ struct Bounds {
     max = glm::max(max, p);
   }
 };
+
+// Squared length below which a vector has no usable direction (normalize_or).
+inline constexpr float kMinDirectionLength2 = 1e-30f;
+
+// True when every component is finite (no NaN, no infinity).
+inline bool is_finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+inline bool is_finite(const Mat4& m) {
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      if (!std::isfinite(m[c][r])) return false;
+  return true;
+}
+
+// v / |v|, or `fallback` when v is (near) zero — |v|² not above
+// kMinDirectionLength2 — or not finite. The one "safe normalize" of asekit.
+inline Vec3 normalize_or(const Vec3& v, const Vec3& fallback) {
+  const float l2 = glm::dot(v, v);
+  if (!(l2 > kMinDirectionLength2) || !std::isfinite(l2)) return fallback;
+  return v / std::sqrt(l2);
+}
 
 // Row-vector matrix from Max's four TM rows.
 inline Mat4 mat_from_rows(const Vec3& r0, const Vec3& r1, const Vec3& r2, const Vec3& r3) {

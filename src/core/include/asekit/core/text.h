@@ -8,8 +8,9 @@
 // are kept as they are: asekit/text/encoding.h turns a file's strings into
 // UTF-8 at import.
 //
-// Also the UTF-8 helpers every module shares: validation, case folding for
-// file-name matching, and percent-encoding for URIs.
+// Also the text helpers every module shares: ASCII case-insensitive comparison
+// (format keywords, template names, URI schemes), UTF-8 validation, case
+// folding for file-name matching, and percent-encoding for URIs.
 #pragma once
 
 #include <cstdint>
@@ -52,6 +53,25 @@ bool is_ascii(std::string_view s);
 
 // Appends code point `c` as UTF-8.
 void append_utf8(std::string& out, char32_t c);
+
+// ASCII case: 'A'..'Z' become 'a'..'z', every other byte (UTF-8 included) is
+// kept, whatever the C locale. For keywords and names a format defines as
+// case-insensitive ASCII; names in UTF-8 compare with fold_case() below.
+constexpr char to_lower_ascii(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; }
+inline std::string to_lower_ascii(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = to_lower_ascii(c);
+  return out;
+}
+constexpr bool iequals_ascii(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (to_lower_ascii(a[i]) != to_lower_ascii(b[i])) return false;
+  return true;
+}
+constexpr bool istarts_with_ascii(std::string_view s, std::string_view prefix) {
+  return s.size() >= prefix.size() && iequals_ascii(s.substr(0, prefix.size()), prefix);
+}
 
 // Simple (one-to-one) lower-case folding of UTF-8 text with glibc's C.UTF-8
 // tables (so "É" matches "é", "Д" matches "д"); ASCII-only folding when that
