@@ -11,6 +11,7 @@
 
 #include "asekit/core/axes.h"
 #include "asekit/core/file.h"
+#include "asekit/core/text.h"
 #include "asekit/import/resolve.h"
 #include "asekit/x/parser.h"
 #include "text_import.h"
@@ -19,45 +20,36 @@ namespace asekit {
 namespace {
 
 constexpr std::uint32_t kNoIndex = std::numeric_limits<std::uint32_t>::max();
-constexpr float kTinyLength2 = 1e-30f;
 // Largest difference between a matrix key and its S·R·T rebuild before the
 // lost shear is reported.
 constexpr float kShearTolerance = 1e-3f;
 // Below this last key tick a file without AnimTicksPerSecond is frame-keyed.
 constexpr std::uint64_t kFrameKeyedLimit = 240;
 
-
-char lower(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c + 32) : c; }
-void report(Diagnostics& d, Severity s, std::string_view code, const x::Location& at, std::string msg) {
-  if (at.byte >= 0) d.report_at_byte(s, code, at.byte, std::move(msg));
-  else d.report(s, code, at.loc, std::move(msg));
-}
-
-Vec3 safe_normalize(const Vec3& v, const Vec3& fallback) {
-  const float l2 = glm::dot(v, v);
-  if (!(l2 > kTinyLength2) || !std::isfinite(l2)) return fallback;
-  return v / std::sqrt(l2);
-}
+using x::report;
 
 // Names → indices with an exact match first, then an ASCII case-insensitive one.
 class NameIndex {
  public:
   void add(const std::string& name, std::int32_t index) {
     exact_.emplace(name, index);  // first wins
-    std::string low(name);
-    for (char& c : low) c = lower(c);
-    folded_.emplace(std::move(low), index);
+    folded_.emplace(to_lower_ascii(name), index);
   }
   std::int32_t find(const std::string& name) const {
     if (auto it = exact_.find(name); it != exact_.end()) return it->second;
-    std::string low(name);
-    for (char& c : low) c = lower(c);
-    if (auto it = folded_.find(low); it != folded_.end()) return it->second;
+    if (auto it = folded_.find(to_lower_ascii(name)); it != folded_.end()) return it->second;
     return kNone;
   }
 
  private:
   std::unordered_map<std::string, std::int32_t> exact_, folded_;
+};
+
+// One SkinWeights entry: file vertex, joint, weight as written.
+struct Influence {
+  std::uint32_t vertex;
+  std::uint16_t joint;
+  float weight;
 };
 
 class Importer {
@@ -80,10 +72,27 @@ class Importer {
   void import_time();
   void import_materials();
   void create_nodes();
+  // build_mesh and its steps, in order.
+  struct FaceData {                         // per face of the document mesh
+    std::vector<std::uint32_t> first;       // offsets into the face index list (count + 1)
+    std::vector<char> good;                 // usable (3+ corners, indices in range)
+    std::vector<std::uint32_t> normal_first;  // MeshNormals face offsets; empty: not usable
+    std::vector<Vec3> decl_normals;         // DeclData NORMAL per file vertex, or empty
+    std::vector<std::int32_t> material;     // Scene material (kNone for bad faces)
+  };
   std::int32_t build_mesh(std::size_t doc_mesh);
+  std::vector<char> usable_faces(const x::Mesh& src, const std::vector<std::uint32_t>& first);
+  std::vector<std::uint32_t> normal_face_offsets(const x::Mesh& src);
+  std::vector<std::vector<Vec2>> vertex_uvs(const x::Mesh& src, std::vector<Vec3>& decl_normals);
+  std::vector<Vec4> vertex_colors(const x::Mesh& src);
+  std::vector<std::int32_t> face_materials(std::size_t doc_mesh, const std::vector<char>& good);
+  void weld_faces(const x::Mesh& src, const FaceData& fd, Mesh& mesh);
   void attach_meshes();
   void import_skin(std::size_t doc_mesh, std::int32_t scene_mesh);
+  std::vector<Influence> collect_influences(const x::Mesh& src, Skin& skin, std::size_t& oob);
   void import_animation();
+  Clip import_clip(std::size_t set);
+  void read_key(const x::AnimationKey& k, NodeTracks& t, double& t0, double& t1);
   ResolvedTexture resolve(const std::string& path, const x::Location& loc);
   std::int32_t add_material(const x::Material& m);
   double choose_ticks_per_second();
@@ -287,17 +296,38 @@ void Importer::create_nodes() {
   }
 }
 
-std::int32_t Importer::build_mesh(std::size_t mi) {
-  const x::Mesh& src = doc_.meshes[mi];
-  Mesh mesh;
-  const auto nv = static_cast<std::uint32_t>(src.vertices.size());
-  mesh.source_vertices = nv;
-  mesh.source_faces = static_cast<std::uint32_t>(src.faces.face_count());
-  const std::size_t nf = src.faces.face_count();
-  // Face offsets into the flat index arrays.
+// Smooth area-weighted vertex normals of the usable faces (in the file's
+// convention), for faces whose file normals cannot be used.
+std::vector<Vec3> smooth_normals(const x::Mesh& src, const std::vector<std::uint32_t>& first,
+                                 const std::vector<char>& good) {
+  std::vector<Vec3> computed(src.vertices.size(), Vec3(0.f));
+  for (std::size_t f = 0; f < good.size(); ++f) {
+    if (!good[f]) continue;
+    const std::uint32_t* idx = &src.faces.face_indices[first[f]];
+    const Vec3& a = src.vertices[idx[0]];
+    for (std::uint32_t j = 1; j + 1 < src.faces.face_sizes[f]; ++j) {
+      // Left-handed, clockwise front: the front normal is (c − a) × (b − a).
+      const Vec3 n = glm::cross(src.vertices[idx[j + 1]] - a, src.vertices[idx[j]] - a);
+      for (std::uint32_t c : {idx[0], idx[j], idx[j + 1]}) computed[c] += n;
+    }
+  }
+  for (Vec3& n : computed) n = normalize_or(n, Vec3(0.f, 1.f, 0.f));
+  return computed;
+}
+
+// Offsets of each face into a flat index array (face_count + 1 entries).
+std::vector<std::uint32_t> face_offsets(const x::FaceList& faces) {
+  const std::size_t nf = faces.face_count();
   std::vector<std::uint32_t> first(nf + 1, 0);
-  for (std::size_t f = 0; f < nf; ++f) first[f + 1] = first[f] + src.faces.face_sizes[f];
-  // Which faces are usable; bad ones are reported once per mesh with a count.
+  for (std::size_t f = 0; f < nf; ++f) first[f + 1] = first[f] + faces.face_sizes[f];
+  return first;
+}
+
+// Which faces are usable (3+ corners, vertex indices in range); bad ones are
+// reported once per mesh with a count.
+std::vector<char> Importer::usable_faces(const x::Mesh& src, const std::vector<std::uint32_t>& first) {
+  const auto nv = static_cast<std::uint32_t>(src.vertices.size());
+  const std::size_t nf = src.faces.face_count();
   std::vector<char> good(nf, 1);
   std::size_t bad = 0, first_bad = 0;
   for (std::size_t f = 0; f < nf; ++f) {
@@ -313,47 +343,28 @@ std::int32_t Importer::build_mesh(std::size_t mi) {
     report(diags_, Severity::kError, "scene.face-index", src.loc,
            std::to_string(bad) + " face(s) of mesh " + show(src.name) + " (first: face " + std::to_string(first_bad) +
                ") have fewer than 3 corners or vertex indices past the " + std::to_string(nv) + " vertices; dropped");
-  // Normals from MeshNormals when its face list matches the mesh's.
+  return good;
+}
+
+// MeshNormals' face offsets when its face list matches the mesh's, else empty
+// (with a warning when it exists but does not match: normals are computed).
+std::vector<std::uint32_t> Importer::normal_face_offsets(const x::Mesh& src) {
   const x::MeshNormals& mn = src.normals;
-  const bool normals_match = src.has_normals && mn.faces.face_count() == nf;
-  std::vector<std::uint32_t> nfirst;
-  if (normals_match) {
-    nfirst.assign(nf + 1, 0);
-    for (std::size_t f = 0; f < nf; ++f) nfirst[f + 1] = nfirst[f] + mn.faces.face_sizes[f];
-  } else if (src.has_normals) {
+  const std::size_t nf = src.faces.face_count();
+  if (src.has_normals && mn.faces.face_count() == nf) return face_offsets(mn.faces);
+  if (src.has_normals)
     report(diags_, Severity::kWarning, "scene.normals", mn.loc,
            "MeshNormals has " + std::to_string(mn.faces.face_count()) + " faces, the mesh " + std::to_string(nf) +
                "; normals computed");
-  }
-  auto face_normals_ok = [&](std::size_t f) {
-    if (!normals_match || mn.faces.face_sizes[f] != src.faces.face_sizes[f]) return false;
-    for (std::uint32_t j = 0; j < src.faces.face_sizes[f]; ++j)
-      if (mn.faces.face_indices[nfirst[f] + j] >= mn.normals.size()) return false;
-    return true;
-  };
-  // Smooth area-weighted normals, for faces whose file normals are unusable.
-  std::vector<Vec3> computed;
-  auto computed_normal = [&](std::uint32_t v) -> Vec3 {
-    if (computed.empty()) {
-      computed.assign(nv, Vec3(0.f));
-      for (std::size_t f = 0; f < nf; ++f) {
-        if (!good[f]) continue;
-        const std::uint32_t* idx = &src.faces.face_indices[first[f]];
-        const Vec3& a = src.vertices[idx[0]];
-        for (std::uint32_t j = 1; j + 1 < src.faces.face_sizes[f]; ++j) {
-          // Left-handed, clockwise front: the front normal is (c − a) × (b − a).
-          const Vec3 n = glm::cross(src.vertices[idx[j + 1]] - a, src.vertices[idx[j]] - a);
-          for (std::uint32_t c : {idx[0], idx[j], idx[j + 1]}) computed[c] += n;
-        }
-      }
-      for (Vec3& n : computed) n = safe_normalize(n, Vec3(0.f, 1.f, 0.f));
-    }
-    return computed[v];
-  };
-  // UVs per vertex: MeshTextureCoords, else a DeclData TEXCOORD FLOAT2.
+  return {};
+}
+
+// UV sets per file vertex: MeshTextureCoords, else a DeclData TEXCOORD FLOAT2
+// (a DeclData NORMAL FLOAT3 fills `decl_normals` when there is no MeshNormals).
+std::vector<std::vector<Vec2>> Importer::vertex_uvs(const x::Mesh& src, std::vector<Vec3>& decl_normals) {
+  const auto nv = static_cast<std::uint32_t>(src.vertices.size());
   std::vector<std::vector<Vec2>> uvsets;
   for (const auto& t : src.texcoords) uvsets.push_back(t);
-  std::vector<Vec3> decl_normals;
   for (const x::DeclData& dd : src.decl_data) {
     static constexpr std::uint32_t kTypeDwords[17] = {1, 2, 3, 4, 1, 1, 1, 2, 1, 1, 2, 1, 2, 1, 1, 1, 2};
     std::uint32_t stride = 0;
@@ -388,47 +399,83 @@ std::int32_t Importer::build_mesh(std::size_t mi) {
       uv.resize(nv, Vec2(0.f));
     }
   }
+  return uvsets;
+}
+
+// MeshVertexColors per file vertex (white where none is given); empty without.
+std::vector<Vec4> Importer::vertex_colors(const x::Mesh& src) {
+  const auto nv = static_cast<std::uint32_t>(src.vertices.size());
   std::vector<Vec4> colors;
-  if (!src.colors.empty()) {
-    colors.assign(nv, Vec4(1.f));
-    std::size_t oob = 0;
-    for (const auto& c : src.colors) {
-      if (c.index < nv) colors[c.index] = c.color;
-      else ++oob;
-    }
-    if (oob)
-      report(diags_, Severity::kError, "scene.color-index", src.loc,
-             std::to_string(oob) + " vertex colour(s) name vertices past the end; ignored");
+  if (src.colors.empty()) return colors;
+  colors.assign(nv, Vec4(1.f));
+  std::size_t oob = 0;
+  for (const auto& c : src.colors) {
+    if (c.index < nv) colors[c.index] = c.color;
+    else ++oob;
   }
-  // Per-face material.
+  if (oob)
+    report(diags_, Severity::kError, "scene.color-index", src.loc,
+           std::to_string(oob) + " vertex colour(s) name vertices past the end; ignored");
+  return colors;
+}
+
+// MeshMaterialList → the Scene material of each usable face (kNone for the
+// others); the last face material repeats when the list is short.
+std::vector<std::int32_t> Importer::face_materials(std::size_t mi, const std::vector<char>& good) {
+  const x::Mesh& src = doc_.meshes[mi];
+  const std::size_t nf = good.size();
   const auto& fm = src.material_list.face_materials;
   const auto& entries = entry_material_[mi];
   if (src.has_material_list && !fm.empty() && fm.size() != nf && fm.size() != 1)
     report(diags_, Severity::kWarning, "scene.material-count", src.material_list.loc,
            std::to_string(fm.size()) + " face materials for " + std::to_string(nf) + " faces; the last repeats");
-  bool warned_mat = false;
-  auto face_material = [&](std::size_t f) -> std::int32_t {
-    if (fm.empty()) return kNone;
+  std::vector<std::int32_t> out(nf, kNone);
+  if (fm.empty()) return out;
+  bool warned = false;
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (!good[f]) continue;
     const std::uint32_t m = fm[std::min(f, fm.size() - 1)];
-    if (m >= entries.size()) {
-      if (!warned_mat)
-        report(diags_, Severity::kError, "scene.material-index", src.material_list.loc,
-               "face material " + std::to_string(m) + " past the " + std::to_string(entries.size()) + " materials");
-      warned_mat = true;
-      return kNone;
+    if (m < entries.size()) {
+      out[f] = entries[m];
+      continue;
     }
-    return entries[m];
+    if (!warned)
+      report(diags_, Severity::kError, "scene.material-index", src.material_list.loc,
+             "face material " + std::to_string(m) + " past the " + std::to_string(entries.size()) + " materials");
+    warned = true;
+  }
+  return out;
+}
+
+// Render vertices, one per (vertex, MeshNormals corner) pair, and the
+// triangles (fans of each face, rewound when the handedness flips) grouped
+// into one Submesh per material in ascending order.
+void Importer::weld_faces(const x::Mesh& src, const FaceData& fd, Mesh& mesh) {
+  const x::MeshNormals& mn = src.normals;
+  const std::size_t nf = fd.good.size();
+  const bool normals_match = !fd.normal_first.empty();
+  auto file_normals_ok = [&](std::size_t f) {
+    if (!normals_match || mn.faces.face_sizes[f] != src.faces.face_sizes[f]) return false;
+    for (std::uint32_t j = 0; j < src.faces.face_sizes[f]; ++j)
+      if (mn.faces.face_indices[fd.normal_first[f] + j] >= mn.normals.size()) return false;
+    return true;
   };
-  // Render vertices: one per (vertex, normal corner) pair. The chain per vertex
-  // is short (a handful of normals at most), so a linear scan is enough.
-  std::vector<std::uint32_t> head(nv, kNoIndex), next_of;
+  std::vector<Vec3> computed;  // smooth_normals, computed on first need
+  auto fallback_normal = [&](std::uint32_t v) -> Vec3 {
+    if (!fd.decl_normals.empty()) return fd.decl_normals[v];
+    if (computed.empty()) computed = smooth_normals(src, fd.first, fd.good);
+    return computed[v];
+  };
+  // The chain of render vertices per file vertex is short (a handful of
+  // normals at most), so a linear scan is enough.
+  std::vector<std::uint32_t> head(src.vertices.size(), kNoIndex), next_of;
   std::vector<std::uint32_t> normal_key;
   auto render_vertex = [&](std::uint32_t v, std::uint32_t nkey, const Vec3& normal) {
     for (std::uint32_t r = head[v]; r != kNoIndex; r = next_of[r])
       if (normal_key[r] == nkey) return r;
     const auto r = static_cast<std::uint32_t>(mesh.positions.size());
     mesh.positions.push_back(cp(src.vertices[v]));
-    mesh.normals.push_back(safe_normalize(cp(normal), Vec3(0.f, 0.f, 1.f)));
+    mesh.normals.push_back(normalize_or(cp(normal), Vec3(0.f, 0.f, 1.f)));
     mesh.source_vertex.push_back(v);
     normal_key.push_back(nkey);
     next_of.push_back(head[v]);
@@ -440,22 +487,21 @@ std::int32_t Importer::build_mesh(std::size_t mi) {
   const bool flip = flip_winding();
   std::vector<std::uint32_t> corner;
   for (std::size_t f = 0; f < nf; ++f) {
-    if (!good[f]) continue;
+    if (!fd.good[f]) continue;
     const std::uint32_t k = src.faces.face_sizes[f];
-    const bool fn = face_normals_ok(f);
+    const bool fn = file_normals_ok(f);
     corner.resize(k);
     for (std::uint32_t j = 0; j < k; ++j) {
-      const std::uint32_t v = src.faces.face_indices[first[f] + j];
+      const std::uint32_t v = src.faces.face_indices[fd.first[f] + j];
       if (fn) {
-        const std::uint32_t n = mn.faces.face_indices[nfirst[f] + j];
+        const std::uint32_t n = mn.faces.face_indices[fd.normal_first[f] + j];
         corner[j] = render_vertex(v, n, mn.normals[n]);
       } else {
-        corner[j] = render_vertex(v, kNoIndex, decl_normals.empty() ? computed_normal(v) : decl_normals[v]);
+        corner[j] = render_vertex(v, kNoIndex, fallback_normal(v));
       }
     }
-    const std::int32_t m = face_material(f);
-    auto [it, inserted] = by_material.try_emplace(m);
-    if (inserted) material_order.push_back(m);
+    auto [it, inserted] = by_material.try_emplace(fd.material[f]);
+    if (inserted) material_order.push_back(fd.material[f]);
     for (std::uint32_t j = 1; j + 1 < k; ++j) {
       it->second.push_back(corner[0]);
       it->second.push_back(flip ? corner[j + 1] : corner[j]);
@@ -472,6 +518,23 @@ std::int32_t Importer::build_mesh(std::size_t mi) {
     mesh.indices.insert(mesh.indices.end(), tris.begin(), tris.end());
     mesh.submeshes.push_back(s);
   }
+}
+
+// Mesh → Scene mesh: usable faces, normals, UVs, colours and materials per
+// face, then the welded render vertices. Returns its Scene::meshes index.
+std::int32_t Importer::build_mesh(std::size_t mi) {
+  const x::Mesh& src = doc_.meshes[mi];
+  Mesh mesh;
+  mesh.source_vertices = static_cast<std::uint32_t>(src.vertices.size());
+  mesh.source_faces = static_cast<std::uint32_t>(src.faces.face_count());
+  FaceData fd;
+  fd.first = face_offsets(src.faces);
+  fd.good = usable_faces(src, fd.first);
+  fd.normal_first = normal_face_offsets(src);
+  const std::vector<std::vector<Vec2>> uvsets = vertex_uvs(src, fd.decl_normals);
+  const std::vector<Vec4> colors = vertex_colors(src);
+  fd.material = face_materials(mi, fd.good);
+  weld_faces(src, fd, mesh);
   for (const auto& uv : uvsets) {
     std::vector<Vec2> out(mesh.positions.size());
     for (std::size_t r = 0; r < out.size(); ++r) out[r] = cuv(uv[mesh.source_vertex[r]]);
@@ -544,19 +607,11 @@ void Importer::attach_meshes() {
   }
 }
 
-void Importer::import_skin(std::size_t mi, std::int32_t scene_mesh) {
-  const x::Mesh& src = doc_.meshes[mi];
-  Mesh& mesh = scene_.meshes[scene_mesh];
-  Skin skin;
-  skin.mesh = scene_mesh;
-  struct Influence {
-    std::uint32_t vertex;
-    std::uint16_t joint;
-    float weight;
-  };
+// SkinWeights → joints (one per named frame, offsets in Scene::axes) and the
+// in-range influences; `oob` counts those naming vertices past the end.
+std::vector<Influence> Importer::collect_influences(const x::Mesh& src, Skin& skin, std::size_t& oob) {
   std::vector<Influence> inf;
   std::unordered_map<std::int32_t, std::uint16_t> joint_of_node;
-  std::size_t oob = 0;
   const std::size_t nv = src.vertices.size();
   for (const x::SkinWeights& s : src.skin_weights) {
     const std::int32_t node = frame_names_.find(s.bone);
@@ -588,11 +643,17 @@ void Importer::import_skin(std::size_t mi, std::int32_t scene_mesh) {
       inf.push_back({s.vertex_indices[k], it->second, s.weights[k]});
     }
   }
-  if (skin.joints.empty()) return;
+  return inf;
+}
+
+// Per file vertex: the 4 largest merged positive weights, renormalised (Skin's
+// rule in asekit/scene/scene.h); a vertex with none is bound to the rest joint,
+// added to `skin` on first need.
+void reduce_influences(std::vector<Influence>& inf, std::size_t nv, Skin& skin,
+                       std::vector<std::array<std::uint16_t, 4>>& vj, std::vector<Vec4>& vw) {
   std::stable_sort(inf.begin(), inf.end(), [](const Influence& a, const Influence& b) { return a.vertex < b.vertex; });
-  // Per file vertex: the 4 largest merged weights, renormalised.
-  std::vector<std::array<std::uint16_t, 4>> vj(nv, {0, 0, 0, 0});
-  std::vector<Vec4> vw(nv, Vec4(0.f));
+  vj.assign(nv, {0, 0, 0, 0});
+  vw.assign(nv, Vec4(0.f));
   std::vector<std::pair<float, std::uint16_t>> cur;
   std::int32_t rest_joint = -1;
   for (std::size_t a = 0, v = 0; v < nv; ++v) {
@@ -625,6 +686,20 @@ void Importer::import_skin(std::size_t mi, std::int32_t scene_mesh) {
       vw[v][static_cast<int>(k)] = cur[k].first / sum;
     }
   }
+}
+
+// The mesh's SkinWeights → a Skin of Scene mesh `scene_mesh`, per render vertex.
+void Importer::import_skin(std::size_t mi, std::int32_t scene_mesh) {
+  const x::Mesh& src = doc_.meshes[mi];
+  Mesh& mesh = scene_.meshes[scene_mesh];
+  Skin skin;
+  skin.mesh = scene_mesh;
+  std::size_t oob = 0;
+  std::vector<Influence> inf = collect_influences(src, skin, oob);
+  if (skin.joints.empty()) return;
+  std::vector<std::array<std::uint16_t, 4>> vj;
+  std::vector<Vec4> vw;
+  reduce_influences(inf, src.vertices.size(), skin, vj, vw);
   if (oob > 1)
     report(diags_, Severity::kError, "scene.skin-index", src.loc,
            std::to_string(oob) + " skin influences named vertices past the end in all");
@@ -639,132 +714,141 @@ void Importer::import_skin(std::size_t mi, std::int32_t scene_mesh) {
 }
 
 void Importer::import_animation() {
-  const double tps = tps_;
-  for (std::size_t si = 0; si < doc_.animation_sets.size(); ++si) {
-    const x::AnimationSet& set = doc_.animation_sets[si];
-    Clip clip;
-    clip.name = set.name.empty() ? "clip" + std::to_string(si) : set.name;
-    double t0 = std::numeric_limits<double>::infinity(), t1 = -t0;
-    std::unordered_map<std::int32_t, std::size_t> track_of_node;
-    std::size_t spline = 0;  // reported once per clip
-    x::Location spline_loc;
-    for (const x::Animation& an : set.animations) {
-      if (!an.has_frame) {
-        report(diags_, Severity::kWarning, "scene.unknown-frame", an.loc, "Animation names no frame; skipped");
-        continue;
-      }
-      const std::int32_t node = frame_names_.find(an.frame.name);
-      if (node == kNone || static_cast<std::size_t>(node) >= doc_.frames.size()) {
-        report(diags_, Severity::kWarning, "scene.unknown-frame", an.frame.loc,
-               "Animation names frame " + show(an.frame.name) + ", which does not exist; skipped");
-        continue;
-      }
-      if (an.has_options && an.position_quality == 0 && spline++ == 0) spline_loc = an.loc;
-      auto [it, inserted] = track_of_node.try_emplace(node, clip.tracks.size());
-      if (inserted) {
-        NodeTracks t;
-        t.node = node;
-        const TransformParts rest = decompose(to_max(doc_.frames[node].transform));
-        t.rest_position = rest.position;
-        t.rest_rotation = rest.rotation;
-        t.rest_scale = rest.scale;
-        t.rest_scale_axis = rest.scale_axis;
-        clip.tracks.push_back(std::move(t));
-      }
-      NodeTracks& t = clip.tracks[it->second];
-      for (const x::AnimationKey& k : an.keys) {
-        const std::uint32_t stride = x::key_stride(k.type);
-        if (stride == 0 || k.ticks.empty()) continue;
-        // Keys are played in time order; files write them so, but make sure.
-        std::vector<std::size_t> order(k.ticks.size());
-        for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-        if (!std::is_sorted(k.ticks.begin(), k.ticks.end()))
-          std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return k.ticks[a] < k.ticks[b]; });
-        const std::size_t keys = order.size();
-        auto clear_vec = [keys](Vec3Track& v) {
-          v = Vec3Track{};
-          v.interp = Interp::kLinear;
-          v.times_s.reserve(keys);
-          v.values.reserve(keys);
-        };
-        auto clear_quat = [keys](QuatTrack& q) {
-          q = QuatTrack{};
-          q.interp = Interp::kLinear;
-          q.times_s.reserve(keys);
-          q.values.reserve(keys);
-        };
-        if (k.type == 0) clear_quat(t.rotation);
-        else if (k.type == 1) clear_vec(t.scale);
-        else if (k.type == 2) clear_vec(t.position);
-        else {
-          clear_quat(t.rotation);
-          clear_vec(t.scale);
-          clear_vec(t.position);
-          clear_quat(t.scale_axis);
-        }
-        bool warned_shear = false;
-        Quat prev_axis(1.f, 0.f, 0.f, 0.f);
-        Quat prev(1.f, 0.f, 0.f, 0.f);
-        for (const std::size_t i : order) {
-          const float time = static_cast<float>(k.ticks[i] / tps);
-          t0 = std::min(t0, static_cast<double>(time));
-          t1 = std::max(t1, static_cast<double>(time));
-          const float* v = &k.values[i * stride];
-          if (k.type == 0) {
-            // Stored (w, x, y, z); with asekit's rotation_matrix (which reads a
-            // quaternion's column-vector matrix as row-vector rows) the stored
-            // quaternion is used as is — x-format.md's "conjugate for
-            // column-vector maths" is the conjugate inside rotation_matrix.
-            const Quat qf(v[0], v[1], v[2], v[3]);
-            Quat q = glm::length(qf) > 1e-12f ? glm::normalize(qf) : Quat(1.f, 0.f, 0.f, 0.f);
-            q = rotation_from_matrix(to_max(rotation_matrix(q)));
-            if (glm::dot(q, prev) < 0.f) q = -q;
-            prev = q;
-            t.rotation.times_s.push_back(time);
-            t.rotation.values.push_back(q);
-          } else if (k.type == 1 || k.type == 2) {
-            Vec3Track& tr = k.type == 1 ? t.scale : t.position;
-            tr.times_s.push_back(time);
-            tr.values.push_back(convert_point(Axes::kD3D, Vec3(v[0], v[1], v[2])));
-          } else {
-            Mat4 m;
-            for (int r = 0; r < 4; ++r) m[r] = Vec4(v[4 * r], v[4 * r + 1], v[4 * r + 2], v[4 * r + 3]);
-            // Polar: shear becomes a scale axis, continuous from key to key.
-            const TransformParts p = decompose(to_max(m), prev_axis);
-            prev_axis = p.scale_axis;
-            if (p.residual > kShearTolerance && !warned_shear) {
-              warned_shear = true;
-              report(diags_, Severity::kWarning, "scene.matrix-key-shear", k.loc,
-                     "matrix keys with a zero scale cannot be decomposed exactly; approximated");
-            }
-            Quat q = p.rotation;
-            if (glm::dot(q, prev) < 0.f) q = -q;
-            prev = q;
-            t.position.times_s.push_back(time);
-            t.position.values.push_back(p.position);
-            t.rotation.times_s.push_back(time);
-            t.rotation.values.push_back(q);
-            t.scale.times_s.push_back(time);
-            t.scale.values.push_back(p.scale);
-            t.scale_axis.times_s.push_back(time);
-            t.scale_axis.values.push_back(p.scale_axis);
-          }
-        }
-        const auto& axes = t.scale_axis.values;
-        if (std::all_of(axes.begin(), axes.end(), [](const Quat& q) { return std::abs(q.w) > 1.f - 1e-7f; }))
-          t.scale_axis = QuatTrack{};
-      }
+  for (std::size_t si = 0; si < doc_.animation_sets.size(); ++si) scene_.animation.clips.push_back(import_clip(si));
+}
+
+// AnimationSet si → one Clip: per animated frame a NodeTracks (rest values
+// from its FrameTransformMatrix), the keys of all its Animations.
+Clip Importer::import_clip(std::size_t si) {
+  const x::AnimationSet& set = doc_.animation_sets[si];
+  Clip clip;
+  clip.name = set.name.empty() ? "clip" + std::to_string(si) : set.name;
+  double t0 = std::numeric_limits<double>::infinity(), t1 = -t0;
+  std::unordered_map<std::int32_t, std::size_t> track_of_node;
+  std::size_t spline = 0;  // reported once per clip
+  x::Location spline_loc;
+  for (const x::Animation& an : set.animations) {
+    if (!an.has_frame) {
+      report(diags_, Severity::kWarning, "scene.unknown-frame", an.loc, "Animation names no frame; skipped");
+      continue;
     }
-    if (spline)
-      report(diags_, Severity::kWarning, "scene.spline", spline_loc,
-             std::to_string(spline) + " animation(s) of clip " + show(clip.name) +
-                 " ask for spline positions; played linearly");
-    if (t1 >= t0) {
-      clip.start_s = t0;
-      clip.end_s = t1;
+    const std::int32_t node = frame_names_.find(an.frame.name);
+    if (node == kNone || static_cast<std::size_t>(node) >= doc_.frames.size()) {
+      report(diags_, Severity::kWarning, "scene.unknown-frame", an.frame.loc,
+             "Animation names frame " + show(an.frame.name) + ", which does not exist; skipped");
+      continue;
     }
-    scene_.animation.clips.push_back(std::move(clip));
+    if (an.has_options && an.position_quality == 0 && spline++ == 0) spline_loc = an.loc;
+    auto [it, inserted] = track_of_node.try_emplace(node, clip.tracks.size());
+    if (inserted) {
+      NodeTracks t;
+      t.node = node;
+      const TransformParts rest = decompose(to_max(doc_.frames[node].transform));
+      t.rest_position = rest.position;
+      t.rest_rotation = rest.rotation;
+      t.rest_scale = rest.scale;
+      t.rest_scale_axis = rest.scale_axis;
+      clip.tracks.push_back(std::move(t));
+    }
+    NodeTracks& t = clip.tracks[it->second];
+    for (const x::AnimationKey& k : an.keys) read_key(k, t, t0, t1);
   }
+  if (spline)
+    report(diags_, Severity::kWarning, "scene.spline", spline_loc,
+           std::to_string(spline) + " animation(s) of clip " + show(clip.name) +
+               " ask for spline positions; played linearly");
+  if (t1 >= t0) {
+    clip.start_s = t0;
+    clip.end_s = t1;
+  }
+  return clip;
+}
+
+// One AnimationKey into `t`'s tracks (type 0 rotation, 1 scale, 2 position,
+// 3 / 4 matrices decomposed), keys in time order, converted to Max; t0 / t1
+// widen to the key times.
+void Importer::read_key(const x::AnimationKey& k, NodeTracks& t, double& t0, double& t1) {
+  const double tps = tps_;
+  const std::uint32_t stride = x::key_stride(k.type);
+  if (stride == 0 || k.ticks.empty()) return;
+  // Keys are played in time order; files write them so, but make sure.
+  std::vector<std::size_t> order(k.ticks.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  if (!std::is_sorted(k.ticks.begin(), k.ticks.end()))
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return k.ticks[a] < k.ticks[b]; });
+  const std::size_t keys = order.size();
+  auto clear_vec = [keys](Vec3Track& v) {
+    v = Vec3Track{};
+    v.interp = Interp::kLinear;
+    v.times_s.reserve(keys);
+    v.values.reserve(keys);
+  };
+  auto clear_quat = [keys](QuatTrack& q) {
+    q = QuatTrack{};
+    q.interp = Interp::kLinear;
+    q.times_s.reserve(keys);
+    q.values.reserve(keys);
+  };
+  if (k.type == 0) clear_quat(t.rotation);
+  else if (k.type == 1) clear_vec(t.scale);
+  else if (k.type == 2) clear_vec(t.position);
+  else {
+    clear_quat(t.rotation);
+    clear_vec(t.scale);
+    clear_vec(t.position);
+    clear_quat(t.scale_axis);
+  }
+  bool warned_shear = false;
+  Quat prev_axis(1.f, 0.f, 0.f, 0.f);
+  Quat prev(1.f, 0.f, 0.f, 0.f);
+  for (const std::size_t i : order) {
+    const float time = static_cast<float>(k.ticks[i] / tps);
+    t0 = std::min(t0, static_cast<double>(time));
+    t1 = std::max(t1, static_cast<double>(time));
+    const float* v = &k.values[i * stride];
+    if (k.type == 0) {
+      // Stored (w, x, y, z); with asekit's rotation_matrix (which reads a
+      // quaternion's column-vector matrix as row-vector rows) the stored
+      // quaternion is used as is — x-format.md's "conjugate for
+      // column-vector maths" is the conjugate inside rotation_matrix.
+      const Quat qf(v[0], v[1], v[2], v[3]);
+      Quat q = glm::length(qf) > 1e-12f ? glm::normalize(qf) : Quat(1.f, 0.f, 0.f, 0.f);
+      q = rotation_from_matrix(to_max(rotation_matrix(q)));
+      if (glm::dot(q, prev) < 0.f) q = -q;
+      prev = q;
+      t.rotation.times_s.push_back(time);
+      t.rotation.values.push_back(q);
+    } else if (k.type == 1 || k.type == 2) {
+      Vec3Track& tr = k.type == 1 ? t.scale : t.position;
+      tr.times_s.push_back(time);
+      tr.values.push_back(convert_point(Axes::kD3D, Vec3(v[0], v[1], v[2])));
+    } else {
+      Mat4 m;
+      for (int r = 0; r < 4; ++r) m[r] = Vec4(v[4 * r], v[4 * r + 1], v[4 * r + 2], v[4 * r + 3]);
+      // Polar: shear becomes a scale axis, continuous from key to key.
+      const TransformParts p = decompose(to_max(m), prev_axis);
+      prev_axis = p.scale_axis;
+      if (p.residual > kShearTolerance && !warned_shear) {
+        warned_shear = true;
+        report(diags_, Severity::kWarning, "scene.matrix-key-shear", k.loc,
+               "matrix keys with a zero scale cannot be decomposed exactly; approximated");
+      }
+      Quat q = p.rotation;
+      if (glm::dot(q, prev) < 0.f) q = -q;
+      prev = q;
+      t.position.times_s.push_back(time);
+      t.position.values.push_back(p.position);
+      t.rotation.times_s.push_back(time);
+      t.rotation.values.push_back(q);
+      t.scale.times_s.push_back(time);
+      t.scale.values.push_back(p.scale);
+      t.scale_axis.times_s.push_back(time);
+      t.scale_axis.values.push_back(p.scale_axis);
+    }
+  }
+  const auto& axes = t.scale_axis.values;
+  if (std::all_of(axes.begin(), axes.end(), [](const Quat& q) { return std::abs(q.w) > 1.f - 1e-7f; }))
+    t.scale_axis = QuatTrack{};
 }
 
 }  // namespace

@@ -10,7 +10,9 @@
 
 #include <fmt/format.h>
 
+#include "asekit/core/text.h"
 #include "lexer.h"
+#include "mszip.h"
 
 namespace asekit::x {
 
@@ -33,24 +35,16 @@ std::uint32_t key_stride(std::uint32_t type) {
   }
 }
 
+void report(Diagnostics& d, Severity s, std::string_view code, const Location& at, std::string message) {
+  if (at.byte >= 0) d.report_at_byte(s, code, at.byte, std::move(message));
+  else d.report(s, code, at.loc, std::move(message));
+}
+
 namespace {
 
 using detail::Lexer;
 using detail::Tok;
 using detail::Token;
-
-char lower(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c + 32) : c; }
-bool ieq(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (lower(a[i]) != lower(b[i])) return false;
-  return true;
-}
-
-void report(Diagnostics& d, Severity s, std::string_view code, const Location& at, std::string msg) {
-  if (at.byte >= 0) d.report_at_byte(s, code, at.byte, std::move(msg));
-  else d.report(s, code, at.loc, std::move(msg));
-}
 
 enum class Kind : std::uint8_t {
   kUnknown, kFrame, kFrameTransformMatrix, kMesh, kMeshNormals, kMeshTextureCoords, kMeshVertexColors,
@@ -306,6 +300,27 @@ class Reader {
 
   void open_object(const Token& name_tok);
   void body(Open& o, const Open& parent);
+  void read_frame(Open& o, const Open& parent);
+  void read_frame_transform(Open& o, const Open& parent);
+  void read_mesh(Open& o, const Open& parent);
+  void read_mesh_normals(Open& o, const Open& parent);
+  void read_texture_coords(Open& o, const Open& parent);
+  void read_vertex_colors(Open& o, const Open& parent);
+  void read_material_list(Open& o, const Open& parent);
+  void read_material(Open& o, const Open& parent);
+  void read_texture_filename(Open& o, const Open& parent);
+  void read_effect_instance(Open& o, const Open& parent);
+  void read_effect_param(Open& o, const Open& parent);
+  void read_decl_data(Open& o, const Open& parent);
+  void read_fvf_data(Open& o, const Open& parent);
+  void read_skin_header(Open& o, const Open& parent);
+  void read_skin_weights(Open& o, const Open& parent);
+  void read_ticks_per_second(Open& o);
+  void read_animation_set(Open& o);
+  void read_animation(Open& o, const Open& parent);
+  void read_animation_key(Open& o, const Open& parent);
+  void read_animation_options(Open& o, const Open& parent);
+  void read_header();
   void read_template(const Token& t);
   void read_reference(const Token& t);
   void close_top();
@@ -475,7 +490,7 @@ void Reader::open_object(const Token& name_tok) {
     return;
   }
   for (const auto& k : kKnown)
-    if (ieq(k.name, tname)) o.kind = k.kind;
+    if (iequals_ascii(k.name, tname)) o.kind = k.kind;
   if (o.kind != Kind::kUnknown && !allowed_in(o.kind, parent.kind)) {
     warning("x.misplaced", o.loc, fmt::format("{} inside {} is not read", printable(tname), kind_name(parent.kind)));
     o.kind = Kind::kUnknown;
@@ -487,11 +502,11 @@ void Reader::open_object(const Token& name_tok) {
     u.loc = o.loc;
     u.depth = static_cast<std::int32_t>(stack_.size() - 1);
     for (const auto& s : kStandardSkipped)
-      if (ieq(s, tname)) u.standard = true;
+      if (iequals_ascii(s, tname)) u.standard = true;
     for (const auto& t : doc_.templates)
-      if (ieq(t.name, tname)) u.declared = true;
+      if (iequals_ascii(t.name, tname)) u.declared = true;
     for (const auto& k : kKnown)
-      if (ieq(k.name, tname)) u.standard = true;  // misplaced: reported above
+      if (iequals_ascii(k.name, tname)) u.standard = true;  // misplaced: reported above
     if (!u.standard && !u.declared)
       warning("x.unknown-template", o.loc, fmt::format("unknown template '{}' skipped", printable(tname)));
     doc_.unknown.push_back(std::move(u));
@@ -518,408 +533,453 @@ void Reader::close_top() {
   }
 }
 
+// One reader per known template; each names the template and its grammar.
 void Reader::body(Open& o, const Open& parent) {
   switch (o.kind) {
-    case Kind::kFrame: {  // Frame [name] { [FrameTransformMatrix] [Frame | Mesh | {ref}]* }
-      Frame f;
-      f.name = std::move(name_);
-      f.loc = o.loc;
-      f.parent = parent.kind == Kind::kFrame ? parent.a : -1;
-      o.a = static_cast<std::int32_t>(doc_.frames.size());
-      if (f.parent >= 0) doc_.frames[f.parent].children.push_back(o.a);
-      else doc_.root_frames.push_back(o.a);
-      doc_.frames.push_back(std::move(f));
-      return;
-    }
-    case Kind::kFrameTransformMatrix: {  // FrameTransformMatrix { Matrix4x4 frameMatrix; }
-      o.a = parent.a;
-      Frame& f = doc_.frames[o.a];
-      if (f.has_transform) warning("x.duplicate", o.loc, "second FrameTransformMatrix in a frame; it replaces the first");
-      Mat4 m(1.f);
-      if (!matrix(m)) {
-        error("x.count-mismatch", peek().loc, "FrameTransformMatrix needs 16 numbers");
-        return;
-      }
-      f.transform = m;
-      f.has_transform = true;
-      return;
-    }
-    case Kind::kMesh: {  // Mesh [name] { DWORD nVertices; Vector vertices[]; DWORD nFaces; MeshFace faces[]; ... }
-      Mesh m;
-      m.name = std::move(name_);
-      m.loc = o.loc;
-      m.frame = parent.kind == Kind::kFrame ? parent.a : -1;
-      o.a = static_cast<std::int32_t>(doc_.meshes.size());
-      if (m.frame >= 0) doc_.frames[m.frame].meshes.push_back(o.a);
-      doc_.meshes.push_back(std::move(m));
-      Mesh& mesh = doc_.meshes.back();
-      if (!dword(mesh.declared_vertices)) {
-        error("x.syntax", peek().loc, "Mesh: expected the vertex count");
-        return;
-      }
-      mesh.vertices.reserve(cap(mesh.declared_vertices, 3));
-      for (std::uint32_t i = 0; i < mesh.declared_vertices; ++i) {
-        Vec3 v;
-        if (!vec(&v.x, 3)) return short_read(o.loc, "vertices", mesh.declared_vertices, i);
-        mesh.vertices.push_back(v);
-      }
-      if (!dword(mesh.declared_faces)) {
-        error("x.syntax", peek().loc, "Mesh: expected the face count");
-        return;
-      }
-      faces(mesh.faces, mesh.declared_faces, o.loc);
-      return;
-    }
-    case Kind::kMeshNormals: {  // MeshNormals { DWORD nNormals; Vector normals[]; DWORD nFaceNormals; MeshFace faceNormals[]; }
-      o.a = parent.a;
-      Mesh& mesh = doc_.meshes[o.a];
-      MeshNormals n;
-      n.loc = o.loc;
-      std::uint32_t count = 0, nfaces = 0;
-      bool ok = dword(count);
-      if (ok) {
-        n.normals.reserve(cap(count, 3));
-        for (std::uint32_t i = 0; ok && i < count; ++i) {
-          Vec3 v;
-          if (!vec(&v.x, 3)) {
-            short_read(o.loc, "normals", count, i);
-            ok = false;
-            break;
-          }
-          n.normals.push_back(v);
-        }
-      }
-      if (ok && dword(nfaces)) faces(n.faces, nfaces, o.loc);
-      else if (ok) error("x.syntax", peek().loc, "MeshNormals: expected the face count");
-      if (mesh.has_normals) {
-        warning("x.duplicate", o.loc, "second MeshNormals in a mesh; the first is kept");
-        return;
-      }
-      mesh.normals = std::move(n);
-      mesh.has_normals = true;
-      return;
-    }
-    case Kind::kMeshTextureCoords: {  // MeshTextureCoords { DWORD nTextureCoords; Coords2d textureCoords[]; }
-      o.a = parent.a;
-      std::vector<Vec2> uv;
-      std::uint32_t count = 0;
-      if (dword(count)) {
-        uv.reserve(cap(count, 2));
-        for (std::uint32_t i = 0; i < count; ++i) {
-          Vec2 v;
-          if (!vec(&v.x, 2)) {
-            short_read(o.loc, "texture coordinates", count, i);
-            break;
-          }
-          uv.push_back(v);
-        }
-      }
-      doc_.meshes[o.a].texcoords.push_back(std::move(uv));
-      return;
-    }
-    case Kind::kMeshVertexColors: {  // MeshVertexColors { DWORD nVertexColors; IndexedColor vertexColors[]; }
-      o.a = parent.a;
-      std::uint32_t count = 0;
-      if (!dword(count)) return;
-      auto& colors = doc_.meshes[o.a].colors;
-      colors.reserve(colors.size() + cap(count, 5));
-      for (std::uint32_t i = 0; i < count; ++i) {
-        IndexedColor c;
-        if (!dword(c.index) || !vec(&c.color.x, 4)) return short_read(o.loc, "vertex colours", count, i);
-        colors.push_back(c);
-      }
-      return;
-    }
-    case Kind::kMeshMaterialList: {  // MeshMaterialList { DWORD nMaterials; DWORD nFaceIndexes; DWORD faceIndexes[]; [Material | {ref}]* }
-      o.a = parent.a;
-      Mesh& mesh = doc_.meshes[o.a];
-      if (mesh.has_material_list) {
-        warning("x.duplicate", o.loc, "second MeshMaterialList in a mesh; it replaces the first");
-        mesh.material_list = MeshMaterialList{};
-      }
-      mesh.has_material_list = true;
-      MeshMaterialList& l = mesh.material_list;
-      l.loc = o.loc;
-      std::uint32_t count = 0;
-      if (!dword(l.declared_materials) || !dword(count)) {
-        error("x.syntax", peek().loc, "MeshMaterialList: expected the material and face counts");
-        return;
-      }
-      l.face_materials.reserve(cap(count, 1));
-      if (!dwords(l.face_materials, count))
-        return short_read(o.loc, "face indexes", count, l.face_materials.size());
-      return;
-    }
-    case Kind::kMaterial: {  // Material [name] { ColorRGBA faceColor; FLOAT power; ColorRGB specular; ColorRGB emissive; ... }
-      Material m;
-      m.name = std::move(name_);
-      m.loc = o.loc;
-      if (parent.kind == Kind::kMeshMaterialList) {
-        auto& entries = doc_.meshes[parent.a].material_list.entries;
-        o.a = parent.a;
-        o.b = static_cast<std::int32_t>(entries.size());
-        entries.emplace_back();
-        entries.back().material = std::move(m);
-      } else {
-        o.a = static_cast<std::int32_t>(doc_.materials.size());
-        doc_.materials.push_back(std::move(m));
-      }
-      Material* mat = material_of(o);
-      float f[11];
-      for (int i = 0; i < 11; ++i) {
-        if (!real(f[i])) {
-          error("x.count-mismatch", peek().loc, fmt::format("Material needs 11 numbers, {} read", i));
-          return;
-        }
-      }
-      mat->face_color = Vec4(f[0], f[1], f[2], f[3]);
-      mat->power = f[4];
-      mat->specular = Vec3(f[5], f[6], f[7]);
-      mat->emissive = Vec3(f[8], f[9], f[10]);
-      return;
-    }
-    case Kind::kTextureFilename: {  // TextureFilename { STRING filename; }
-      o.a = parent.a;
-      o.b = parent.b;
-      std::string s;
-      if (!string(s)) {
-        error("x.syntax", peek().loc, "TextureFilename: expected a string");
-        return;
-      }
-      material_of(o)->texture_filenames.push_back(std::move(s));
-      return;
-    }
-    case Kind::kEffectInstance: {  // EffectInstance { STRING effectFilename; [EffectParam*] }
-      o.a = parent.a;
-      o.b = parent.b;
-      EffectInstance e;
-      e.loc = o.loc;
-      if (!string(e.effect_filename)) error("x.syntax", peek().loc, "EffectInstance: expected a string");
-      material_of(o)->effects.push_back(std::move(e));
-      return;
-    }
-    case Kind::kEffectParamString:   // EffectParamString { STRING name; STRING value; }
-    case Kind::kEffectParamDWord:    // EffectParamDWord { STRING name; DWORD value; }
-    case Kind::kEffectParamFloats: { // EffectParamFloats { STRING name; DWORD nFloats; FLOAT floats[]; }
-      o.a = parent.a;
-      o.b = parent.b;
-      EffectParam p;
-      p.loc = o.loc;
-      bool ok = string(p.name);
-      if (o.kind == Kind::kEffectParamString) {
-        p.kind = EffectParam::Kind::kString;
-        ok = ok && string(p.string_value);
-      } else if (o.kind == Kind::kEffectParamDWord) {
-        p.kind = EffectParam::Kind::kDWord;
-        ok = ok && dword(p.dword_value);
-      } else {
-        p.kind = EffectParam::Kind::kFloats;
-        std::uint32_t count = 0;
-        ok = ok && dword(count);
-        if (ok) {
-          p.floats.reserve(cap(count, 1));
-          if (!reals(p.floats, count)) short_read(o.loc, "floats", count, p.floats.size());
-        }
-      }
-      if (!ok) error("x.syntax", peek().loc, fmt::format("{}: incomplete", kind_name(o.kind)));
-      material_of(o)->effects.back().params.push_back(std::move(p));
-      return;
-    }
-    case Kind::kDeclData: {  // DeclData { DWORD nElements; VertexElement Elements[]; DWORD nDWords; DWORD data[]; }
-      o.a = parent.a;
-      DeclData dd;
-      dd.loc = o.loc;
-      std::uint32_t count = 0;
-      bool ok = dword(count);
-      if (ok) dd.elements.reserve(cap(count, 4));
-      for (std::uint32_t i = 0; ok && i < count; ++i) {
-        VertexElement e;
-        if (!dword(e.type) || !dword(e.method) || !dword(e.usage) || !dword(e.usage_index)) {
-          short_read(o.loc, "elements", count, i);
-          ok = false;
-        } else {
-          dd.elements.push_back(e);
-        }
-      }
-      if (ok && dword(count)) {
-        dd.data.reserve(cap(count, 1));
-        if (!dwords(dd.data, count)) short_read(o.loc, "DWORDs", count, dd.data.size());
-      }
-      doc_.meshes[o.a].decl_data.push_back(std::move(dd));
-      return;
-    }
-    case Kind::kFvfData: {  // FVFData { DWORD dwFVF; DWORD nDWords; DWORD data[]; }
-      o.a = parent.a;
-      FvfData f;
-      f.loc = o.loc;
-      std::uint32_t count = 0;
-      if (dword(f.fvf) && dword(count)) {
-        f.data.reserve(cap(count, 1));
-        if (!dwords(f.data, count)) short_read(o.loc, "DWORDs", count, f.data.size());
-      }
-      doc_.meshes[o.a].fvf_data.push_back(std::move(f));
-      return;
-    }
-    case Kind::kSkinMeshHeader: {  // XSkinMeshHeader { WORD maxPerVertex; WORD maxPerFace; WORD nBones; }
-      o.a = parent.a;
-      Mesh& mesh = doc_.meshes[o.a];
-      SkinMeshHeader h;
-      h.loc = o.loc;
-      if (!dword(h.max_weights_per_vertex) || !dword(h.max_weights_per_face) || !dword(h.bones))
-        error("x.count-mismatch", peek().loc, "XSkinMeshHeader needs 3 numbers");
-      mesh.skin_header = h;
-      mesh.has_skin_header = true;
-      return;
-    }
-    case Kind::kSkinWeights: {  // SkinWeights { STRING bone; DWORD n; DWORD vertexIndices[n]; FLOAT weights[n]; Matrix4x4 offset; }
-      o.a = parent.a;
-      auto& list = doc_.meshes[o.a].skin_weights;
-      list.emplace_back();
-      SkinWeights& s = list.back();
-      s.loc = o.loc;
-      if (!string(s.bone)) {
-        error("x.syntax", peek().loc, "SkinWeights: expected the bone name");
-        return;
-      }
-      if (!dword(s.declared_weights)) {
-        error("x.syntax", peek().loc, "SkinWeights: expected the weight count");
-        return;
-      }
-      s.vertex_indices.reserve(cap(s.declared_weights, 2));
-      if (!dwords(s.vertex_indices, s.declared_weights))
-        return short_read(o.loc, "vertex indices", s.declared_weights, s.vertex_indices.size());
-      s.weights.reserve(s.vertex_indices.size());
-      if (!reals(s.weights, s.declared_weights))
-        return short_read(o.loc, "weights", s.declared_weights, s.weights.size());
-      if (!matrix(s.offset)) {
-        error("x.count-mismatch", peek().loc, "SkinWeights: the offset matrix needs 16 numbers");
-        return;
-      }
-      s.has_offset = true;
-      return;
-    }
-    case Kind::kAnimTicksPerSecond: {  // AnimTicksPerSecond { DWORD AnimTicksPerSecond; }
-      std::uint32_t v = 0;
-      if (!dword(v)) {
-        error("x.syntax", peek().loc, "AnimTicksPerSecond: expected a number");
-        return;
-      }
-      if (v == 0) {
-        warning("x.ticks", o.loc, "AnimTicksPerSecond is 0; 4800 used");
-        v = 4800;
-      }
-      doc_.ticks_per_second = v;
-      doc_.has_ticks_per_second = true;
-      return;
-    }
-    case Kind::kAnimationSet: {  // AnimationSet [name] { [Animation]* }
-      AnimationSet s;
-      s.name = std::move(name_);
-      s.loc = o.loc;
-      o.a = static_cast<std::int32_t>(doc_.animation_sets.size());
-      doc_.animation_sets.push_back(std::move(s));
-      return;
-    }
-    case Kind::kAnimation: {  // Animation [name] { [{FrameName}] [AnimationKey]* [AnimationOptions] }
-      if (parent.kind == Kind::kAnimationSet) {
-        o.a = parent.a;
-      } else {
-        if (implicit_set_ < 0) {
-          warning("x.loose-animation", o.loc, "Animation outside an AnimationSet; collected in an unnamed set");
-          implicit_set_ = static_cast<std::int32_t>(doc_.animation_sets.size());
-          AnimationSet s;
-          s.implicit = true;
-          s.loc = o.loc;
-          doc_.animation_sets.push_back(std::move(s));
-        }
-        o.a = implicit_set_;
-      }
-      auto& anims = doc_.animation_sets[o.a].animations;
-      o.b = static_cast<std::int32_t>(anims.size());
-      Animation an;
-      an.name = std::move(name_);
-      an.loc = o.loc;
-      anims.push_back(std::move(an));
-      return;
-    }
-    case Kind::kAnimationKey: {  // AnimationKey { DWORD keyType; DWORD nKeys; TimedFloatKeys keys[]; } keys = { DWORD time; DWORD n; FLOAT v[n]; }
-      o.a = parent.a;
-      o.b = parent.b;
-      AnimationKey k;
-      k.loc = o.loc;
-      if (!dword(k.type) || !dword(k.declared_keys)) {
-        error("x.syntax", peek().loc, "AnimationKey: expected the key type and count");
-        return;
-      }
-      const std::uint32_t stride = key_stride(k.type);
-      if (stride == 0) warning("x.key-type", o.loc, fmt::format("AnimationKey type {} is not 0-4; its keys are ignored", k.type));
-      k.ticks.reserve(cap(k.declared_keys, 2 + stride));
-      k.values.reserve(k.ticks.capacity() * stride);
-      bool warned = false;
-      for (std::uint32_t i = 0; i < k.declared_keys; ++i) {
-        std::uint32_t tick = 0, n = 0;
-        // Where this key starts, worked out only if a diagnostic needs it.
-        const bool peeked = has_peek_;
-        const Location peek_at = peeked ? peek_.loc : Location{};
-        const Lexer::Mark mark = lex_.mark();
-        auto key_loc = [&] { return peeked ? peek_at : lex_.next_loc_from(mark); };
-        if (!dword(tick) || !dword(n)) {
-          short_read(o.loc, "keys", k.declared_keys, i);
-          break;
-        }
-        if (n > lex_.bytes_left()) {
-          error("x.count-mismatch", key_loc(),
-                fmt::format("key {} claims {} values, more than the file holds", i, n));
-          break;
-        }
-        std::array<float, 16> v{};
-        bool ok = true;
-        std::uint32_t j =
-            has_peek_ ? 0 : static_cast<std::uint32_t>(lex_.fast_reals(v.data(), std::min<std::uint32_t>(n, 16)));
-        for (; j < n; ++j) {
-          float f;
-          if (!real(f)) {
-            ok = false;
-            break;
-          }
-          if (j < v.size()) v[j] = f;
-        }
-        if (!ok) {
-          short_read(o.loc, "keys", k.declared_keys, i);
-          break;
-        }
-        if (stride == 0) continue;
-        if (n != stride) {
-          if (!warned)
-            error("x.key-values", key_loc(),
-                  fmt::format("key {} of type {} has {} values, {} expected; such keys are dropped", i, k.type, n,
-                              stride));
-          warned = true;
-          continue;
-        }
-        k.ticks.push_back(tick);
-        k.values.insert(k.values.end(), v.begin(), v.begin() + stride);
-      }
-      doc_.animation_sets[o.a].animations[o.b].keys.push_back(std::move(k));
-      return;
-    }
-    case Kind::kAnimationOptions: {  // AnimationOptions { DWORD openclosed; DWORD positionquality; }
-      o.a = parent.a;
-      o.b = parent.b;
-      Animation& an = doc_.animation_sets[o.a].animations[o.b];
-      if (!dword(an.open_closed) || !dword(an.position_quality))
-        error("x.count-mismatch", peek().loc, "AnimationOptions needs 2 numbers");
-      an.has_options = true;
-      return;
-    }
-    case Kind::kHeader: {  // Header { WORD major; WORD minor; DWORD flags; }
-      if (!dword(doc_.header_major) || !dword(doc_.header_minor) || !dword(doc_.header_flags))
-        error("x.count-mismatch", peek().loc, "Header needs 3 numbers");
-      doc_.has_header_object = true;
-      return;
-    }
+    case Kind::kFrame: return read_frame(o, parent);
+    case Kind::kFrameTransformMatrix: return read_frame_transform(o, parent);
+    case Kind::kMesh: return read_mesh(o, parent);
+    case Kind::kMeshNormals: return read_mesh_normals(o, parent);
+    case Kind::kMeshTextureCoords: return read_texture_coords(o, parent);
+    case Kind::kMeshVertexColors: return read_vertex_colors(o, parent);
+    case Kind::kMeshMaterialList: return read_material_list(o, parent);
+    case Kind::kMaterial: return read_material(o, parent);
+    case Kind::kTextureFilename: return read_texture_filename(o, parent);
+    case Kind::kEffectInstance: return read_effect_instance(o, parent);
+    case Kind::kEffectParamString:
+    case Kind::kEffectParamDWord:
+    case Kind::kEffectParamFloats: return read_effect_param(o, parent);
+    case Kind::kDeclData: return read_decl_data(o, parent);
+    case Kind::kFvfData: return read_fvf_data(o, parent);
+    case Kind::kSkinMeshHeader: return read_skin_header(o, parent);
+    case Kind::kSkinWeights: return read_skin_weights(o, parent);
+    case Kind::kAnimTicksPerSecond: return read_ticks_per_second(o);
+    case Kind::kAnimationSet: return read_animation_set(o);
+    case Kind::kAnimation: return read_animation(o, parent);
+    case Kind::kAnimationKey: return read_animation_key(o, parent);
+    case Kind::kAnimationOptions: return read_animation_options(o, parent);
+    case Kind::kHeader: return read_header();
     case Kind::kUnknown: case Kind::kTop: return;
   }
+}
+
+// Frame [name] { [FrameTransformMatrix] [Frame | Mesh | {ref}]* }
+void Reader::read_frame(Open& o, const Open& parent) {
+  Frame f;
+  f.name = std::move(name_);
+  f.loc = o.loc;
+  f.parent = parent.kind == Kind::kFrame ? parent.a : -1;
+  o.a = static_cast<std::int32_t>(doc_.frames.size());
+  if (f.parent >= 0) doc_.frames[f.parent].children.push_back(o.a);
+  else doc_.root_frames.push_back(o.a);
+  doc_.frames.push_back(std::move(f));
+}
+
+// FrameTransformMatrix { Matrix4x4 frameMatrix; }
+void Reader::read_frame_transform(Open& o, const Open& parent) {
+  o.a = parent.a;
+  Frame& f = doc_.frames[o.a];
+  if (f.has_transform) warning("x.duplicate", o.loc, "second FrameTransformMatrix in a frame; it replaces the first");
+  Mat4 m(1.f);
+  if (!matrix(m)) {
+    error("x.count-mismatch", peek().loc, "FrameTransformMatrix needs 16 numbers");
+    return;
+  }
+  f.transform = m;
+  f.has_transform = true;
+}
+
+// Mesh [name] { DWORD nVertices; Vector vertices[]; DWORD nFaces; MeshFace faces[]; ... }
+void Reader::read_mesh(Open& o, const Open& parent) {
+  Mesh m;
+  m.name = std::move(name_);
+  m.loc = o.loc;
+  m.frame = parent.kind == Kind::kFrame ? parent.a : -1;
+  o.a = static_cast<std::int32_t>(doc_.meshes.size());
+  if (m.frame >= 0) doc_.frames[m.frame].meshes.push_back(o.a);
+  doc_.meshes.push_back(std::move(m));
+  Mesh& mesh = doc_.meshes.back();
+  if (!dword(mesh.declared_vertices)) {
+    error("x.syntax", peek().loc, "Mesh: expected the vertex count");
+    return;
+  }
+  mesh.vertices.reserve(cap(mesh.declared_vertices, 3));
+  for (std::uint32_t i = 0; i < mesh.declared_vertices; ++i) {
+    Vec3 v;
+    if (!vec(&v.x, 3)) return short_read(o.loc, "vertices", mesh.declared_vertices, i);
+    mesh.vertices.push_back(v);
+  }
+  if (!dword(mesh.declared_faces)) {
+    error("x.syntax", peek().loc, "Mesh: expected the face count");
+    return;
+  }
+  faces(mesh.faces, mesh.declared_faces, o.loc);
+}
+
+// MeshNormals { DWORD nNormals; Vector normals[]; DWORD nFaceNormals; MeshFace faceNormals[]; }
+void Reader::read_mesh_normals(Open& o, const Open& parent) {
+  o.a = parent.a;
+  Mesh& mesh = doc_.meshes[o.a];
+  MeshNormals n;
+  n.loc = o.loc;
+  std::uint32_t count = 0, nfaces = 0;
+  bool ok = dword(count);
+  if (ok) {
+    n.normals.reserve(cap(count, 3));
+    for (std::uint32_t i = 0; ok && i < count; ++i) {
+      Vec3 v;
+      if (!vec(&v.x, 3)) {
+        short_read(o.loc, "normals", count, i);
+        ok = false;
+        break;
+      }
+      n.normals.push_back(v);
+    }
+  }
+  if (ok && dword(nfaces)) faces(n.faces, nfaces, o.loc);
+  else if (ok) error("x.syntax", peek().loc, "MeshNormals: expected the face count");
+  if (mesh.has_normals) {
+    warning("x.duplicate", o.loc, "second MeshNormals in a mesh; the first is kept");
+    return;
+  }
+  mesh.normals = std::move(n);
+  mesh.has_normals = true;
+}
+
+// MeshTextureCoords { DWORD nTextureCoords; Coords2d textureCoords[]; }
+void Reader::read_texture_coords(Open& o, const Open& parent) {
+  o.a = parent.a;
+  std::vector<Vec2> uv;
+  std::uint32_t count = 0;
+  if (dword(count)) {
+    uv.reserve(cap(count, 2));
+    for (std::uint32_t i = 0; i < count; ++i) {
+      Vec2 v;
+      if (!vec(&v.x, 2)) {
+        short_read(o.loc, "texture coordinates", count, i);
+        break;
+      }
+      uv.push_back(v);
+    }
+  }
+  doc_.meshes[o.a].texcoords.push_back(std::move(uv));
+}
+
+// MeshVertexColors { DWORD nVertexColors; IndexedColor vertexColors[]; }
+void Reader::read_vertex_colors(Open& o, const Open& parent) {
+  o.a = parent.a;
+  std::uint32_t count = 0;
+  if (!dword(count)) return;
+  auto& colors = doc_.meshes[o.a].colors;
+  colors.reserve(colors.size() + cap(count, 5));
+  for (std::uint32_t i = 0; i < count; ++i) {
+    IndexedColor c;
+    if (!dword(c.index) || !vec(&c.color.x, 4)) return short_read(o.loc, "vertex colours", count, i);
+    colors.push_back(c);
+  }
+}
+
+// MeshMaterialList { DWORD nMaterials; DWORD nFaceIndexes; DWORD faceIndexes[]; [Material | {ref}]* }
+void Reader::read_material_list(Open& o, const Open& parent) {
+  o.a = parent.a;
+  Mesh& mesh = doc_.meshes[o.a];
+  if (mesh.has_material_list) {
+    warning("x.duplicate", o.loc, "second MeshMaterialList in a mesh; it replaces the first");
+    mesh.material_list = MeshMaterialList{};
+  }
+  mesh.has_material_list = true;
+  MeshMaterialList& l = mesh.material_list;
+  l.loc = o.loc;
+  std::uint32_t count = 0;
+  if (!dword(l.declared_materials) || !dword(count)) {
+    error("x.syntax", peek().loc, "MeshMaterialList: expected the material and face counts");
+    return;
+  }
+  l.face_materials.reserve(cap(count, 1));
+  if (!dwords(l.face_materials, count))
+    return short_read(o.loc, "face indexes", count, l.face_materials.size());
+}
+
+// Material [name] { ColorRGBA faceColor; FLOAT power; ColorRGB specular; ColorRGB emissive; ... }
+void Reader::read_material(Open& o, const Open& parent) {
+  Material m;
+  m.name = std::move(name_);
+  m.loc = o.loc;
+  if (parent.kind == Kind::kMeshMaterialList) {
+    auto& entries = doc_.meshes[parent.a].material_list.entries;
+    o.a = parent.a;
+    o.b = static_cast<std::int32_t>(entries.size());
+    entries.emplace_back();
+    entries.back().material = std::move(m);
+  } else {
+    o.a = static_cast<std::int32_t>(doc_.materials.size());
+    doc_.materials.push_back(std::move(m));
+  }
+  Material* mat = material_of(o);
+  float f[11];
+  for (int i = 0; i < 11; ++i) {
+    if (!real(f[i])) {
+      error("x.count-mismatch", peek().loc, fmt::format("Material needs 11 numbers, {} read", i));
+      return;
+    }
+  }
+  mat->face_color = Vec4(f[0], f[1], f[2], f[3]);
+  mat->power = f[4];
+  mat->specular = Vec3(f[5], f[6], f[7]);
+  mat->emissive = Vec3(f[8], f[9], f[10]);
+}
+
+// TextureFilename { STRING filename; }
+void Reader::read_texture_filename(Open& o, const Open& parent) {
+  o.a = parent.a;
+  o.b = parent.b;
+  std::string s;
+  if (!string(s)) {
+    error("x.syntax", peek().loc, "TextureFilename: expected a string");
+    return;
+  }
+  material_of(o)->texture_filenames.push_back(std::move(s));
+}
+
+// EffectInstance { STRING effectFilename; [EffectParam*] }
+void Reader::read_effect_instance(Open& o, const Open& parent) {
+  o.a = parent.a;
+  o.b = parent.b;
+  EffectInstance e;
+  e.loc = o.loc;
+  if (!string(e.effect_filename)) error("x.syntax", peek().loc, "EffectInstance: expected a string");
+  material_of(o)->effects.push_back(std::move(e));
+}
+
+// EffectParamString { STRING name; STRING value; }
+// EffectParamDWord { STRING name; DWORD value; }
+// EffectParamFloats { STRING name; DWORD nFloats; FLOAT floats[]; }
+void Reader::read_effect_param(Open& o, const Open& parent) {
+  o.a = parent.a;
+  o.b = parent.b;
+  EffectParam p;
+  p.loc = o.loc;
+  bool ok = string(p.name);
+  if (o.kind == Kind::kEffectParamString) {
+    p.kind = EffectParam::Kind::kString;
+    ok = ok && string(p.string_value);
+  } else if (o.kind == Kind::kEffectParamDWord) {
+    p.kind = EffectParam::Kind::kDWord;
+    ok = ok && dword(p.dword_value);
+  } else {
+    p.kind = EffectParam::Kind::kFloats;
+    std::uint32_t count = 0;
+    ok = ok && dword(count);
+    if (ok) {
+      p.floats.reserve(cap(count, 1));
+      if (!reals(p.floats, count)) short_read(o.loc, "floats", count, p.floats.size());
+    }
+  }
+  if (!ok) error("x.syntax", peek().loc, fmt::format("{}: incomplete", kind_name(o.kind)));
+  material_of(o)->effects.back().params.push_back(std::move(p));
+}
+
+// DeclData { DWORD nElements; VertexElement Elements[]; DWORD nDWords; DWORD data[]; }
+void Reader::read_decl_data(Open& o, const Open& parent) {
+  o.a = parent.a;
+  DeclData dd;
+  dd.loc = o.loc;
+  std::uint32_t count = 0;
+  bool ok = dword(count);
+  if (ok) dd.elements.reserve(cap(count, 4));
+  for (std::uint32_t i = 0; ok && i < count; ++i) {
+    VertexElement e;
+    if (!dword(e.type) || !dword(e.method) || !dword(e.usage) || !dword(e.usage_index)) {
+      short_read(o.loc, "elements", count, i);
+      ok = false;
+    } else {
+      dd.elements.push_back(e);
+    }
+  }
+  if (ok && dword(count)) {
+    dd.data.reserve(cap(count, 1));
+    if (!dwords(dd.data, count)) short_read(o.loc, "DWORDs", count, dd.data.size());
+  }
+  doc_.meshes[o.a].decl_data.push_back(std::move(dd));
+}
+
+// FVFData { DWORD dwFVF; DWORD nDWords; DWORD data[]; }
+void Reader::read_fvf_data(Open& o, const Open& parent) {
+  o.a = parent.a;
+  FvfData f;
+  f.loc = o.loc;
+  std::uint32_t count = 0;
+  if (dword(f.fvf) && dword(count)) {
+    f.data.reserve(cap(count, 1));
+    if (!dwords(f.data, count)) short_read(o.loc, "DWORDs", count, f.data.size());
+  }
+  doc_.meshes[o.a].fvf_data.push_back(std::move(f));
+}
+
+// XSkinMeshHeader { WORD maxPerVertex; WORD maxPerFace; WORD nBones; }
+void Reader::read_skin_header(Open& o, const Open& parent) {
+  o.a = parent.a;
+  Mesh& mesh = doc_.meshes[o.a];
+  SkinMeshHeader h;
+  h.loc = o.loc;
+  if (!dword(h.max_weights_per_vertex) || !dword(h.max_weights_per_face) || !dword(h.bones))
+    error("x.count-mismatch", peek().loc, "XSkinMeshHeader needs 3 numbers");
+  mesh.skin_header = h;
+  mesh.has_skin_header = true;
+}
+
+// SkinWeights { STRING bone; DWORD n; DWORD vertexIndices[n]; FLOAT weights[n]; Matrix4x4 offset; }
+void Reader::read_skin_weights(Open& o, const Open& parent) {
+  o.a = parent.a;
+  auto& list = doc_.meshes[o.a].skin_weights;
+  list.emplace_back();
+  SkinWeights& s = list.back();
+  s.loc = o.loc;
+  if (!string(s.bone)) {
+    error("x.syntax", peek().loc, "SkinWeights: expected the bone name");
+    return;
+  }
+  if (!dword(s.declared_weights)) {
+    error("x.syntax", peek().loc, "SkinWeights: expected the weight count");
+    return;
+  }
+  s.vertex_indices.reserve(cap(s.declared_weights, 2));
+  if (!dwords(s.vertex_indices, s.declared_weights))
+    return short_read(o.loc, "vertex indices", s.declared_weights, s.vertex_indices.size());
+  s.weights.reserve(s.vertex_indices.size());
+  if (!reals(s.weights, s.declared_weights))
+    return short_read(o.loc, "weights", s.declared_weights, s.weights.size());
+  if (!matrix(s.offset)) {
+    error("x.count-mismatch", peek().loc, "SkinWeights: the offset matrix needs 16 numbers");
+    return;
+  }
+  s.has_offset = true;
+}
+
+// AnimTicksPerSecond { DWORD AnimTicksPerSecond; }
+void Reader::read_ticks_per_second(Open& o) {
+  std::uint32_t v = 0;
+  if (!dword(v)) {
+    error("x.syntax", peek().loc, "AnimTicksPerSecond: expected a number");
+    return;
+  }
+  if (v == 0) {
+    warning("x.ticks", o.loc, "AnimTicksPerSecond is 0; 4800 used");
+    v = 4800;
+  }
+  doc_.ticks_per_second = v;
+  doc_.has_ticks_per_second = true;
+}
+
+// AnimationSet [name] { [Animation]* }
+void Reader::read_animation_set(Open& o) {
+  AnimationSet s;
+  s.name = std::move(name_);
+  s.loc = o.loc;
+  o.a = static_cast<std::int32_t>(doc_.animation_sets.size());
+  doc_.animation_sets.push_back(std::move(s));
+}
+
+// Animation [name] { [{FrameName}] [AnimationKey]* [AnimationOptions] }
+void Reader::read_animation(Open& o, const Open& parent) {
+  if (parent.kind == Kind::kAnimationSet) {
+    o.a = parent.a;
+  } else {
+    if (implicit_set_ < 0) {
+      warning("x.loose-animation", o.loc, "Animation outside an AnimationSet; collected in an unnamed set");
+      implicit_set_ = static_cast<std::int32_t>(doc_.animation_sets.size());
+      AnimationSet s;
+      s.implicit = true;
+      s.loc = o.loc;
+      doc_.animation_sets.push_back(std::move(s));
+    }
+    o.a = implicit_set_;
+  }
+  auto& anims = doc_.animation_sets[o.a].animations;
+  o.b = static_cast<std::int32_t>(anims.size());
+  Animation an;
+  an.name = std::move(name_);
+  an.loc = o.loc;
+  anims.push_back(std::move(an));
+}
+
+// AnimationKey { DWORD keyType; DWORD nKeys; TimedFloatKeys keys[]; } keys = { DWORD time; DWORD n; FLOAT v[n]; }
+void Reader::read_animation_key(Open& o, const Open& parent) {
+  o.a = parent.a;
+  o.b = parent.b;
+  AnimationKey k;
+  k.loc = o.loc;
+  if (!dword(k.type) || !dword(k.declared_keys)) {
+    error("x.syntax", peek().loc, "AnimationKey: expected the key type and count");
+    return;
+  }
+  const std::uint32_t stride = key_stride(k.type);
+  if (stride == 0) warning("x.key-type", o.loc, fmt::format("AnimationKey type {} is not 0-4; its keys are ignored", k.type));
+  k.ticks.reserve(cap(k.declared_keys, 2 + stride));
+  k.values.reserve(k.ticks.capacity() * stride);
+  bool warned = false;
+  for (std::uint32_t i = 0; i < k.declared_keys; ++i) {
+    std::uint32_t tick = 0, n = 0;
+    // Where this key starts, worked out only if a diagnostic needs it.
+    const bool peeked = has_peek_;
+    const Location peek_at = peeked ? peek_.loc : Location{};
+    const Lexer::Mark mark = lex_.mark();
+    auto key_loc = [&] { return peeked ? peek_at : lex_.next_loc_from(mark); };
+    if (!dword(tick) || !dword(n)) {
+      short_read(o.loc, "keys", k.declared_keys, i);
+      break;
+    }
+    if (n > lex_.bytes_left()) {
+      error("x.count-mismatch", key_loc(),
+            fmt::format("key {} claims {} values, more than the file holds", i, n));
+      break;
+    }
+    std::array<float, 16> v{};
+    bool ok = true;
+    std::uint32_t j =
+        has_peek_ ? 0 : static_cast<std::uint32_t>(lex_.fast_reals(v.data(), std::min<std::uint32_t>(n, 16)));
+    for (; j < n; ++j) {
+      float f;
+      if (!real(f)) {
+        ok = false;
+        break;
+      }
+      if (j < v.size()) v[j] = f;
+    }
+    if (!ok) {
+      short_read(o.loc, "keys", k.declared_keys, i);
+      break;
+    }
+    if (stride == 0) continue;
+    if (n != stride) {
+      if (!warned)
+        error("x.key-values", key_loc(),
+              fmt::format("key {} of type {} has {} values, {} expected; such keys are dropped", i, k.type, n,
+                          stride));
+      warned = true;
+      continue;
+    }
+    k.ticks.push_back(tick);
+    k.values.insert(k.values.end(), v.begin(), v.begin() + stride);
+  }
+  doc_.animation_sets[o.a].animations[o.b].keys.push_back(std::move(k));
+}
+
+// AnimationOptions { DWORD openclosed; DWORD positionquality; }
+void Reader::read_animation_options(Open& o, const Open& parent) {
+  o.a = parent.a;
+  o.b = parent.b;
+  Animation& an = doc_.animation_sets[o.a].animations[o.b];
+  if (!dword(an.open_closed) || !dword(an.position_quality))
+    error("x.count-mismatch", peek().loc, "AnimationOptions needs 2 numbers");
+  an.has_options = true;
+}
+
+// Header { WORD major; WORD minor; DWORD flags; }
+void Reader::read_header() {
+  if (!dword(doc_.header_major) || !dword(doc_.header_minor) || !dword(doc_.header_flags))
+    error("x.count-mismatch", peek().loc, "Header needs 3 numbers");
+  doc_.has_header_object = true;
 }
 
 int digits(std::string_view s) {

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "asekit/x/parser.h"
+#include "mszip.h"  // src/x: the MSZIP layer alone
 #include "x_test_util.h"
 
 namespace asekit::test {

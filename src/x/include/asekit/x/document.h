@@ -23,6 +23,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "asekit/core/diagnostics.h"
@@ -43,6 +44,10 @@ struct Location {
   SourceLoc loc;            // text encodings
   std::int64_t byte = -1;   // binary encodings
 };
+
+// Reports at `at`: at its byte offset when it has one (binary files), else at
+// its line and column. For the parser and the X importer alike.
+void report(Diagnostics& d, Severity s, std::string_view code, const Location& at, std::string message);
 
 // The 16-byte file header: "xof 0303txt 0032".
 struct FileHeader {

@@ -46,10 +46,4 @@ Document parse(std::string_view bytes, Diagnostics& diags);
 // known format ("txt ", "bin ", "tzip", "bzip"). Cheap: looks at 16 bytes.
 bool looks_like_x(std::string_view bytes);
 
-// MSZIP body → inflated bytes (exposed for tests and tools). `body` starts at
-// the DWORD total size right after the 16-byte header. Returns false (with a
-// diagnostic "x.inflate") when a chunk is corrupt, or ("x.inflate-size") when
-// it would inflate past the limit above; `out` then holds what inflated before it.
-bool inflate_mszip(std::string_view body, std::string& out, Diagnostics& diags);
-
 }  // namespace asekit::x
