@@ -435,6 +435,9 @@ class Parser {
   void parse_material(const Token& kw, Material& m, int depth);
   void parse_map(const Token& kw, Map& m, int depth);
   void parse_object(const Token& kw, ObjectKind kind);
+  bool parse_object_value(const Token& t, Kw k, Object& o);
+  bool parse_object_block(const Token& t, Kw k, Object& o);
+  bool parse_camera_light(const Token& t, Kw k, Object& o);
   void parse_node_tm(const Token& kw, NodeTm& tm);
   void parse_mesh(const Token& kw, Mesh& mesh);
   void parse_vertex_list(const Token& kw, Mesh& mesh);
@@ -729,124 +732,137 @@ void Parser::parse_object(const Token& kw, ObjectKind kind) {
   o.groups = groups_;
   o.loc = loc(kw);
   body(kw, [&](const Token& t, Kw k) {
-    switch (k) {
-      case Kw::NODE_NAME: read_string(t, o.name); break;
-      case Kw::NODE_PARENT: o.has_parent = read_string(t, o.parent) || o.has_parent; break;
-      case Kw::NODE_TM: {
-        NodeTm tm;
-        tm.loc = loc(t);
-        if (!open_block(t)) break;
-        parse_node_tm(t, tm);
-        o.tms.push_back(std::move(tm));
-        break;
-      }
-      case Kw::MESH: {
-        Mesh mesh;
-        mesh.loc = loc(t);
-        if (!open_block(t)) break;
-        parse_mesh(t, mesh);
-        if (o.mesh) warning("ase.duplicate", t, "second *MESH in one object replaces the first");
-        o.mesh = std::move(mesh);
-        break;
-      }
-      case Kw::MESH_ANIMATION: parse_mesh_animation(t, o); break;
-      case Kw::TM_ANIMATION: {
-        TmAnimation a;
-        a.loc = loc(t);
-        if (!open_block(t)) break;
-        parse_tm_animation(t, a);
-        o.tm_animations.push_back(std::move(a));
-        break;
-      }
-      case Kw::MATERIAL_REF: read_int(t, o.material_ref); break;
-      case Kw::WIREFRAME_COLOR: {
-        Vec3 c;
-        if (read_vec3(t, c)) o.wireframe_color = c;
-        break;
-      }
-      case Kw::PROP_MOTIONBLUR: read_int(t, o.prop_motionblur); break;
-      case Kw::PROP_CASTSHADOW: read_int(t, o.prop_castshadow); break;
-      case Kw::PROP_RECVSHADOW: read_int(t, o.prop_recvshadow); break;
-      case Kw::HELPER_CLASS: read_string(t, o.helper_class); break;
-      case Kw::BOUNDINGBOX_MIN: {
-        Vec3 v;
-        if (read_vec3(t, v)) o.bbox_min = v;
-        break;
-      }
-      case Kw::BOUNDINGBOX_MAX: {
-        Vec3 v;
-        if (read_vec3(t, v)) o.bbox_max = v;
-        break;
-      }
-      case Kw::SHAPE_LINECOUNT:
-        if (read_int(t, o.declared_lines)) o.lines.reserve(cap(o.declared_lines, kMinBlockBytes));
-        break;
-      case Kw::SHAPE_LINE: {
-        ShapeLine line;
-        line.loc = loc(t);
-        if (has_arg()) read_int(t, line.index);
-        if (!open_block(t)) break;
-        parse_shape_line(t, line);
-        o.lines.push_back(std::move(line));
-        break;
-      }
-      case Kw::CAMERA_TYPE: read_string(t, o.camera_type); break;
-      case Kw::CAMERA_SETTINGS: {
-        CameraSettings s;
-        s.loc = loc(t);
-        if (!open_block(t)) break;
-        parse_camera_settings(t, s);
-        o.camera.push_back(s);
-        break;
-      }
-      case Kw::CAMERA_ANIMATION: {
-        if (!open_block(t)) break;
-        body(t, [&](const Token& t2, Kw k2) {
-          if (k2 != Kw::CAMERA_SETTINGS) return false;
-          CameraSettings s;
-          s.loc = loc(t2);
-          if (open_block(t2)) {
-            parse_camera_settings(t2, s);
-            o.camera.push_back(s);
-          }
-          return true;
-        });
-        break;
-      }
-      case Kw::LIGHT_TYPE: read_string(t, o.light_type); break;
-      case Kw::LIGHT_SHADOWS: read_string(t, o.light_shadows); break;
-      case Kw::LIGHT_USELIGHT: read_bool(t, o.light_use); break;
-      case Kw::LIGHT_SPOTSHAPE: read_string(t, o.light_spotshape); break;
-      case Kw::LIGHT_USEGLOBAL: read_bool(t, o.light_use_global); break;
-      case Kw::LIGHT_ABSMAPBIAS: read_bool(t, o.light_abs_map_bias); break;
-      case Kw::LIGHT_OVERSHOOT: read_bool(t, o.light_overshoot); break;
-      case Kw::LIGHT_SETTINGS: {
-        LightSettings s;
-        s.loc = loc(t);
-        if (!open_block(t)) break;
-        parse_light_settings(t, s);
-        o.light.push_back(s);
-        break;
-      }
-      case Kw::LIGHT_ANIMATION: {
-        if (!open_block(t)) break;
-        body(t, [&](const Token& t2, Kw k2) {
-          if (k2 != Kw::LIGHT_SETTINGS) return false;
-          LightSettings s;
-          s.loc = loc(t2);
-          if (open_block(t2)) {
-            parse_light_settings(t2, s);
-            o.light.push_back(s);
-          }
-          return true;
-        });
-        break;
-      }
-      default: return false;
-    }
-    return true;
+    return parse_object_value(t, k, o) || parse_object_block(t, k, o) || parse_camera_light(t, k, o);
   });
   doc_.objects.push_back(std::move(o));
+}
+
+// The one-line properties of an object: *NODE_NAME "name", *MATERIAL_REF n,
+// *PROP_* n, *BOUNDINGBOX_MIN x y z, ... False for other keywords.
+bool Parser::parse_object_value(const Token& t, Kw k, Object& o) {
+  switch (k) {
+    case Kw::NODE_NAME: read_string(t, o.name); break;
+    case Kw::NODE_PARENT: o.has_parent = read_string(t, o.parent) || o.has_parent; break;
+    case Kw::MATERIAL_REF: read_int(t, o.material_ref); break;
+    case Kw::WIREFRAME_COLOR: {
+      Vec3 c;
+      if (read_vec3(t, c)) o.wireframe_color = c;
+      break;
+    }
+    case Kw::PROP_MOTIONBLUR: read_int(t, o.prop_motionblur); break;
+    case Kw::PROP_CASTSHADOW: read_int(t, o.prop_castshadow); break;
+    case Kw::PROP_RECVSHADOW: read_int(t, o.prop_recvshadow); break;
+    case Kw::HELPER_CLASS: read_string(t, o.helper_class); break;
+    case Kw::BOUNDINGBOX_MIN: {
+      Vec3 v;
+      if (read_vec3(t, v)) o.bbox_min = v;
+      break;
+    }
+    case Kw::BOUNDINGBOX_MAX: {
+      Vec3 v;
+      if (read_vec3(t, v)) o.bbox_max = v;
+      break;
+    }
+    case Kw::SHAPE_LINECOUNT:
+      if (read_int(t, o.declared_lines)) o.lines.reserve(cap(o.declared_lines, kMinBlockBytes));
+      break;
+    default: return false;
+  }
+  return true;
+}
+
+// The blocks of an object: *NODE_TM { }, *MESH { }, *MESH_ANIMATION { },
+// *TM_ANIMATION { }, *SHAPE_LINE i { }. False for other keywords.
+bool Parser::parse_object_block(const Token& t, Kw k, Object& o) {
+  switch (k) {
+    case Kw::NODE_TM: {
+      NodeTm tm;
+      tm.loc = loc(t);
+      if (!open_block(t)) break;
+      parse_node_tm(t, tm);
+      o.tms.push_back(std::move(tm));
+      break;
+    }
+    case Kw::MESH: {
+      Mesh mesh;
+      mesh.loc = loc(t);
+      if (!open_block(t)) break;
+      parse_mesh(t, mesh);
+      if (o.mesh) warning("ase.duplicate", t, "second *MESH in one object replaces the first");
+      o.mesh = std::move(mesh);
+      break;
+    }
+    case Kw::MESH_ANIMATION: parse_mesh_animation(t, o); break;
+    case Kw::TM_ANIMATION: {
+      TmAnimation a;
+      a.loc = loc(t);
+      if (!open_block(t)) break;
+      parse_tm_animation(t, a);
+      o.tm_animations.push_back(std::move(a));
+      break;
+    }
+    case Kw::SHAPE_LINE: {
+      ShapeLine line;
+      line.loc = loc(t);
+      if (has_arg()) read_int(t, line.index);
+      if (!open_block(t)) break;
+      parse_shape_line(t, line);
+      o.lines.push_back(std::move(line));
+      break;
+    }
+    default: return false;
+  }
+  return true;
+}
+
+// Camera and light keywords: *CAMERA_TYPE, *CAMERA_SETTINGS { },
+// *CAMERA_ANIMATION { *CAMERA_SETTINGS { } ... }, *LIGHT_TYPE, *LIGHT_*
+// flags, *LIGHT_SETTINGS { }, *LIGHT_ANIMATION { ... }. False for other keywords.
+bool Parser::parse_camera_light(const Token& t, Kw k, Object& o) {
+  const auto camera = [&](const Token& at) {
+    CameraSettings s;
+    s.loc = loc(at);
+    if (!open_block(at)) return;
+    parse_camera_settings(at, s);
+    o.camera.push_back(s);
+  };
+  const auto light = [&](const Token& at) {
+    LightSettings s;
+    s.loc = loc(at);
+    if (!open_block(at)) return;
+    parse_light_settings(at, s);
+    o.light.push_back(s);
+  };
+  switch (k) {
+    case Kw::CAMERA_TYPE: read_string(t, o.camera_type); break;
+    case Kw::CAMERA_SETTINGS: camera(t); break;
+    case Kw::CAMERA_ANIMATION:
+      if (!open_block(t)) break;
+      body(t, [&](const Token& t2, Kw k2) {
+        if (k2 != Kw::CAMERA_SETTINGS) return false;
+        camera(t2);
+        return true;
+      });
+      break;
+    case Kw::LIGHT_TYPE: read_string(t, o.light_type); break;
+    case Kw::LIGHT_SHADOWS: read_string(t, o.light_shadows); break;
+    case Kw::LIGHT_USELIGHT: read_bool(t, o.light_use); break;
+    case Kw::LIGHT_SPOTSHAPE: read_string(t, o.light_spotshape); break;
+    case Kw::LIGHT_USEGLOBAL: read_bool(t, o.light_use_global); break;
+    case Kw::LIGHT_ABSMAPBIAS: read_bool(t, o.light_abs_map_bias); break;
+    case Kw::LIGHT_OVERSHOOT: read_bool(t, o.light_overshoot); break;
+    case Kw::LIGHT_SETTINGS: light(t); break;
+    case Kw::LIGHT_ANIMATION:
+      if (!open_block(t)) break;
+      body(t, [&](const Token& t2, Kw k2) {
+        if (k2 != Kw::LIGHT_SETTINGS) return false;
+        light(t2);
+        return true;
+      });
+      break;
+    default: return false;
+  }
+  return true;
 }
 
 // *NODE_TM { *NODE_NAME "s" *INHERIT_POS a b c *INHERIT_ROT a b c *INHERIT_SCL a b c
@@ -1068,7 +1084,7 @@ bool Parser::fast_face(LineCursor& c, Face& f) {
 }
 
 // *MESH_FACE i: A: a B: b C: c [AB: x BC: y CA: z]   (labels may be glued to values: "A:0";
-// an edge label with no value, as in the lecture's listing, leaves that edge bit clear)
+// an edge label with no value, "AB:" directly followed by the next label, leaves that edge bit clear)
 bool Parser::parse_face(const Token& kw, Face& f) {
   f.loc = loc(kw);
   if (!read_index(kw, f.index)) return false;

@@ -51,6 +51,8 @@ const char* channel_name(ase::Channel c) {
   return "?";
 }
 
+void add_tcb(std::vector<TcbParams>& out, const float* p) { out.push_back(TcbParams{p[0], p[1], p[2], p[3], p[4]}); }
+
 class AnimImporter {
  public:
   AnimImporter(const ase::Document& doc, Scene& scene, Diagnostics& diags)
@@ -64,6 +66,10 @@ class AnimImporter {
   void infer_step();
   void import_tm_animation(const ase::TmAnimation& tm, std::int32_t node, Clip& clip);
   bool convert_track(const ase::Track& tr, NodeTracks& nt);
+  bool convert_vector_track(const ase::Track& tr, std::size_t need, NodeTracks& nt);
+  bool convert_rotation_track(const ase::Track& tr, std::size_t need, NodeTracks& nt);
+  bool key_ok(const ase::Track& tr, std::size_t k, std::size_t need, bool have_last);
+  static SourceLoc key_loc(const ase::Track& tr, std::size_t k);
   void import_settings(const ase::Object& obj, std::int32_t node, Clip& clip);
 
   float seconds(std::int64_t tick) const {
@@ -242,88 +248,98 @@ bool AnimImporter::convert_track(const ase::Track& tr, NodeTracks& nt) {
     diags_.warning("anim.empty-track", tr.loc, tr.block + " has no keys; ignored");
     return false;
   }
-  const Interp interp = interp_of(tr.controller);
-  const bool sampled = tr.controller == ase::Controller::kSampled;
   if (tr.channel == ase::Channel::kRotation && tr.controller == ase::Controller::kBezier)
     diags_.warning("anim.unsupported-controller", tr.loc,
                    tr.block + ": Bezier rotation keys carry no tangents here; interpolated as linear (slerp)");
-  auto key_loc = [&](std::size_t k) { return k < tr.key_locs.size() ? tr.key_locs[k] : tr.loc; };
+  if (tr.channel == ase::Channel::kPosition || tr.channel == ase::Channel::kScale)
+    return convert_vector_track(tr, need, nt);
+  return convert_rotation_track(tr, need, nt);
+}
 
-  // Shared checks: strictly increasing ticks and finite values.
-  auto key_ok = [&](std::size_t k, bool have_last) {
-    const std::int32_t last_tick = last_tick_;
-    const float* v = tr.key(k);
-    for (std::size_t j = 0; j < need; ++j)
-      if (!std::isfinite(v[j])) {
-        diags_.warning("anim.non-finite-key", key_loc(k), tr.block + ": key with a non-finite value dropped");
-        return false;
-      }
-    if (have_last && tr.ticks[k] <= last_tick) {
-      diags_.warning("anim.key-order", key_loc(k),
-                     tr.block + ": key at tick " + std::to_string(tr.ticks[k]) + " is not after tick " +
-                         std::to_string(last_tick) + "; dropped");
+SourceLoc AnimImporter::key_loc(const ase::Track& tr, std::size_t k) {
+  return k < tr.key_locs.size() ? tr.key_locs[k] : tr.loc;
+}
+
+// Checks of a position / scale key: finite values and a tick after the last
+// kept key's (when there is one); a dropped key gets a warning at its line.
+bool AnimImporter::key_ok(const ase::Track& tr, std::size_t k, std::size_t need, bool have_last) {
+  const std::int32_t last_tick = last_tick_;
+  const float* v = tr.key(k);
+  for (std::size_t j = 0; j < need; ++j)
+    if (!std::isfinite(v[j])) {
+      diags_.warning("anim.non-finite-key", key_loc(tr, k), tr.block + ": key with a non-finite value dropped");
       return false;
     }
-    return true;
-  };
-
-  auto fill_tcb = [&](std::vector<TcbParams>& out, const float* p) {
-    out.push_back(TcbParams{p[0], p[1], p[2], p[3], p[4]});
-  };
-
-  if (tr.channel == ase::Channel::kPosition || tr.channel == ase::Channel::kScale) {
-    const bool is_scale = tr.channel == ase::Channel::kScale;
-    Vec3Track vt;
-    QuatTrack axis;
-    vt.interp = interp;
-    axis.interp = interp == Interp::kSampled ? Interp::kSampled : Interp::kLinear;
-    vt.step_s = axis.step_s = sampled ? step_s_ : 0.f;
-    // Sampled scale is written without the sign of a mirrored node (keyed scale keeps it).
-    const float sign = (is_scale && sampled && nt.rest_scale.x < 0.f) ? -1.f : 1.f;
-    const float per_second = static_cast<float>(ticks_per_second_);
-    for (std::size_t k = 0; k < tr.key_count(); ++k) {
-      if (!key_ok(k, !vt.times_s.empty())) continue;
-      last_tick_ = tr.ticks[k];
-      const float* v = tr.key(k);
-      Vec3 value(v[0], v[1], v[2]);
-      if (sign < 0.f && value.x > 0.f && value.y > 0.f && value.z > 0.f) value = -value;
-      vt.times_s.push_back(seconds(tr.ticks[k]));
-      vt.values.push_back(value);
-      const std::size_t extra = is_scale ? 7 : 3;  // where TCB / tangents start
-      if (is_scale) {
-        axis.times_s.push_back(vt.times_s.back());
-        axis.values.push_back(quat_from_axis_angle(Vec3(v[3], v[4], v[5]), v[6]));
-      }
-      if (tr.controller == ase::Controller::kTcb) fill_tcb(vt.tcb, v + extra);
-      if (tr.controller == ase::Controller::kBezier) {
-        // Written as value units per tick (3ds Max's internal time unit).
-        vt.in_tangents.push_back(Vec3(v[extra], v[extra + 1], v[extra + 2]) * per_second);
-        vt.out_tangents.push_back(Vec3(v[extra + 3], v[extra + 4], v[extra + 5]) * per_second);
-      }
-    }
-    if (vt.times_s.empty()) return false;
-    // Before a late first sample the node keeps its static value.
-    if (sampled && tr.ticks.front() > start_tick_ && vt.times_s.front() > seconds(start_tick_)) {
-      vt.times_s.insert(vt.times_s.begin(), seconds(start_tick_));
-      vt.values.insert(vt.values.begin(), is_scale ? nt.rest_scale : nt.rest_position);
-      if (is_scale) {
-        axis.times_s.insert(axis.times_s.begin(), seconds(start_tick_));
-        axis.values.insert(axis.values.begin(), nt.rest_scale_axis);
-      }
-    }
-    if (is_scale) {
-      nt.scale = std::move(vt);
-      const bool all_identity = std::all_of(axis.values.begin(), axis.values.end(),
-                                            [](const Quat& q) { return std::abs(q.w) > 1.f - 1e-7f; });
-      nt.scale_axis = all_identity ? QuatTrack{} : std::move(axis);
-      if (all_identity) nt.rest_scale_axis = Quat(1.f, 0.f, 0.f, 0.f);
-    } else {
-      nt.position = std::move(vt);
-    }
-    return true;
+  if (have_last && tr.ticks[k] <= last_tick) {
+    diags_.warning("anim.key-order", key_loc(tr, k),
+                   tr.block + ": key at tick " + std::to_string(tr.ticks[k]) + " is not after tick " +
+                       std::to_string(last_tick) + "; dropped");
+    return false;
   }
+  return true;
+}
 
-  // Rotation: every sample / key is a delta on the previous one.
+// CONTROL_POS_* / CONTROL_SCALE_* → nt.position or nt.scale (+ scale_axis):
+// absolute values, TCB parameters or Bezier tangents per key.
+bool AnimImporter::convert_vector_track(const ase::Track& tr, std::size_t need, NodeTracks& nt) {
+  const Interp interp = interp_of(tr.controller);
+  const bool sampled = tr.controller == ase::Controller::kSampled;
+  const bool is_scale = tr.channel == ase::Channel::kScale;
+  Vec3Track vt;
+  QuatTrack axis;
+  vt.interp = interp;
+  axis.interp = interp == Interp::kSampled ? Interp::kSampled : Interp::kLinear;
+  vt.step_s = axis.step_s = sampled ? step_s_ : 0.f;
+  // Sampled scale is written without the sign of a mirrored node (keyed scale keeps it).
+  const float sign = (is_scale && sampled && nt.rest_scale.x < 0.f) ? -1.f : 1.f;
+  const float per_second = static_cast<float>(ticks_per_second_);
+  for (std::size_t k = 0; k < tr.key_count(); ++k) {
+    if (!key_ok(tr, k, need, !vt.times_s.empty())) continue;
+    last_tick_ = tr.ticks[k];
+    const float* v = tr.key(k);
+    Vec3 value(v[0], v[1], v[2]);
+    if (sign < 0.f && value.x > 0.f && value.y > 0.f && value.z > 0.f) value = -value;
+    vt.times_s.push_back(seconds(tr.ticks[k]));
+    vt.values.push_back(value);
+    const std::size_t extra = is_scale ? 7 : 3;  // where TCB / tangents start
+    if (is_scale) {
+      axis.times_s.push_back(vt.times_s.back());
+      axis.values.push_back(quat_from_axis_angle(Vec3(v[3], v[4], v[5]), v[6]));
+    }
+    if (tr.controller == ase::Controller::kTcb) add_tcb(vt.tcb, v + extra);
+    if (tr.controller == ase::Controller::kBezier) {
+      // Written as value units per tick (3ds Max's internal time unit).
+      vt.in_tangents.push_back(Vec3(v[extra], v[extra + 1], v[extra + 2]) * per_second);
+      vt.out_tangents.push_back(Vec3(v[extra + 3], v[extra + 4], v[extra + 5]) * per_second);
+    }
+  }
+  if (vt.times_s.empty()) return false;
+  // Before a late first sample the node keeps its static value.
+  if (sampled && tr.ticks.front() > start_tick_ && vt.times_s.front() > seconds(start_tick_)) {
+    vt.times_s.insert(vt.times_s.begin(), seconds(start_tick_));
+    vt.values.insert(vt.values.begin(), is_scale ? nt.rest_scale : nt.rest_position);
+    if (is_scale) {
+      axis.times_s.insert(axis.times_s.begin(), seconds(start_tick_));
+      axis.values.insert(axis.values.begin(), nt.rest_scale_axis);
+    }
+  }
+  if (is_scale) {
+    nt.scale = std::move(vt);
+    const bool all_identity = std::all_of(axis.values.begin(), axis.values.end(),
+                                          [](const Quat& q) { return std::abs(q.w) > 1.f - 1e-7f; });
+    nt.scale_axis = all_identity ? QuatTrack{} : std::move(axis);
+    if (all_identity) nt.rest_scale_axis = Quat(1.f, 0.f, 0.f, 0.f);
+  } else {
+    nt.position = std::move(vt);
+  }
+  return true;
+}
+
+// CONTROL_ROT_* → nt.rotation: every sample / key is a delta on the previous
+// one, accumulated into absolute keys.
+bool AnimImporter::convert_rotation_track(const ase::Track& tr, std::size_t need, NodeTracks& nt) {
+  const Interp interp = interp_of(tr.controller);
+  const bool sampled = tr.controller == ase::Controller::kSampled;
   QuatTrack qt;
   qt.interp = interp == Interp::kBezier ? Interp::kLinear : interp;
   qt.step_s = sampled ? step_s_ : 0.f;
@@ -333,13 +349,13 @@ bool AnimImporter::convert_track(const ase::Track& tr, NodeTracks& nt) {
     bool finite = true;
     for (std::size_t j = 0; j < need; ++j) finite = finite && std::isfinite(v[j]);
     if (!finite) {
-      diags_.warning("anim.non-finite-key", key_loc(k), tr.block + ": key with a non-finite value dropped");
+      diags_.warning("anim.non-finite-key", key_loc(tr, k), tr.block + ": key with a non-finite value dropped");
       continue;
     }
     acc = glm::normalize(acc * quat_from_axis_angle(Vec3(v[0], v[1], v[2]), v[3]));
     if (!qt.times_s.empty() && tr.ticks[k] <= last_tick_) {
       // The delta still happened; the key's time is unusable.
-      diags_.warning("anim.key-order", key_loc(k),
+      diags_.warning("anim.key-order", key_loc(tr, k),
                      tr.block + ": key at tick " + std::to_string(tr.ticks[k]) + " is not after tick " +
                          std::to_string(last_tick_) + "; its rotation is folded into the previous key");
       qt.values.back() = acc;
@@ -348,7 +364,7 @@ bool AnimImporter::convert_track(const ase::Track& tr, NodeTracks& nt) {
     last_tick_ = tr.ticks[k];
     qt.times_s.push_back(seconds(tr.ticks[k]));
     qt.values.push_back(acc);
-    if (tr.controller == ase::Controller::kTcb) fill_tcb(qt.tcb, v + 4);
+    if (tr.controller == ase::Controller::kTcb) add_tcb(qt.tcb, v + 4);
   }
   if (qt.times_s.empty()) return false;
   if (sampled && tr.ticks.front() > start_tick_ && qt.times_s.front() > seconds(start_tick_)) {

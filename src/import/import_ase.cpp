@@ -28,17 +28,6 @@ constexpr double kSingularRelative = 1e-12;
 // Beyond this many distinct smoothing masks at one vertex the exact per-mask
 // sums would cost O(degree²); per-group sums are used instead.
 constexpr std::size_t kMaxExactMasks = 64;
-constexpr float kTinyLength2 = 1e-30f;
-
-
-bool finite3(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-
-bool finite_matrix(const Mat4& m) {
-  for (int c = 0; c < 4; ++c)
-    for (int r = 0; r < 4; ++r)
-      if (!std::isfinite(m[c][r])) return false;
-  return true;
-}
 
 // The inverse of a Max-convention matrix. A singular (or non-finite) matrix
 // gets the inverse of its translation alone, so that points stay finite.
@@ -47,23 +36,17 @@ DMat4 safe_inverse(const Mat4& m, bool* singular) {
   const double det = glm::determinant(glm::dmat3(d));
   const double scale = glm::length(glm::dvec3(d[0])) * glm::length(glm::dvec3(d[1])) *
                        glm::length(glm::dvec3(d[2]));
-  const bool bad = !finite_matrix(m) || !(std::abs(det) > kSingularRelative * scale) || scale == 0.0;
+  const bool bad = !is_finite(m) || !(std::abs(det) > kSingularRelative * scale) || scale == 0.0;
   if (singular) *singular = bad;
   if (!bad) return glm::inverse(d);
   DMat4 inv(1.0);
-  if (std::isfinite(m[3].x) && std::isfinite(m[3].y) && std::isfinite(m[3].z)) {
+  if (is_finite(Vec3(m[3]))) {
     inv[3] = DVec4(-glm::dvec3(d[3]), 1.0);
   }
   return inv;
 }
 
 Vec3 xform(const DMat4& m, const Vec3& p) { return Vec3(m * DVec4(glm::dvec3(p), 1.0)); }
-
-Vec3 safe_normalize(const Vec3& v, const Vec3& fallback) {
-  const float l2 = glm::dot(v, v);
-  if (!(l2 > kTinyLength2) || !std::isfinite(l2)) return fallback;
-  return v / std::sqrt(l2);
-}
 
 // Written entry index → list position. Files almost always write 0, 1, 2, ...
 // so the identity is checked first and the map is only built when needed.
@@ -120,7 +103,7 @@ void compute_smooth_normals(const NormalInput& in, const std::vector<std::uint8_
     const auto& v = m.faces[f].v;
     // Area-weighted: the unnormalised cross product.
     face_n[f] = glm::cross(lp[v[1]] - lp[v[0]], lp[v[2]] - lp[v[0]]) * in.det_sign;
-    if (!finite3(face_n[f])) face_n[f] = Vec3(0.f);
+    if (!is_finite(face_n[f])) face_n[f] = Vec3(0.f);
   }
   // Vertex → incident corners (CSR).
   std::vector<std::uint32_t> start(nv + 1, 0);
@@ -176,7 +159,7 @@ void compute_smooth_normals(const NormalInput& in, const std::vector<std::uint8_
       const std::uint32_t f = corners[c] / 3;
       if (!need_face[f]) continue;
       const std::uint32_t sm = m.faces[f].smoothing;
-      const Vec3 flat = safe_normalize(face_n[f], Vec3(0.f, 0.f, 1.f));
+      const Vec3 flat = normalize_or(face_n[f], Vec3(0.f, 0.f, 1.f));
       Vec3 s = face_n[f];
       if (sm != 0) {
         if (exact) {
@@ -187,7 +170,7 @@ void compute_smooth_normals(const NormalInput& in, const std::vector<std::uint8_
           for (std::uint32_t g = sm; g; g &= g - 1) s += group_sum[std::countr_zero(g)];
         }
       }
-      corner_n[corners[c]] = safe_normalize(s, flat);
+      corner_n[corners[c]] = normalize_or(s, flat);
     }
   }
 }
@@ -239,7 +222,7 @@ std::vector<Vec3> corner_normals(const NormalInput& in) {
           }
         }
         n[k] = fnrm.corner[pick];
-        if (!finite3(n[k]) || !(glm::dot(n[k], n[k]) > kTinyLength2)) bad = true;
+        if (!is_finite(n[k]) || !(glm::dot(n[k], n[k]) > kMinDirectionLength2)) bad = true;
       }
       if (bad) continue;
       for (int k = 0; k < 3; ++k) corner_n[f * 3 + k] = glm::normalize(n[k]);
@@ -282,7 +265,31 @@ class Importer {
   void resolve_hierarchy();
   void compute_transforms();
   void import_payloads();
+  // build_mesh and its steps, in order.
+  struct FaceGroups {
+    std::vector<std::int32_t> materials;    // one per submesh, ascending (kNone first)
+    std::vector<std::uint32_t> face_count;  // faces per submesh
+    std::vector<std::uint32_t> face_order;  // kept faces, submesh by submesh, file order inside
+  };
+  struct Corners {                          // per render vertex
+    std::vector<std::uint32_t> source;      // file vertex
+    std::vector<Vec3> normal;               // local space, Max convention
+    std::vector<std::uint32_t> tvert;       // per channel (r * channels + c), kNoIndex = none
+    std::vector<std::uint32_t> cvert;       // colour vertex (when the mesh has colours)
+    std::vector<std::uint32_t> rep_corner;  // the first face corner (f * 3 + k) that made it
+  };
   void build_mesh(const ase::Object& obj, std::int32_t node_index);
+  void assign_material(const ase::Object& obj, Node& node);
+  std::vector<std::uint8_t> check_faces(const ase::Object& obj, std::size_t& dropped);
+  std::vector<std::uint32_t> index_face_corners(const ase::Mesh& src, const IndexLookup& faces_by_index,
+                                                const std::vector<ase::IndexFace>& ifaces, std::size_t nverts,
+                                                const char* what, const std::string& list);
+  FaceGroups group_faces(const ase::Mesh& src, const Node& node, const std::vector<std::uint8_t>& face_ok,
+                         std::size_t dropped);
+  Corners weld_corners(const ase::Mesh& src, const std::vector<std::uint32_t>& face_order, const std::vector<Vec3>& cn,
+                       const std::vector<std::vector<std::uint32_t>>& tv, const std::vector<std::uint32_t>* cv,
+                       std::vector<std::uint32_t>& indices);
+  void fill_vertices(const ase::Mesh& src, const std::vector<Vec3>& lp, const Corners& rv, bool has_colors, Mesh& mesh);
   void build_snapshots(const ase::Object& obj, Node& node, Mesh& mesh, const DMat4& inv,
                        const std::vector<std::uint32_t>& rep_corner, float det_sign);
   void build_camera(const ase::Object& obj, std::int32_t node_index);
@@ -663,33 +670,25 @@ inline std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
 }
 inline std::uint32_t float_bits(float f) { return std::bit_cast<std::uint32_t>(f + 0.f); }  // -0 → +0
 
-void Importer::build_mesh(const ase::Object& obj, std::int32_t node_index) {
-  Node& node = scene_.nodes[static_cast<std::size_t>(node_index)];
-  if (obj.material_ref >= 0) {
-    if (static_cast<std::size_t>(obj.material_ref) < scene_.top_level_materials) {
-      node.material = obj.material_ref;
-    } else {
-      diags_.warning("scene.material-ref", obj.loc,
-                     "node " + show(obj.name) + ": MATERIAL_REF " + std::to_string(obj.material_ref) +
-                         " but the file has " + std::to_string(scene_.top_level_materials) +
-                         " materials; no material used");
-    }
+// MATERIAL_REF → Node::material (only top-level materials can be named).
+void Importer::assign_material(const ase::Object& obj, Node& node) {
+  if (obj.material_ref < 0) return;
+  if (static_cast<std::size_t>(obj.material_ref) < scene_.top_level_materials) {
+    node.material = obj.material_ref;
+    return;
   }
-  if (!obj.mesh) return;
+  diags_.warning("scene.material-ref", obj.loc,
+                 "node " + show(obj.name) + ": MATERIAL_REF " + std::to_string(obj.material_ref) +
+                     " but the file has " + std::to_string(scene_.top_level_materials) + " materials; no material used");
+}
+
+// Faces whose corners name missing vertices cannot be drawn: 0 in the result
+// (error at the face, one summary warning). `dropped` counts them.
+std::vector<std::uint8_t> Importer::check_faces(const ase::Object& obj, std::size_t& dropped) {
   const ase::Mesh& src = *obj.mesh;
-  const DMat4& inv = inv_world_[static_cast<std::size_t>(node_index)];
-  const float det_sign = det_sign_[static_cast<std::size_t>(node_index)];
-  const std::size_t nv = src.vertices.size();
-  const std::size_t nf = src.faces.size();
-  node.source_vertices = static_cast<std::uint32_t>(nv);
-  node.source_faces = static_cast<std::uint32_t>(nf);
-
-  std::vector<Vec3> lp(nv);
-  for (std::size_t i = 0; i < nv; ++i) lp[i] = xform(inv, src.vertices[i]);
-
-  // Faces whose corners name missing vertices cannot be drawn: dropped.
+  const std::size_t nv = src.vertices.size(), nf = src.faces.size();
   std::vector<std::uint8_t> face_ok(nf, 1);
-  std::size_t dropped = 0;
+  dropped = 0;
   for (std::size_t f = 0; f < nf; ++f) {
     const ase::Face& face = src.faces[f];
     for (std::uint32_t v : face.v) {
@@ -708,118 +707,110 @@ void Importer::build_mesh(const ase::Object& obj, std::int32_t node_index) {
                    "mesh of " + show(obj.name) + ": " + std::to_string(dropped) + " of " + std::to_string(nf) +
                        " faces dropped (vertex index out of range)");
   }
-  IndexLookup faces_by_index;
-  faces_by_index.build(src.faces, [](const ase::Face& f) { return static_cast<std::size_t>(f.index); });
+  return face_ok;
+}
 
-  // Per channel and for colours: the index face of each face (kNoIndex = none
-  // or invalid → that face's values are 0).
-  const std::size_t nch = src.channels.size();
-  auto map_index_faces = [&](const std::vector<ase::IndexFace>& ifaces, std::size_t nverts, const char* what,
-                             const std::string& list) {
-    std::vector<std::uint32_t> corner_idx(nf * 3, kNoIndex);
-    std::size_t unmatched = 0;
-    for (const ase::IndexFace& t : ifaces) {
-      const std::uint32_t f = faces_by_index.find(t.index);
-      if (f == kNoIndex) {
-        ++unmatched;
-        continue;
+// MESH_TFACELIST / MESH_CFACELIST: per face corner, the index into the
+// channel's (colour) vertex list, kNoIndex where no index face names the face
+// or an index is out of range (those corners get 0).
+std::vector<std::uint32_t> Importer::index_face_corners(const ase::Mesh& src, const IndexLookup& faces_by_index,
+                                                        const std::vector<ase::IndexFace>& ifaces, std::size_t nverts,
+                                                        const char* what, const std::string& list) {
+  std::vector<std::uint32_t> corner_idx(src.faces.size() * 3, kNoIndex);
+  std::size_t unmatched = 0;
+  for (const ase::IndexFace& t : ifaces) {
+    const std::uint32_t f = faces_by_index.find(t.index);
+    if (f == kNoIndex) {
+      ++unmatched;
+      continue;
+    }
+    bool ok = true;
+    for (std::uint32_t v : t.v) {
+      if (v >= nverts) {
+        diags_.error("scene.tface-index", t.loc,
+                     std::string(what) + " " + std::to_string(t.index) + " uses " + list + " entry " +
+                         std::to_string(v) + ", the list has " + std::to_string(nverts) +
+                         "; that face's values set to 0");
+        ok = false;
+        break;
       }
-      bool ok = true;
-      for (std::uint32_t v : t.v) {
-        if (v >= nverts) {
-          diags_.error("scene.tface-index", t.loc,
-                       std::string(what) + " " + std::to_string(t.index) + " uses " + list + " entry " +
-                           std::to_string(v) + ", the list has " + std::to_string(nverts) +
-                           "; that face's values set to 0");
-          ok = false;
-          break;
-        }
-      }
-      if (!ok) continue;
-      for (int k = 0; k < 3; ++k) corner_idx[f * 3 + k] = t.v[k];
     }
-    if (unmatched) {
-      diags_.warning("scene.tface-unmatched", src.loc,
-                     std::to_string(unmatched) + " " + what + " entries name no face; ignored");
-    }
-    return corner_idx;
-  };
-  std::vector<std::vector<std::uint32_t>> tv(nch);
-  for (std::size_t c = 0; c < nch; ++c) {
-    tv[c] = map_index_faces(src.channels[c].tfaces, src.channels[c].tverts.size(), "tface",
-                            "channel " + std::to_string(src.channels[c].channel) + " texture vertex");
+    if (!ok) continue;
+    for (int k = 0; k < 3; ++k) corner_idx[f * 3 + k] = t.v[k];
   }
-  const bool has_colors = !src.cverts.empty();
-  std::vector<std::uint32_t> cv;
-  if (has_colors) cv = map_index_faces(src.cfaces, src.cverts.size(), "cface", "vertex colour");
-
-  NormalInput nin;
-  nin.mesh = &src;
-  nin.local = &lp;
-  nin.face_ok = &face_ok;
-  nin.faces_by_index = &faces_by_index;
-  nin.det_sign = det_sign;
-  nin.diags = &diags_;
-  std::vector<Vec3> cn = corner_normals(nin);
-  // File normals of a mirrored node: no real file here shows which way they
-  // point, so trust the geometry: if they mostly disagree with the outward
-  // local normal, negate them.
-  if (det_sign < 0.f && src.has_normals) {
-    double agree = 0.0;
-    for (std::size_t f = 0; f < nf; ++f) {
-      if (!face_ok[f]) continue;
-      const auto& v = src.faces[f].v;
-      const Vec3 g = glm::cross(lp[v[1]] - lp[v[0]], lp[v[2]] - lp[v[0]]) * det_sign;
-      agree += glm::dot(g, cn[f * 3] + cn[f * 3 + 1] + cn[f * 3 + 2]);
-    }
-    if (agree < 0.0)
-      for (Vec3& n : cn) n = -n;
+  if (unmatched) {
+    diags_.warning("scene.tface-unmatched", src.loc,
+                   std::to_string(unmatched) + " " + what + " entries name no face; ignored");
   }
+  return corner_idx;
+}
 
-  // Triangles by material: the submesh of each kept face.
+// File normals of a mirrored node: no real file here shows which way they
+// point, so trust the geometry: if they mostly disagree with the outward local
+// normal, negate them.
+void orient_mirrored_normals(const ase::Mesh& src, const std::vector<Vec3>& lp, const std::vector<std::uint8_t>& face_ok,
+                             float det_sign, std::vector<Vec3>& cn) {
+  double agree = 0.0;
+  for (std::size_t f = 0; f < src.faces.size(); ++f) {
+    if (!face_ok[f]) continue;
+    const auto& v = src.faces[f].v;
+    const Vec3 g = glm::cross(lp[v[1]] - lp[v[0]], lp[v[2]] - lp[v[0]]) * det_sign;
+    agree += glm::dot(g, cn[f * 3] + cn[f * 3 + 1] + cn[f * 3 + 2]);
+  }
+  if (agree < 0.0)
+    for (Vec3& n : cn) n = -n;
+}
+
+// Triangles by material: the submesh of each kept face (sorted by Scene
+// material index, kNone first) and the faces in submesh order.
+Importer::FaceGroups Importer::group_faces(const ase::Mesh& src, const Node& node,
+                                           const std::vector<std::uint8_t>& face_ok, std::size_t dropped) {
+  const std::size_t nf = src.faces.size();
   std::vector<std::int32_t> face_material(nf, kNone);
   for (std::size_t f = 0; f < nf; ++f) {
     if (face_ok[f] && node.material != kNone) face_material[f] = leaf_material(node.material, src.faces[f].mtlid, src.faces[f].loc);
   }
-  std::vector<std::int32_t> mats;
+  FaceGroups g;
   for (std::size_t f = 0; f < nf; ++f)
-    if (face_ok[f]) mats.push_back(face_material[f]);
-  std::sort(mats.begin(), mats.end());
-  mats.erase(std::unique(mats.begin(), mats.end()), mats.end());
-  std::vector<std::uint32_t> face_order;
-  face_order.reserve(nf - dropped);
-  std::vector<std::uint32_t> sub_count(mats.size(), 0);
-  {
-    // Counting sort keeps file order inside each submesh.
-    std::vector<std::uint32_t> slot(nf, 0);
-    for (std::size_t f = 0; f < nf; ++f) {
-      if (!face_ok[f]) continue;
-      slot[f] = static_cast<std::uint32_t>(std::lower_bound(mats.begin(), mats.end(), face_material[f]) - mats.begin());
-      ++sub_count[slot[f]];
-    }
-    std::vector<std::uint32_t> pos(mats.size(), 0);
-    for (std::size_t s = 1; s < mats.size(); ++s) pos[s] = pos[s - 1] + sub_count[s - 1];
-    face_order.resize(nf - dropped);
-    for (std::size_t f = 0; f < nf; ++f)
-      if (face_ok[f]) face_order[pos[slot[f]]++] = static_cast<std::uint32_t>(f);
+    if (face_ok[f]) g.materials.push_back(face_material[f]);
+  std::sort(g.materials.begin(), g.materials.end());
+  g.materials.erase(std::unique(g.materials.begin(), g.materials.end()), g.materials.end());
+  g.face_count.assign(g.materials.size(), 0);
+  // Counting sort keeps file order inside each submesh.
+  std::vector<std::uint32_t> slot(nf, 0);
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (!face_ok[f]) continue;
+    slot[f] = static_cast<std::uint32_t>(std::lower_bound(g.materials.begin(), g.materials.end(), face_material[f]) -
+                                         g.materials.begin());
+    ++g.face_count[slot[f]];
   }
+  std::vector<std::uint32_t> pos(g.materials.size(), 0);
+  for (std::size_t k = 1; k < g.materials.size(); ++k) pos[k] = pos[k - 1] + g.face_count[k - 1];
+  g.face_order.resize(nf - dropped);
+  for (std::size_t f = 0; f < nf; ++f)
+    if (face_ok[f]) g.face_order[pos[slot[f]]++] = static_cast<std::uint32_t>(f);
+  return g;
+}
 
-  // One render vertex per distinct (vertex, normal, tvert per channel, cvert).
-  Mesh mesh;
-  mesh.source_vertices = static_cast<std::uint32_t>(nv);
-  mesh.source_faces = static_cast<std::uint32_t>(nf);
+// One render vertex per distinct (vertex, normal, tvert per channel, cvert),
+// found with an open-addressing hash; mesh.indices gets the triangles in
+// `face_order`, rewound for axes that flip handedness.
+Importer::Corners Importer::weld_corners(const ase::Mesh& src, const std::vector<std::uint32_t>& face_order,
+                                         const std::vector<Vec3>& cn, const std::vector<std::vector<std::uint32_t>>& tv,
+                                         const std::vector<std::uint32_t>* cv, std::vector<std::uint32_t>& indices) {
+  const std::size_t nch = tv.size();
+  const bool has_colors = cv != nullptr;
   const std::size_t ncorners = face_order.size() * 3;
   std::size_t table_size = 16;
   while (table_size < ncorners * 2) table_size <<= 1;
   std::vector<std::uint32_t> table(table_size, kNoIndex);
-  std::vector<std::uint32_t> rv_src, rv_cv, rv_tv, rep_corner;
-  std::vector<Vec3> rv_n;
-  rv_src.reserve(ncorners / 2 + 4);
-  rv_n.reserve(ncorners / 2 + 4);
-  rep_corner.reserve(ncorners / 2 + 4);
-  if (has_colors) rv_cv.reserve(ncorners / 2 + 4);
-  rv_tv.reserve((ncorners / 2 + 4) * nch);
-  mesh.indices.reserve(ncorners);
+  Corners out;
+  out.source.reserve(ncorners / 2 + 4);
+  out.normal.reserve(ncorners / 2 + 4);
+  out.rep_corner.reserve(ncorners / 2 + 4);
+  if (has_colors) out.cvert.reserve(ncorners / 2 + 4);
+  out.tvert.reserve((ncorners / 2 + 4) * nch);
+  indices.reserve(ncorners);
   const bool flip = axes_flip_winding(opt_.axes);
   static constexpr int kOrder[2][3] = {{0, 1, 2}, {0, 2, 1}};
   const int* order = kOrder[flip ? 1 : 0];
@@ -828,7 +819,7 @@ void Importer::build_mesh(const ase::Object& obj, std::int32_t node_index) {
       const std::uint32_t c = f * 3 + static_cast<std::uint32_t>(order[kk]);
       const std::uint32_t v = src.faces[f].v[order[kk]];
       const Vec3& n = cn[c];
-      const std::uint32_t col = has_colors ? cv[c] : kNoIndex;
+      const std::uint32_t col = has_colors ? (*cv)[c] : kNoIndex;
       std::uint64_t h = mix(v, float_bits(n.x));
       h = mix(h, float_bits(n.y));
       h = mix(h, float_bits(n.z));
@@ -838,10 +829,10 @@ void Importer::build_mesh(const ase::Object& obj, std::int32_t node_index) {
       std::uint32_t found = kNoIndex;
       while (table[slot] != kNoIndex) {
         const std::uint32_t r = table[slot];
-        bool same = rv_src[r] == v && float_bits(rv_n[r].x) == float_bits(n.x) &&
-                    float_bits(rv_n[r].y) == float_bits(n.y) && float_bits(rv_n[r].z) == float_bits(n.z) &&
-                    (!has_colors || rv_cv[r] == col);
-        for (std::size_t ch = 0; same && ch < nch; ++ch) same = rv_tv[r * nch + ch] == tv[ch][c];
+        bool same = out.source[r] == v && float_bits(out.normal[r].x) == float_bits(n.x) &&
+                    float_bits(out.normal[r].y) == float_bits(n.y) && float_bits(out.normal[r].z) == float_bits(n.z) &&
+                    (!has_colors || out.cvert[r] == col);
+        for (std::size_t ch = 0; same && ch < nch; ++ch) same = out.tvert[r * nch + ch] == tv[ch][c];
         if (same) {
           found = r;
           break;
@@ -849,28 +840,34 @@ void Importer::build_mesh(const ase::Object& obj, std::int32_t node_index) {
         slot = (slot + 1) & (table_size - 1);
       }
       if (found == kNoIndex) {
-        found = static_cast<std::uint32_t>(rv_src.size());
+        found = static_cast<std::uint32_t>(out.source.size());
         table[slot] = found;
-        rv_src.push_back(v);
-        rv_n.push_back(n);
-        rep_corner.push_back(c);
-        if (has_colors) rv_cv.push_back(col);
-        for (std::size_t ch = 0; ch < nch; ++ch) rv_tv.push_back(tv[ch][c]);
+        out.source.push_back(v);
+        out.normal.push_back(n);
+        out.rep_corner.push_back(c);
+        if (has_colors) out.cvert.push_back(col);
+        for (std::size_t ch = 0; ch < nch; ++ch) out.tvert.push_back(tv[ch][c]);
       }
-      mesh.indices.push_back(found);
+      indices.push_back(found);
     }
   }
-  std::vector<std::uint32_t>().swap(table);
+  return out;
+}
 
-  const std::size_t nr = rv_src.size();
+// The render vertices' attributes in Scene::axes: positions (local space),
+// normals, UVs per channel (0 where a corner has none), colours.
+void Importer::fill_vertices(const ase::Mesh& src, const std::vector<Vec3>& lp, const Corners& rv, bool has_colors,
+                             Mesh& mesh) {
+  const std::size_t nr = rv.source.size();
+  const std::size_t nch = src.channels.size();
   const Axes axes = opt_.axes;
   mesh.positions.resize(nr);
   mesh.normals.resize(nr);
   for (std::size_t r = 0; r < nr; ++r) {
-    mesh.positions[r] = convert_point(axes, lp[rv_src[r]]);
-    mesh.normals[r] = convert_point(axes, rv_n[r]);
+    mesh.positions[r] = convert_point(axes, lp[rv.source[r]]);
+    mesh.normals[r] = convert_point(axes, rv.normal[r]);
     const Vec3& p = mesh.positions[r];
-    if (finite3(p)) mesh.bounds.add(p);
+    if (is_finite(p)) mesh.bounds.add(p);
   }
   mesh.uvs.resize(nch);
   for (std::size_t ch = 0; ch < nch; ++ch) {
@@ -878,7 +875,7 @@ void Importer::build_mesh(const ase::Object& obj, std::int32_t node_index) {
     std::vector<Vec2>& uv = mesh.uvs[ch];
     uv.resize(nr);
     for (std::size_t r = 0; r < nr; ++r) {
-      const std::uint32_t t = rv_tv[r * nch + ch];
+      const std::uint32_t t = rv.tvert[r * nch + ch];
       const Vec2 raw = t == kNoIndex ? Vec2(0.f) : Vec2(tverts[t].x, tverts[t].y);
       uv[r] = convert_uv(axes, raw);
     }
@@ -886,17 +883,66 @@ void Importer::build_mesh(const ase::Object& obj, std::int32_t node_index) {
   if (has_colors) {
     mesh.colors.resize(nr);
     for (std::size_t r = 0; r < nr; ++r) {
-      const std::uint32_t t = rv_cv[r];
+      const std::uint32_t t = rv.cvert[r];
       mesh.colors[r] = t == kNoIndex ? Vec4(0.f, 0.f, 0.f, 1.f) : Vec4(src.cverts[t], 1.f);
     }
   }
-  std::uint32_t first = 0;
-  for (std::size_t s = 0; s < mats.size(); ++s) {
-    mesh.submeshes.push_back(Submesh{mats[s], first * 3, sub_count[s] * 3});
-    first += sub_count[s];
+}
+
+// GEOMOBJECT → the node's material and its Mesh: vertices into local space,
+// bad faces dropped, corner normals, faces grouped by material, corners welded.
+void Importer::build_mesh(const ase::Object& obj, std::int32_t node_index) {
+  Node& node = scene_.nodes[static_cast<std::size_t>(node_index)];
+  assign_material(obj, node);
+  if (!obj.mesh) return;
+  const ase::Mesh& src = *obj.mesh;
+  const DMat4& inv = inv_world_[static_cast<std::size_t>(node_index)];
+  const float det_sign = det_sign_[static_cast<std::size_t>(node_index)];
+  const std::size_t nv = src.vertices.size();
+  const std::size_t nf = src.faces.size();
+  node.source_vertices = static_cast<std::uint32_t>(nv);
+  node.source_faces = static_cast<std::uint32_t>(nf);
+
+  std::vector<Vec3> lp(nv);
+  for (std::size_t i = 0; i < nv; ++i) lp[i] = xform(inv, src.vertices[i]);
+  std::size_t dropped = 0;
+  const std::vector<std::uint8_t> face_ok = check_faces(obj, dropped);
+  IndexLookup faces_by_index;
+  faces_by_index.build(src.faces, [](const ase::Face& f) { return static_cast<std::size_t>(f.index); });
+
+  const std::size_t nch = src.channels.size();
+  std::vector<std::vector<std::uint32_t>> tv(nch);
+  for (std::size_t c = 0; c < nch; ++c) {
+    tv[c] = index_face_corners(src, faces_by_index, src.channels[c].tfaces, src.channels[c].tverts.size(), "tface",
+                               "channel " + std::to_string(src.channels[c].channel) + " texture vertex");
   }
-  mesh.source_vertex = std::move(rv_src);
-  if (!obj.mesh_animation.empty()) build_snapshots(obj, node, mesh, inv, rep_corner, det_sign);
+  const bool has_colors = !src.cverts.empty();
+  std::vector<std::uint32_t> cv;
+  if (has_colors) cv = index_face_corners(src, faces_by_index, src.cfaces, src.cverts.size(), "cface", "vertex colour");
+
+  NormalInput nin;
+  nin.mesh = &src;
+  nin.local = &lp;
+  nin.face_ok = &face_ok;
+  nin.faces_by_index = &faces_by_index;
+  nin.det_sign = det_sign;
+  nin.diags = &diags_;
+  std::vector<Vec3> cn = corner_normals(nin);
+  if (det_sign < 0.f && src.has_normals) orient_mirrored_normals(src, lp, face_ok, det_sign, cn);
+
+  const FaceGroups groups = group_faces(src, node, face_ok, dropped);
+  Mesh mesh;
+  mesh.source_vertices = static_cast<std::uint32_t>(nv);
+  mesh.source_faces = static_cast<std::uint32_t>(nf);
+  Corners rv = weld_corners(src, groups.face_order, cn, tv, has_colors ? &cv : nullptr, mesh.indices);
+  fill_vertices(src, lp, rv, has_colors, mesh);
+  std::uint32_t first = 0;
+  for (std::size_t k = 0; k < groups.materials.size(); ++k) {
+    mesh.submeshes.push_back(Submesh{groups.materials[k], first * 3, groups.face_count[k] * 3});
+    first += groups.face_count[k];
+  }
+  mesh.source_vertex = std::move(rv.source);
+  if (!obj.mesh_animation.empty()) build_snapshots(obj, node, mesh, inv, rv.rep_corner, det_sign);
   node.mesh = static_cast<std::int32_t>(scene_.meshes.size());
   scene_.meshes.push_back(std::move(mesh));
 }
@@ -1002,7 +1048,7 @@ void Importer::build_helper(const ase::Object& obj, std::int32_t node_index) {
     for (int i = 0; i < 8; ++i) {
       const Vec3 corner((i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z);
       const Vec3 p = convert_point(scene_.axes, xform(inv, corner));
-      if (finite3(p)) h.bounds.add(p);
+      if (is_finite(p)) h.bounds.add(p);
     }
   }
   scene_.nodes[static_cast<std::size_t>(node_index)].helper = static_cast<std::int32_t>(scene_.helpers.size());
