@@ -9,7 +9,13 @@
 // the .mtl (Kd, Ka, Ks, Ns, d, Ke, illum, map_Kd, map_Ks, map_d, map_bump ...)
 // with texture maps copied next to the output under sanitised names: only
 // TextureMap::resolved files, read through `read_file`, bytes unchanged.
-// Errors: never throws; lost data is listed in `warnings`.
+// Errors: never throws. Problems are diagnostics with codes, as the importers
+// report them, in ExportResult::diagnostics (no file position: they are about
+// Scene data), each distinct message once:
+//   error   "obj.pose"         the pose cannot be evaluated (ok = false, no files);
+//   warning "obj.map-kind"     a resolved map whose kind has no MTL key: not exported;
+//   warning "obj.texture-read" a resolved texture that read_file cannot read: not exported;
+//   warning "obj.skin"         a skin that cannot be applied: the rest mesh is written.
 // Thread safety: reentrant.
 #pragma once
 
@@ -17,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "asekit/core/diagnostics.h"
 #include "asekit/scene/scene.h"
 
 namespace asekit::obj {
@@ -38,8 +45,11 @@ struct OutputFile {
 
 struct ExportResult {
   bool ok = false;
-  std::string error;
   std::vector<OutputFile> files;
+  Diagnostics diagnostics;  // codes "obj.*" (above)
+  // The same messages as text, for callers that print them without a code:
+  // the error diagnostic's message (empty when ok) and each warning's.
+  std::string error;
   std::vector<std::string> warnings;
 };
 
