@@ -49,8 +49,8 @@ Mat4 convert_matrix(Axes a, const Mat4& m) {
   if (a == Axes::kMax) return m;
   // Row-vector M' = C⁻¹ · M · C. In glm's column-vector storage of the same
   // numbers that is  C_glm · M_glm · C_glm⁻¹  (rows ↔ columns swap the order).
-  // For D3D, C is its own inverse and this is exactly the lecture's "swap rows
-  // 2 and 3, then columns 2 and 3".
+  // For D3D, C is its own inverse and this is exactly "swap rows 2 and 3, then
+  // columns 2 and 3" of the 4x4.
   // C is a signed permutation, so its inverse is its transpose: no glm::inverse
   // per call (this runs once per animated node per pose).
   static const Mat4 kC[2] = {axes_basis(Axes::kD3D), axes_basis(Axes::kGL)};

@@ -1,9 +1,10 @@
 // asekit/core/axes.h — the one place where coordinate conventions change.
 //
 //   kMax: the file's own (3ds Max): right-handed, Z up, row vectors.
-//   kD3D: the lecture's Direct3D conversion: left-handed, Y up. Positions
-//         (x, z, y); triangles (a, c, b); UV (u, 1 − v); TM rows 2↔3 then
-//         columns 2↔3 (i.e. M' = C · M · C with C the y/z swap).
+//   kD3D: Direct3D's convention, reached from Max by swapping Y and Z:
+//         left-handed, Y up, row vectors. Positions (x, z, y); triangles
+//         (a, c, b); UV (u, 1 − v); TM rows 2↔3 then columns 2↔3 (i.e.
+//         M' = C · M · C with C the y/z swap).
 //   kGL:  right-handed, Y up (OpenGL, glTF): (x, y, z) → (x, z, −y), a proper
 //         rotation, so winding is unchanged; M' = C⁻¹ · M · C (row-vector terms).
 //         UV (u, 1 − v) as for D3D (image origin at the top).

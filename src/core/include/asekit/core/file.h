@@ -33,7 +33,7 @@ class FileBytes {
   // Opens and maps `path`. On failure (including a path that is not a regular
   // file) returns false and sets *error to a human-readable reason.
   bool open(const std::string& path, std::string* error);
-  // Wraps bytes already in memory (tests, fuzzing). The FileBytes owns a copy.
+  // Wraps bytes already in memory (decoded data, fuzz inputs). The FileBytes owns a copy.
   static FileBytes from_memory(std::string_view bytes);
 
   std::string_view view() const { return {data_, size_}; }

@@ -157,6 +157,14 @@ inline Mat4 compose_local(const Vec3& position, const Quat& rotation, const Vec3
 // the frame closest to `prefer_axis` (pass the previous key's axis for a
 // continuous track). `residual` is the largest absolute difference between the
 // input's upper 3x3 and the recomposed one (rounding only, or a zero scale).
+// Degenerate axes (core/math.h polar_decompose): a scale factor at or below
+// 1e-12 of the largest counts as zero, and the rotation's columns along such
+// axes are completed to a proper orthonormal basis from the kept ones — one
+// kept column a: b = normalize(a × h), h = X unless |a.x| ≥ 0.9 (then Y), and
+// a × b; two kept: the later one made orthogonal to the earlier (Gram–Schmidt),
+// the third their cross product; none: identity. Non-finite input gives the
+// identity parts. The importers (rest values, X matrix keys, glTF matrix
+// nodes) and the pose job all decompose with this function.
 struct TransformParts {
   Vec3 position{0.f};
   Quat rotation{1.f, 0.f, 0.f, 0.f};
