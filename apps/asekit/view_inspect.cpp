@@ -19,6 +19,7 @@
 #include "asekit/anim/pose.h"
 #include "asekit/render/picking.h"
 #include "view_app.h"
+#include "view_character.h"
 
 namespace asekit::view {
 
@@ -111,6 +112,7 @@ render::ScreenRect Viewer::free_viewport() const {
     r.y1 = h - kTimelineHeight - (show_curves_ ? curves_height_ : 0.f);
   }
   if (show_loop_match_) r.x1 = std::max(r.x0 + 1.f, w - kLoopPanelWidth);
+  if (show_panels_ && character_) r.x1 = std::max(r.x0 + 1.f, std::min(r.x1, w - kCharacterPanelWidth));
   r.y1 = std::max(r.y0 + 1.f, r.y1);
   return r;
 }
@@ -124,7 +126,7 @@ void Viewer::apply_frame_request() {
   if (!frame_pending_) return;
   frame_pending_ = false;
   Bounds b;
-  if (model_) b = model_->bounds;
+  if (model_) b = crowd_ ? crowd_->box : model_->bounds;
   if (model_ && frame_node_ != kNone) {
     Bounds nb = render::node_bounds(*model_->scene, model_->instance->worlds(), frame_node_);
     if (!nb.empty()) {

@@ -10,7 +10,7 @@
 
 #include "asekit/anim/pose.h"
 #include "asekit/anim/skinning.h"
-#include "asekit/scene/load.h"
+#include "asekit/import/load.h"
 #include "asekit/scene/reorient.h"
 #include "test_paths.h"
 

@@ -35,7 +35,7 @@ function(asekit_link_probe target own_header)
   endforeach()
 endfunction()
 
-asekit_link_probe(asekit_scene asekit/scene/scene.h)
+asekit_link_probe(asekit_import asekit/scene/scene.h)
 asekit_link_probe(asekit_anim asekit/anim/animator.h)
 asekit_link_probe(asekit_obj asekit/obj/export.h)
 asekit_link_probe(asekit_render asekit/render/renderer.h)

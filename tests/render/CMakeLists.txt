@@ -26,7 +26,7 @@ endif()
 
 # Camera math and the framing rule over the corpus (no GL context needed).
 add_executable(test_camera test_camera.cpp)
-target_link_libraries(test_camera PRIVATE asekit_render asekit_scene asekit_anim GTest::gtest GTest::gtest_main)
+target_link_libraries(test_camera PRIVATE asekit_render asekit_import asekit_anim GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_camera PRIVATE
   ASEKIT_CORPUS_DIR="${ASEKIT_CORPUS_DIR}"
   ASEKIT_FIXTURES_DIR="${CMAKE_SOURCE_DIR}/tests/fixtures"

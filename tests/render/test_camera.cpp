@@ -16,7 +16,7 @@
 #include "asekit/anim/pose.h"
 #include "asekit/render/camera.h"
 #include "asekit/render/picking.h"
-#include "asekit/scene/load.h"
+#include "asekit/import/load.h"
 #include "test_paths.h"
 
 using namespace asekit;

@@ -27,7 +27,7 @@
 #include "asekit/anim/pose.h"
 #include "asekit/render/offline.h"
 #include "asekit/render/testing.h"
-#include "asekit/scene/load.h"
+#include "asekit/import/load.h"
 #include "golden.h"
 #include "test_paths.h"
 
