@@ -1,3 +1,3 @@
 asekit_module(asekit_core
-  SOURCES diagnostics.cpp file.cpp text.cpp axes.cpp math.cpp
+  SOURCES diagnostics.cpp file.cpp text.cpp axes.cpp math.cpp path.cpp
   DEPS glm::glm)

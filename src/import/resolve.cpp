@@ -7,6 +7,7 @@
 #include <string_view>
 #include <system_error>
 
+#include "asekit/core/path.h"
 #include "asekit/core/text.h"
 
 namespace asekit {
@@ -85,31 +86,6 @@ std::string find_below(const fs::path& base, const std::vector<std::string>& par
 }
 
 }  // namespace
-
-namespace {
-
-// `canon` (canonical) lies strictly below the canonical path of one of `folders`,
-// component-wise, so "/a/model" does not admit "/a/model2/x".
-bool below_any(const fs::path& canon, const std::vector<std::string>& folders) {
-  std::error_code ec;
-  for (const std::string& folder : folders) {
-    if (folder.empty()) continue;
-    const fs::path dir = fs::canonical(folder, ec);
-    if (ec) continue;
-    auto [d, f] = std::mismatch(dir.begin(), dir.end(), canon.begin(), canon.end());
-    if (d == dir.end() && f != canon.end()) return true;
-  }
-  return false;
-}
-
-}  // namespace
-
-bool inside_folders(const std::string& file, const std::vector<std::string>& folders) {
-  std::error_code ec;
-  const fs::path canon = fs::canonical(file, ec);
-  if (ec || !fs::is_regular_file(canon, ec)) return false;
-  return below_any(canon, folders);
-}
 
 std::string resolve_texture(const std::string& written_path, const std::string& model_dir,
                             const std::vector<std::string>& search_dirs, std::string* refused) {

@@ -16,11 +16,8 @@
 // result = not found; `refused` (optional) then receives the first candidate
 // that existed but led outside (for a diagnostic).
 //
-// inside_folders() is the one containment check for every file a model names
-// (ASE / X textures, glTF buffers and images): true when `file` is a regular
-// file whose canonical path (every symlink, of the file or of a folder on the
-// way, resolved) lies below the canonical path of one of `folders`. A path or
-// folder that cannot be resolved admits nothing; empty folders are ignored.
+// inside_folders() (asekit/core/path.h, included here) is the one containment
+// check for every file a model names.
 // Components match case-insensitively: ASCII always, other UTF-8 letters with
 // core/text.h fold_case() ("É" = "é"); bytes that are not UTF-8 must match as
 // they are.
@@ -37,14 +34,13 @@
 #include <string>
 #include <vector>
 
+#include "asekit/core/path.h"
 #include "asekit/scene/scene.h"
 
 namespace asekit {
 
 std::string resolve_texture(const std::string& written_path, const std::string& model_dir,
                             const std::vector<std::string>& search_dirs, std::string* refused = nullptr);
-
-bool inside_folders(const std::string& file, const std::vector<std::string>& folders);
 
 // The canonical path of the regular file a document names by the RELATIVE path
 // `written` (separators '/' or '\\'), looked up relative to `base_dir`, then to each
