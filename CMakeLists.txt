@@ -53,8 +53,8 @@ add_subdirectory(apps/asekit)
 # asekit::asekit — the whole library for users of the installed package.
 add_library(asekit INTERFACE)
 add_library(asekit::asekit ALIAS asekit)
-target_link_libraries(asekit INTERFACE asekit_core asekit_text asekit_ase asekit_x asekit_scene asekit_import asekit_anim asekit_character asekit_image
-                      asekit_gltf asekit_obj)
+target_link_libraries(asekit INTERFACE asekit_core asekit_text asekit_ase asekit_x asekit_scene asekit_gltf_doc asekit_import asekit_anim asekit_character asekit_image
+                      asekit_gltf asekit_gltf_character asekit_obj)
 if(TARGET asekit_render)
   target_link_libraries(asekit INTERFACE asekit_render)
 endif()
@@ -71,7 +71,7 @@ if(ASEKIT_BUILD_FUZZ)
 endif()
 
 # Install: bin/asekit, headers, and a CMake package (find_package(asekit)).
-install(TARGETS asekit asekit_core asekit_text asekit_ase asekit_x asekit_scene asekit_import asekit_anim asekit_character asekit_image asekit_gltf asekit_obj
+install(TARGETS asekit asekit_core asekit_text asekit_ase asekit_x asekit_scene asekit_gltf_doc asekit_import asekit_anim asekit_character asekit_image asekit_gltf asekit_gltf_character asekit_obj
         EXPORT asekitTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

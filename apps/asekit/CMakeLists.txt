@@ -1,7 +1,7 @@
 add_executable(asekit_cli main.cpp cli_common.cpp cli_pose.cpp cmd_info.cpp cmd_mesh.cpp cmd_sample.cpp cmd_convert.cpp
                cmd_character.cpp cmd_events.cpp)
 set_target_properties(asekit_cli PROPERTIES OUTPUT_NAME asekit)
-target_link_libraries(asekit_cli PRIVATE asekit_core asekit_text asekit_ase asekit_scene asekit_import asekit_anim asekit_character asekit_gltf asekit_obj
+target_link_libraries(asekit_cli PRIVATE asekit_core asekit_text asekit_ase asekit_scene asekit_import asekit_anim asekit_character asekit_gltf asekit_gltf_character asekit_obj
                       fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(asekit_cli PRIVATE ASEKIT_VERSION="${PROJECT_VERSION}")
 asekit_warnings(asekit_cli)

@@ -8,5 +8,7 @@ asekit_test(test_gltf_roundtrip SOURCES test_gltf_roundtrip.cpp test_gltf_encodi
   DEPS asekit_gltf asekit_import asekit_anim nlohmann_json::nlohmann_json)
 # Character → glTF → Scene, with the validator (docs/gltf.md "Characters").
 asekit_test(test_gltf_character SOURCES test_gltf_character.cpp
-  DEPS asekit_gltf asekit_character asekit_import asekit_anim nlohmann_json::nlohmann_json)
+  DEPS asekit_gltf_character asekit_character asekit_import asekit_anim nlohmann_json::nlohmann_json)
 target_compile_definitions(test_gltf_character PRIVATE ASEKIT_NODE_MODULES="${CMAKE_BINARY_DIR}/node/node_modules")
+# The document reader and buffer writer alone (asekit_gltf_doc).
+asekit_test(test_gltf_reader SOURCES test_gltf_reader.cpp DEPS asekit_gltf_doc)
