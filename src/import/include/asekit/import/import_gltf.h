@@ -1,14 +1,16 @@
 // asekit/import/import_gltf.h — glTF 2.0 (.gltf + buffers, or .glb) → Scene.
 //
-// The glTF "document" is the JSON (read with nlohmann-json) plus its buffers;
-// this importer is the only code that knows both it and the Scene. It reads
+// The bytes are read by gltf::Reader (asekit/gltf/reader.h) into a
+// gltf::Document (the JSON plus its buffers, every view and accessor checked);
+// this importer maps that document to the Scene and is the only code that
+// knows both. It reads
 // any valid glTF 2.0 file, and reads asekit's own exports back to the Scene
 // they came from (docs/gltf.md "Reading glTF").
 //
 // What it does:
 //   - buffers: the GLB BIN chunk, data: URIs (base64), or files next to the
 //     model (relative URIs only, percent-decoded, never outside the model's
-//     folder — the same rule as asekit/import/resolve.h); every accessor and
+//     folder — the containment check of asekit/core/path.h); every accessor and
 //     bufferView is checked against the bytes present before it is read
 //     (offset, stride, count · element size, sparse indices); a bad one is an
 //     error at its JSON path and the primitive / channel using it is dropped;
@@ -64,6 +66,11 @@
 //     interval (exact at the keys and at the interval midpoints); tracks
 //     are stored in the Max convention as asekit/scene/animation.h requires
 //     (to_max_* of asekit/core/axes.h);
+//   - a character export's extras (docs/gltf.md "Characters"): each
+//     animation's loop / speed / events → Clip::loop, speed, events (and the
+//     whole as Clip::extras_json); nodes with extras.asekit_attachment /
+//     asekit_hit_volume → Node::role (+ role_json); the scene's extras →
+//     Scene::extras_json; a malformed entry is dropped ("gltf.clip-extras");
 //   - TimeInfo from asset.extras.asekit when present, else 30 fps and the
 //     animations' length.
 // The result is in ImportOptions::axes (kGL is glTF's own and needs no change).
