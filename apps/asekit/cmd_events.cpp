@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "cli_common.h"
 
@@ -41,6 +42,24 @@ struct Fired {
   double time_s, clip_time_s;
   std::uint32_t id;
 };
+
+// Event `id` of view `clip`: the character's, or the model's own
+// (Clip::events, e.g. a character's GLB read back); none when it has neither.
+struct EventText {
+  std::string name, bone, data_json;
+};
+std::optional<EventText> event_text(const LoadedInput& m, std::size_t clip, std::uint32_t id) {
+  if (m.character) {
+    const character::Event& e = m.character->event(clip, id);
+    return EventText{e.name, e.bone, e.data_json};
+  }
+  const anim::ClipView& v = m.clips->clips()[clip];
+  const auto& clips = m.scene->animation.clips;
+  if (v.source != 0 || v.source_clip < 0 || static_cast<std::size_t>(v.source_clip) >= clips.size()) return std::nullopt;
+  const std::vector<ClipEvent>& events = clips[static_cast<std::size_t>(v.source_clip)].events;
+  if (id >= events.size()) return std::nullopt;
+  return EventText{events[id].name, events[id].bone, events[id].data_json};
+}
 
 std::vector<Fired> play(const anim::ClipView& v, const EventsArgs& a) {
   std::vector<Fired> out;
@@ -89,7 +108,7 @@ int run_events(const EventsArgs& a) {
   const std::vector<Fired> fired = play(v, a);
   nlohmann::json arr = nlohmann::json::array();
   for (const Fired& f : fired) {
-    const character::Event* e = m.character ? &m.character->event(c, f.id) : nullptr;
+    const std::optional<EventText> e = event_text(m, c, f.id);
     const std::string name = e ? e->name : fmt::format("event{}", f.id);
     if (!a.json) {
       fmt::print("{:.6f} {:.6f} {}{}{}\n", f.time_s, f.clip_time_s, printable(name),

@@ -100,6 +100,9 @@ std::shared_ptr<const ClipSet> ClipSet::from_scene(std::shared_ptr<const Scene> 
     v.source_clip = static_cast<std::int32_t>(i);
     v.start_s = clips[i].start_s;
     v.end_s = clips[i].end_s;
+    v.loop = clips[i].loop;
+    v.speed = clips[i].speed;
+    for (const ClipEvent& e : clips[i].events) v.event_times_s.push_back(e.time_s);
     views.push_back(std::move(v));
   }
   if (views.empty()) {

@@ -140,6 +140,44 @@ try:
     rc, out, _ = run('events', ev_file, '--texture-dir', SAMPLES, '--clip', 'nope', '--from', '0', '--to', '1')
     check('events: unknown clip is a usage error', rc == 2)
 
+    # Read-back (issue 13): `events` on the character's GLB prints what it
+    # prints on the character file, text and JSON, for a looping clip at speed
+    # 1.5 (events at both ends) and a Tiny clip with a bone and data.
+    glb = os.path.join(tmp, 'ev.glb')
+    rc, _, err = run('convert', ev_file, '--texture-dir', SAMPLES, '-o', glb)
+    check('convert of the events character', rc == 0, err)
+    same = rc == 0
+    detail = ''
+    for args in (['--from', '0', '--to', '3.7', '--step', '0.1'], ['--from', '0.2', '--to', '5', '--step', '2.5'],
+                 ['--from', '0', '--to', '2', '--json']):
+        a = run('events', ev_file, '--texture-dir', SAMPLES, '--clip', 'c', *args)
+        b = run('events', glb, '--clip', 'c', *args)
+        if a[0] != 0 or a[:2] != b[:2] or not a[1].strip():
+            same = False
+            detail = '%r: character %r, GLB %r' % (args, a, b)
+    check('events on the GLB equal events on the character', same, detail)
+    if os.path.exists(os.path.join(TINY_DIR, 'tiny.x')) and os.path.exists(os.path.join(ANIM_DIR, 'tiny_4anim.x')):
+        tiny = os.path.join(tmp, 'tiny.character.json')
+        with open(tiny, 'w') as f:
+            json.dump({'asekit_character': 1, 'model': 'tiny.x',
+                       'animation_sources': [{'file': 'tiny_4anim.x', 'prefix': '4anim/'}],
+                       'clips': [{'name': 'walk', 'source': '4anim/Walk', 'start_frame': 5, 'end_frame': 25,
+                                  'events': [{'frame': 7, 'name': 'footstep', 'bone': 'Bip01_L_Foot',
+                                              'data': {'side': 'left', 'volume': 0.5}},
+                                             {'frame': 25, 'name': 'end'}]}]}, f)
+        dirs = ['--texture-dir', TINY_DIR, '--texture-dir', ANIM_DIR]
+        tiny_glb = os.path.join(tmp, 'tiny.glb')
+        rc, _, err = run('convert', tiny, *dirs, '-o', tiny_glb)
+        check('convert of the Tiny character', rc == 0, err)
+        for args in (['--from', '0', '--to', '4'], ['--from', '0', '--to', '4', '--json']):
+            a = run('events', tiny, *dirs, '--clip', 'walk', *args)
+            b = run('events', tiny_glb, '--clip', 'walk', *args)
+            check('events with bone and data on the GLB equal the character\'s (%s)' % ' '.join(args),
+                  rc == 0 and a[0] == 0 and a[:2] == b[:2] and 'Bip01_L_Foot' in a[1] and 'left' in a[1],
+                  '%r / %r' % (a, b))
+    elif os.environ.get('CI') == 'true':
+        check('corpus for the Tiny read-back', False, TINY_DIR)
+
     # Bad input table: the diagnostic, its position into the JSON and the exit code.
     with open(os.path.join(tmp, 'notes.txt'), 'w') as f:
         f.write('not a model\n')

@@ -12,10 +12,12 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "asekit/anim/clip_set.h"
 #include "asekit/anim/pose.h"
 #include "asekit/character/loaded.h"
 #include "asekit/core/file.h"
@@ -102,6 +104,45 @@ std::vector<Mat4> worlds_at(const Scene& s, const Clip* clip, double t) {
   return worlds;
 }
 
+// Clip `ci` read back: loop, speed and each event (name, bone, data, clip
+// time) equal the character's, event by event in the order of ClipView's ids.
+void check_clip_data(const character::LoadedCharacter& c, std::size_t ci, const Clip& back) {
+  const anim::ClipView& v = c.clips->clips()[ci];
+  EXPECT_EQ(back.loop, v.loop) << back.name;
+  EXPECT_DOUBLE_EQ(back.speed, v.speed) << back.name;
+  ASSERT_EQ(back.events.size(), v.event_times_s.size()) << back.name;
+  for (std::size_t id = 0; id < back.events.size(); ++id) {
+    const character::Event& e = c.event(ci, static_cast<std::uint32_t>(id));
+    const ClipEvent& be = back.events[id];
+    EXPECT_EQ(be.name, e.name) << back.name;
+    EXPECT_EQ(be.bone, e.bone) << back.name << " / " << e.name;
+    EXPECT_EQ(be.data_json.empty() ? Json() : Json::parse(be.data_json), e.data_json.empty() ? Json() : Json::parse(e.data_json));
+    EXPECT_NEAR(be.time_s, v.event_times_s[id], kTimeTol) << back.name << " / " << e.name;
+  }
+}
+
+// Attachment and hit-volume nodes come back marked, the hit volume with its shape.
+void check_roles(const character::LoadedCharacter& c, const Scene& back) {
+  for (const character::LoadedAttachment& att : c.attachments) {
+    const std::int32_t ai = back.find_node(att.name);
+    ASSERT_GE(ai, 0) << att.name;
+    EXPECT_EQ(back.nodes[static_cast<std::size_t>(ai)].role, NodeRole::kAttachment) << att.name;
+  }
+  for (const character::LoadedHitVolume& h : c.hit_volumes) {
+    const character::HitVolume& hv = c.doc.hit_volumes[h.index];
+    const std::int32_t hi = back.find_node(hv.name);
+    ASSERT_GE(hi, 0) << hv.name;
+    const Node& n = back.nodes[static_cast<std::size_t>(hi)];
+    EXPECT_EQ(n.role, NodeRole::kHitVolume) << hv.name;
+    const Json shape = Json::parse(n.role_json, nullptr, false);
+    EXPECT_EQ(shape["shape"], character::to_string(hv.shape)) << hv.name;
+    EXPECT_FLOAT_EQ(shape["radius"].get<float>(), hv.radius) << hv.name;
+  }
+  std::size_t marked = 0;
+  for (const Node& n : back.nodes) marked += n.role != NodeRole::kModel ? 1 : 0;
+  EXPECT_EQ(marked, c.attachments.size() + c.hit_volumes.size());
+}
+
 // The whole check: export, extras against the file's numbers, poses back.
 void check_character(const character::LoadedCharacter& c, const std::string& glb_path) {
   gltf::ExportOptions opt;
@@ -185,6 +226,8 @@ void check_character(const character::LoadedCharacter& c, const std::string& glb
     Json extras = doc["animations"][ci]["extras"];
     extras.erase("asekit");
     EXPECT_EQ(Json::parse(clip->extras_json, nullptr, false), extras) << clip->name;
+    // ... and as typed clip data: the character's own play settings and events.
+    check_clip_data(c, ci, *clip);
     const double dur = set.clips()[ci].duration_s();
     EXPECT_NEAR(clip->end_s - clip->start_s, dur, 1e-5) << clip->name;
     for (int k = 0; k <= 12; ++k) {
@@ -215,6 +258,22 @@ void check_character(const character::LoadedCharacter& c, const std::string& glb
     }
   }
   std::printf("%s: %d poses, worst world error %.2g (relative to extent)\n", glb_path.c_str(), poses, worst);
+  check_roles(c, back);
+  // Masks and transitions come back as the scene's extras text.
+  EXPECT_EQ(Json::parse(back.extras_json, nullptr, false)["asekit_character"], ch);
+  // A ClipSet of the read-back model plays the same events: ids are positions
+  // in Clip::events, in the character's order of time.
+  const auto back_set = anim::ClipSet::from_scene(std::make_shared<const Scene>(back));
+  for (std::size_t ci = 0; ci < set.clips().size(); ++ci) {
+    const std::int32_t bi = back_set->find_clip(set.clips()[ci].name);
+    ASSERT_GE(bi, 0);
+    const anim::ClipView& bv = back_set->clips()[static_cast<std::size_t>(bi)];
+    EXPECT_EQ(bv.loop, set.clips()[ci].loop);
+    EXPECT_DOUBLE_EQ(bv.speed, set.clips()[ci].speed);
+    ASSERT_EQ(bv.event_times_s.size(), set.clips()[ci].event_times_s.size());
+    for (std::size_t k = 0; k < bv.event_times_s.size(); ++k)
+      EXPECT_NEAR(bv.event_times_s[k], set.clips()[ci].event_times_s[k], kTimeTol);
+  }
 
   if (!fs::exists(fs::path(ASEKIT_NODE_MODULES) / "gltf-validator")) ASEKIT_SKIP_UNLESS_CI("gltf-validator not installed");
   const Json report = validate(glb_path);

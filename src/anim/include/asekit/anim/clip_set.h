@@ -64,7 +64,8 @@ class ClipSet {
     std::vector<std::int32_t> node_map;  // per source node: model node or −1 (empty: identity)
   };
 
-  // One ClipView per clip of `model` (its full range, loop, speed 1, keep); a model
+  // One ClipView per clip of `model` (its full range, its Clip::loop, speed and
+  // event times, keep: event ids are positions in Clip::events); a model
   // without clips gets one rest-pose view named "rest". Root: default_root_node().
   // Null for a null model.
   static std::shared_ptr<const ClipSet> from_scene(std::shared_ptr<const Scene> model);

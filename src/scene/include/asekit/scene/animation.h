@@ -89,12 +89,26 @@ struct SettingsTrack {
 };
 
 // A named time range with the tracks that play in it.
+// An event a clip carries (glTF import of a character export: the animation's
+// extras.events, docs/gltf.md "Characters").
+struct ClipEvent {
+  double time_s = 0.0;    // seconds from the clip's start (clip time)
+  std::string name;
+  std::string bone;       // empty: none
+  std::string data_json;  // compact JSON text of the event's data; empty: none
+};
+
 struct Clip {
   std::string name;
   double start_s = 0.0;
   double end_s = 0.0;
   std::vector<NodeTracks> tracks;      // only animated nodes
   std::vector<SettingsTrack> settings;
+  // How a game plays the clip: looping and playback rate (glTF import: the
+  // animation's extras.loop / extras.speed; other formats: loop, speed 1).
+  bool loop = true;
+  double speed = 1.0;
+  std::vector<ClipEvent> events;       // sorted by time_s
   // glTF import: the animation's `extras` other than asekit's own "asekit" key,
   // as compact JSON object text (a character export's loop, speed and events,
   // docs/gltf.md "Characters"); empty when there are none or for other formats.

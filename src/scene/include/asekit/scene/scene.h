@@ -176,6 +176,10 @@ struct Shape {
   std::vector<Line> lines;
 };
 
+// What a node was added for beyond the model (glTF import of a character
+// export, docs/gltf.md "Characters"): not part of the model's skeleton.
+enum class NodeRole : std::uint8_t { kModel, kAttachment, kHitVolume };
+
 struct Node {
   std::string name;
   std::int32_t parent = kNone;
@@ -193,6 +197,11 @@ struct Node {
   std::optional<Vec3> wireframe_color;
   std::uint32_t source_vertices = 0;  // file entries (0 for nodes without a mesh)
   std::uint32_t source_faces = 0;
+  NodeRole role = NodeRole::kModel;
+  // kAttachment / kHitVolume: the node's extras.asekit_attachment /
+  // extras.asekit_hit_volume object as compact JSON text (a hit volume's
+  // shape, centre, radius ... in its bone's space); empty otherwise.
+  std::string role_json;
 };
 
 // How the file's strings became the Scene's UTF-8 (docs/encodings.md).
@@ -215,6 +224,10 @@ struct Scene {
   // TextureMap::resolved names): glTF's external buffers. Writers must not
   // overwrite any of them.
   std::vector<std::string> source_files;
+  // glTF import: the scene's `extras` other than asekit's own "asekit" key,
+  // as compact JSON object text (a character export's masks and transitions,
+  // "asekit_character"); empty when there are none or for other formats.
+  std::string extras_json;
   Axes axes = Axes::kMax;
   TimeInfo time;
   std::vector<Node> nodes;       // file order (docs/cli.md `nodes`)
