@@ -1,116 +1,44 @@
-// fuzz_gltf — libFuzzer target: glTF bytes (.gltf JSON or .glb) → import →
-// pose every clip at its start and end → skin at that pose → free. Any crash,
-// sanitizer report, leak or timeout is a bug; each one found becomes a named
-// case in tests/scene/test_import_gltf.cpp.
-// External buffers and images are fuzzed too, in a scratch folder of the
-// fuzzer's own: the input is the glTF, then any number of sections
-// "\0ASEKIT-FILE:name\0bytes" (seeds: fuzz/pack_gltf_seeds.py), each written as
-// model/name (names of [A-Za-z0-9._-] only, at most 8). model/ also holds a
-// file symlink and a folder symlink that lead out of it, so the containment
-// check is exercised; nothing outside the scratch folder is ever opened.
-#include <unistd.h>
-
-#include <cctype>
+// fuzz_gltf — libFuzzer target for the glTF document reader alone
+// (asekit/gltf/reader.h): bytes (.gltf JSON or .glb) → container, JSON,
+// buffers (BIN chunk, data: URIs, files of the input's sections,
+// fuzz_gltf_files.h) → every bufferView, every accessor decoded as float and
+// as unsigned integers, every image source → free. Any crash, sanitizer
+// report, leak or timeout is a bug; each one found becomes a named case in
+// tests/gltf/test_gltf_reader.cpp. fuzz_gltf_import fuzzes the whole import.
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "asekit/anim/pose.h"
-#include "asekit/anim/skinning.h"
-#include "asekit/anim/vertex_anim.h"
 #include "asekit/core/diagnostics.h"
-#include "asekit/import/import_gltf.h"
-
-namespace {
-
-namespace fs = std::filesystem;
-constexpr std::string_view kSection("\0ASEKIT-FILE:", 13);
-
-// scratch/model (the model's folder) and scratch/outside, made once per process.
-const fs::path& model_dir() {
-  static const fs::path root = fs::temp_directory_path() / ("asekit_fuzz_gltf_" + std::to_string(::getpid()));
-  static const fs::path dir = [] {
-    std::atexit([] {
-      std::error_code ec;
-      fs::remove_all(root, ec);
-    });
-    fs::create_directories(root / "model");
-    fs::create_directories(root / "outside");
-    std::ofstream(root / "outside" / "secret.bin") << "outside";
-    std::error_code ec;
-    fs::create_symlink(root / "outside" / "secret.bin", root / "model" / "link.bin", ec);
-    fs::create_directory_symlink(root / "outside", root / "model" / "out", ec);
-    return root / "model";
-  }();
-  return dir;
-}
-
-bool safe_name(std::string_view n) {
-  if (n.empty() || n.size() > 32 || n == "." || n == ".." || n == "link.bin" || n == "out") return false;
-  for (char c : n)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-')) return false;
-  return true;
-}
-
-// Writes the sections after the glTF into the model's folder (replacing the
-// previous input's files) and returns the glTF part.
-std::string_view write_sections(std::string_view input) {
-  static std::vector<fs::path> written;
-  std::error_code ec;
-  for (const fs::path& p : written) fs::remove(p, ec);
-  written.clear();
-  std::size_t at = input.find(kSection);
-  const std::string_view gltf = input.substr(0, at);
-  while (at != std::string_view::npos && written.size() < 8) {
-    const std::size_t name_at = at + kSection.size();
-    const std::size_t name_end = input.find('\0', name_at);
-    if (name_end == std::string_view::npos) break;
-    const std::size_t next = input.find(kSection, name_end + 1);
-    const std::string_view name = input.substr(name_at, name_end - name_at);
-    const std::string_view body =
-        input.substr(name_end + 1, next == std::string_view::npos ? std::string_view::npos : next - name_end - 1);
-    if (safe_name(name)) {
-      written.push_back(model_dir() / std::string(name));
-      std::ofstream(written.back(), std::ios::binary).write(body.data(), static_cast<std::streamsize>(body.size()));
-    }
-    at = next;
-  }
-  return gltf;
-}
-
-}  // namespace
+#include "asekit/gltf/reader.h"
+#include "fuzz_gltf_files.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string_view bytes = write_sections(std::string_view(reinterpret_cast<const char*>(data), size));
+  namespace gltf = asekit::gltf;
+  const std::string_view bytes = asekit_fuzz::write_sections(std::string_view(reinterpret_cast<const char*>(data), size));
   asekit::Diagnostics diags("fuzz.gltf");
-  asekit::ImportOptions options;
-  options.axes = size > 0 && data[size - 1] % 3 == 1 ? asekit::Axes::kMax : asekit::Axes::kGL;
-  options.model_path = (model_dir() / "model.gltf").string();
-  const asekit::Scene scene = asekit::import_gltf(bytes, options, diags);
-  std::vector<asekit::Mat4> locals(scene.nodes.size()), worlds(scene.nodes.size());
-  std::vector<const asekit::Clip*> clips = {nullptr};
-  for (const asekit::Clip& c : scene.animation.clips) clips.push_back(&c);
-  for (const asekit::Clip* clip : clips) {
-    const auto bindings = asekit::anim::PoseBindings::build(scene, clip);
-    for (const double t : {clip ? clip->start_s : 0.0, clip ? clip->end_s : 0.0}) {
-      asekit::anim::PoseJob pose{&scene, clip, &bindings, t, {}, locals, worlds};
-      if (!pose.Run()) continue;
-      for (const asekit::Skin& skin : scene.skins) {
-        const asekit::Mesh& m = scene.meshes[static_cast<std::size_t>(skin.mesh)];
-        std::vector<asekit::Vec3> out(m.positions.size()), out_n(m.normals.size());
-        (void)asekit::anim::skin_mesh(scene, skin, worlds, out, out_n);
-      }
-    }
+  gltf::Reader reader(diags);
+  if (!reader.read_json(bytes)) return 0;
+  reader.read_buffers({asekit_fuzz::model_dir().string()});
+  const std::size_t views = reader.array("bufferViews").size();
+  for (std::uint64_t v = 0; v < views; ++v) {
+    std::string_view out;
+    std::uint64_t stride = 0;
+    (void)reader.view_bytes(v, "/bufferViews", out, stride);
   }
-  for (const asekit::Mesh& m : scene.meshes) {
-    if (m.snapshots.empty()) continue;
-    std::vector<asekit::Vec3> p(m.positions.size());
-    (void)asekit::anim::blend_snapshots(m, m.snapshots.back().time_s * 0.5, p, {});
+  const std::size_t accessors = reader.array("accessors").size();
+  std::vector<float> f;
+  std::vector<std::uint32_t> u;
+  for (std::uint64_t a = 0; a < accessors; ++a) {
+    const gltf::Json index(a);
+    int comps = 0;
+    std::size_t count = 0;
+    (void)reader.read_accessor(&index, "/fuzz", f, comps, count);
+    (void)reader.read_accessor(&index, "/fuzz", u, comps, count, true);
   }
+  const std::size_t images = reader.array("images").size();
+  for (std::uint64_t i = 0; i < images; ++i) (void)reader.image_source(i);
   return 0;
 }

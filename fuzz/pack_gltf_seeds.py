@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Packs .gltf files with the external buffers and images they name into fuzz_gltf
 seeds: the .gltf bytes, then one section "\\0ASEKIT-FILE:name\\0bytes" per file found
-next to it (flat names only, as fuzz/fuzz_gltf.cpp writes them into its scratch
+next to it (flat names only, as fuzz/fuzz_gltf_files.h writes them into its scratch
 folder). .glb files are copied as they are. Each seed is cut to MAX bytes.
 
 usage: pack_gltf_seeds.py OUT_DIR MAX FILE...

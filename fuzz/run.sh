@@ -8,6 +8,7 @@
 #   fuzz/run.sh build-fuzz/fuzz/fuzz_ase 60
 #   fuzz/run.sh build-fuzz/fuzz/fuzz_x 60 x     (seeds from .x files instead)
 #   fuzz/run.sh build-fuzz/fuzz/fuzz_gltf 60 gltf   (.gltf with their files packed / .glb)
+#   fuzz/run.sh build-fuzz/fuzz/fuzz_gltf_import 60 gltf
 #   fuzz/run.sh build-fuzz/fuzz/fuzz_image 60 dds   (.dds files)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -41,7 +42,7 @@ find_seeds() {
   fi
 }
 if [[ "$ext" == gltf ]]; then
-  # .gltf seeds carry their buffers and images (fuzz/fuzz_gltf.cpp unpacks them).
+  # .gltf seeds carry their buffers and images (fuzz/fuzz_gltf_files.h unpacks them).
   find "$shared/corpus" tests/fixtures "$shared/fixtures" -type f \( -iname '*.gltf' -o -iname '*.glb' \) \
     -print0 2>/dev/null | xargs -0 python3 fuzz/pack_gltf_seeds.py "$seeds" "$max_len" >/dev/null
 else

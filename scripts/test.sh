@@ -34,7 +34,8 @@ fi
 
 # fuzz/run.sh seeds each target with the corpus, the fixtures and the hostile
 # reproducers (tests/fixtures/hostile/), with keyword dictionaries for ASE and X
-# and inputs up to 1 MiB; fuzz_gltf's seeds carry their buffers and images.
+# and inputs up to 1 MiB; the glTF targets' seeds carry their buffers and images
+# (fuzz_gltf: the document reader; fuzz_gltf_import: the whole import).
 step "Fuzzing fuzz_ase for ${ASEKIT_FUZZ_SECONDS:-60} s"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DASEKIT_BUILD_FUZZ=ON -DASEKIT_BUILD_TESTS=OFF >/dev/null
@@ -48,6 +49,10 @@ fuzz/run.sh build-fuzz/fuzz/fuzz_x "${ASEKIT_FUZZ_SECONDS:-60}" x
 step "Fuzzing fuzz_gltf for ${ASEKIT_FUZZ_SECONDS:-60} s"
 cmake --build build-fuzz -j "$jobs" --target fuzz_gltf
 fuzz/run.sh build-fuzz/fuzz/fuzz_gltf "${ASEKIT_FUZZ_SECONDS:-60}" gltf
+
+step "Fuzzing fuzz_gltf_import for ${ASEKIT_FUZZ_SECONDS:-60} s"
+cmake --build build-fuzz -j "$jobs" --target fuzz_gltf_import
+fuzz/run.sh build-fuzz/fuzz/fuzz_gltf_import "${ASEKIT_FUZZ_SECONDS:-60}" gltf
 
 step "Fuzzing fuzz_image (DDS) for $(( ${ASEKIT_FUZZ_SECONDS:-60} / 2 )) s"
 cmake --build build-fuzz -j "$jobs" --target fuzz_image
