@@ -193,8 +193,8 @@ void CharacterTool::add_lines(std::vector<std::pair<Vec3, Vec3>>& out) const {
   const auto worlds = animator_->worlds();
   for (const character::LoadedHitVolume& h : loaded_->hit_volumes) {
     if (h.bone < 0 || static_cast<std::size_t>(h.bone) >= worlds.size()) continue;
-    character::hit_volume_lines(
-        character::pose_hit_volume(loaded_->doc.hit_volumes[h.index], worlds[static_cast<std::size_t>(h.bone)]), out);
+    // The file's values are in the model file's own axes (docs/character.md), as render draws them.
+    character::hit_volume_lines(character::pose_hit_volume(*loaded_, h, worlds), out);
   }
 }
 
