@@ -211,9 +211,13 @@ Scene character_scene(const character::LoadedCharacter& c) {
   for (const character::LoadedHitVolume& h : c.hit_volumes) {
     if (h.bone < 0 || static_cast<std::size_t>(h.bone) >= c.model->nodes.size() || h.index >= c.doc.hit_volumes.size())
       continue;
+    // The volume's numbers stay the file's (in the model file's own axes); the
+    // node's local is the change of basis from those axes to the Scene's, so a
+    // reader applying them in the node's space places them as asekit does.
     Node n;
     n.name = c.doc.hit_volumes[h.index].name;
     n.parent = h.bone;
+    n.local = character::native_basis(*c.model);
     append_node(s, std::move(n));
   }
   return s;

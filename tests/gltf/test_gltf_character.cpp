@@ -137,6 +137,22 @@ void check_roles(const character::LoadedCharacter& c, const Scene& back) {
     const Json shape = Json::parse(n.role_json, nullptr, false);
     EXPECT_EQ(shape["shape"], character::to_string(hv.shape)) << hv.name;
     EXPECT_FLOAT_EQ(shape["radius"].get<float>(), hv.radius) << hv.name;
+    // A reader applying the extras' numbers in the node's space puts the volume
+    // where asekit poses it (the file's own axes, docs/character.md), at rest.
+    std::vector<Mat4> rest;
+    for (const Node& mn : c.model->nodes) rest.push_back(mn.world);
+    const character::WorldShape want = character::pose_hit_volume(c, h, rest);
+    const auto at = [&](const char* key) {
+      const Json& v = shape[key];
+      return Vec3(n.world * Vec4(v[0].get<float>(), v[1].get<float>(), v[2].get<float>(), 1.f));
+    };
+    const float tol = 1e-4f * (1.f + glm::length(want.center) + glm::length(want.a) + glm::length(want.b));
+    if (hv.shape == character::Shape::kCapsule) {
+      EXPECT_LT(glm::length(at("a") - want.a), tol) << hv.name;
+      EXPECT_LT(glm::length(at("b") - want.b), tol) << hv.name;
+    } else {
+      EXPECT_LT(glm::length(at("center") - want.center), tol) << hv.name;
+    }
   }
   std::size_t marked = 0;
   for (const Node& n : back.nodes) marked += n.role != NodeRole::kModel ? 1 : 0;
@@ -307,7 +323,8 @@ TEST_F(CharacterExport, TinyWithClipsFromAnotherFile) {
   "transitions": [{"from": "walk", "to": "jog", "duration_s": 0.3}],
   "attachments": [{"name": "pistol", "model": "pistol.x", "bone": "Bip01_R_Hand",
                    "translation": [3, -2, 1], "rotation_deg": [90, 30, -45], "scale": 2.5}],
-  "hit_volumes": [{"name": "head", "bone": "Bip01_Head", "shape": "capsule", "a": [0, 0, 0], "b": [0, 10, 0], "radius": 8}]})");
+  "hit_volumes": [{"name": "head", "bone": "Bip01_Head", "shape": "capsule", "a": [0, 0, 0], "b": [0, 10, 0], "radius": 8},
+                  {"name": "chest", "bone": "Bip01_Spine2", "shape": "sphere", "center": [3, -4, 12], "radius": 20}]})");
   character::LoadedCharacter c;
   ASSERT_TRUE(load(path, {kTinyDir, kAnimDir, kPistolDir}, c));
   ASSERT_EQ(c.clips->clips().size(), 2u);
