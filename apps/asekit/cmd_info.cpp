@@ -39,7 +39,7 @@ nlohmann::json material_json(const Scene& s, std::int32_t index) {
   for (const TextureMap& t : m.maps) {
     // Scene strings are UTF-8 (docs/encodings.md); a resolved path is a file
     // name on disk, whose bytes may not be.
-    maps.push_back({{"kind", t.kind}, {"path", t.path},
+    maps.push_back({{"kind", to_string(t.kind)}, {"path", t.path},
                     {"resolved", t.resolved.empty() ? nlohmann::json(nullptr) : nlohmann::json(printable(t.resolved))},
                     {"matched", t.resolved.empty() ? nlohmann::json(nullptr) : nlohmann::json(to_string(t.matched))}});
     if (!t.embedded.empty()) maps.back()["embedded_bytes"] = t.embedded.size();
@@ -237,7 +237,7 @@ int run_info(const InfoArgs& a) {
     const Material& mat = s.materials[static_cast<std::size_t>(mi)];
     fmt::print("{:{}}{} ({})\n", "", depth * 2, printable(mat.name), printable(mat.material_class));
     for (const TextureMap& t : mat.maps) {
-      fmt::print("{:{}}{} map {} -> {}\n", "", depth * 2 + 2, t.kind, printable(t.path),
+      fmt::print("{:{}}{} map {} -> {}\n", "", depth * 2 + 2, to_string(t.kind), printable(t.path),
                  !t.embedded.empty() ? fmt::format("(embedded, {} bytes{}{})", t.embedded.size(), t.mime.empty() ? "" : ", ",
                                                    printable(t.mime))
                  : t.resolved.empty() ? std::string("(not found)")

@@ -327,7 +327,7 @@ void Viewer::ui_materials() {
     ImGui::SameLine();
     ImGui::Text("diffuse  opacity %.2f  shine %.2f", static_cast<double>(m.opacity), static_cast<double>(m.shine));
     for (const TextureMap& map : m.maps) {
-      ImGui::Text("%s: %s", map.kind.c_str(), printable(map.path).c_str());
+      ImGui::Text("%s: %s", to_string(map.kind), printable(map.path).c_str());
       if (map.resolved.empty()) {
         ImGui::TextColored(ImVec4(1.f, 0.6f, 0.3f, 1.f), "  not found (checker used)");
         continue;

@@ -20,11 +20,11 @@ int Builder::material(std::int32_t index) {
   Json ext = Json::object();
   for (const TextureMap& map : m.maps) {
     if (map.resolved.empty() && map.embedded.empty()) continue;
-    if (map.kind == "diffuse" && !pbr.contains("baseColorTexture")) {
+    if (map.kind == MapKind::kDiffuse && !pbr.contains("baseColorTexture")) {
       const int t = texture(map);
       if (t >= 0) pbr["baseColorTexture"] = texture_info(t, map, m.name);
     } else {
-      warn("material \"" + printable(m.name) + "\": " + map.kind + " map not exported (no glTF core equivalent)");
+      warn("material \"" + printable(m.name) + "\": " + to_string(map.kind) + " map not exported (no glTF core equivalent)");
     }
   }
   out["pbrMetallicRoughness"] = std::move(pbr);

@@ -255,7 +255,7 @@ class Importer {
  private:
   void import_time();
   void import_materials();
-  TextureMap make_map(const ase::Map& map, const std::string& kind);
+  TextureMap make_map(const ase::Map& map, MapKind kind);
   ResolvedTexture resolve(const std::string& path, SourceLoc loc);
   std::vector<RawText> raw_strings() const;
   // A name of the file for a message: converted to UTF-8 like the Scene's.
@@ -407,8 +407,9 @@ void Importer::import_materials() {
     m.parent = parent;
     // Nested maps (e.g. a Mix's bitmaps) are listed after their parent with the
     // parent's kind, so a textured child is not lost.
-    std::vector<std::pair<const ase::Map*, std::string>> stack;
-    for (auto it = src.maps.rbegin(); it != src.maps.rend(); ++it) stack.emplace_back(&*it, ase::to_string(it->kind));
+    std::vector<std::pair<const ase::Map*, MapKind>> stack;
+    for (auto it = src.maps.rbegin(); it != src.maps.rend(); ++it)
+      stack.emplace_back(&*it, parse_map_kind(ase::to_string(it->kind)).value_or(MapKind::kGeneric));
     while (!stack.empty()) {
       auto [map, kind] = stack.back();
       stack.pop_back();
@@ -432,7 +433,7 @@ void Importer::import_materials() {
   warned_empty_slot_.assign(scene_.materials.size(), 0);
 }
 
-TextureMap Importer::make_map(const ase::Map& map, const std::string& kind) {
+TextureMap Importer::make_map(const ase::Map& map, MapKind kind) {
   TextureMap t;
   t.kind = kind;
   t.path = map.bitmap;

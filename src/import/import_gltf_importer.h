@@ -212,7 +212,7 @@ class Importer {
   std::vector<bool> wire_material_;  // per glTF material: asekit's wire-colour stand-in (role "wire_color")
   const ImageData& image(std::uint64_t index);
   void resolve_image(const gltf::ImageSource& src, const std::string& path, ImageData& img);
-  bool texture_map(const Json* info, const char* kind, const std::string& path, TextureMap& out);
+  bool texture_map(const Json* info, MapKind kind, const std::string& path, TextureMap& out);
   void read_nodes();
   void read_role(const Json& gnode, Node& node);
   void build_hierarchy();

@@ -40,7 +40,7 @@ void Importer::resolve_image(const gltf::ImageSource& src, const std::string& pa
     warning("scene.texture-not-found", path + "/uri", "image " + uri + " not found");
 }
 
-bool Importer::texture_map(const Json* info, const char* kind, const std::string& path, TextureMap& out) {
+bool Importer::texture_map(const Json* info, MapKind kind, const std::string& path, TextureMap& out) {
   if (!info) return false;
   const Json& textures = array("textures");
   std::uint64_t ti = 0, source = 0;
@@ -121,11 +121,11 @@ void Importer::import_materials() {
       out.opacity = static_cast<float>(as_num(member(*ax, "opacity"), out.opacity));
     }
     TextureMap t;
-    if (pbr && texture_map(member(*pbr, "baseColorTexture"), "diffuse", path + "/pbrMetallicRoughness/baseColorTexture", t))
+    if (pbr && texture_map(member(*pbr, "baseColorTexture"), MapKind::kDiffuse, path + "/pbrMetallicRoughness/baseColorTexture", t))
       out.maps.push_back(std::move(t));
-    if (texture_map(member(m, "normalTexture"), "bump", path + "/normalTexture", t = TextureMap{}))
+    if (texture_map(member(m, "normalTexture"), MapKind::kBump, path + "/normalTexture", t = TextureMap{}))
       out.maps.push_back(std::move(t));
-    if (texture_map(member(m, "emissiveTexture"), "self_illum", path + "/emissiveTexture", t = TextureMap{}))
+    if (texture_map(member(m, "emissiveTexture"), MapKind::kSelfIllum, path + "/emissiveTexture", t = TextureMap{}))
       out.maps.push_back(std::move(t));
     if (member(m, "occlusionTexture") || (pbr && member(*pbr, "metallicRoughnessTexture")))
       warn_once("gltf.map-unsupported", path,

@@ -240,7 +240,7 @@ std::int32_t Importer::add_material(const x::Material& m) {
   out.emissive = m.emissive;
   for (const std::string& f : m.texture_filenames) {
     TextureMap t;
-    t.kind = "diffuse";
+    t.kind = MapKind::kDiffuse;
     t.path = f;
     const ResolvedTexture r = resolve(f, m.loc);
     t.resolved = r.path;

@@ -55,15 +55,17 @@ std::string safe_name(std::string_view s, bool file) {
   return out.empty() ? std::string("unnamed") : out;
 }
 
-const char* mtl_key(std::string_view kind) {
-  if (kind == "diffuse") return "map_Kd";
-  if (kind == "ambient") return "map_Ka";
-  if (kind == "specular") return "map_Ks";
-  if (kind == "shine" || kind == "shinestrength") return "map_Ns";
-  if (kind == "opacity") return "map_d";
-  if (kind == "bump") return "map_bump";
-  if (kind == "selfillum") return "map_Ke";
-  return nullptr;
+const char* mtl_key(MapKind kind) {
+  switch (kind) {
+    case MapKind::kDiffuse: return "map_Kd";
+    case MapKind::kAmbient: return "map_Ka";
+    case MapKind::kSpecular: return "map_Ks";
+    case MapKind::kShine: case MapKind::kShineStrength: return "map_Ns";
+    case MapKind::kOpacity: return "map_d";
+    case MapKind::kBump: return "map_bump";
+    case MapKind::kSelfIllum: return "map_Ke";
+    default: return nullptr;
+  }
 }
 
 // One export: the .mtl written as materials are first used, the .obj node by node.
@@ -150,7 +152,7 @@ void Writer::write_maps(const Material& m) {
     if (map.resolved.empty()) continue;
     const char* key = mtl_key(map.kind);
     if (!key) {
-      warn("obj.map-kind", "material \"" + printable(m.name) + "\": " + map.kind + " map has no MTL key: not exported");
+      warn("obj.map-kind", "material \"" + printable(m.name) + "\": " + to_string(map.kind) + " map has no MTL key: not exported");
       continue;
     }
     const std::string ref = copy_texture(map);

@@ -108,7 +108,7 @@ GLuint make_checker() {
 
 const TextureMap* diffuse_map(const Material& m) {
   for (const TextureMap& t : m.maps) {
-    if (t.kind == "diffuse") return &t;
+    if (t.kind == MapKind::kDiffuse) return &t;
   }
   return nullptr;
 }

@@ -28,6 +28,33 @@ const char* to_string(TextureMatch m) {
   return "none";
 }
 
+const char* to_string(MapKind k) {
+  switch (k) {
+    case MapKind::kDiffuse: return "diffuse";
+    case MapKind::kAmbient: return "ambient";
+    case MapKind::kSpecular: return "specular";
+    case MapKind::kShine: return "shine";
+    case MapKind::kShineStrength: return "shinestrength";
+    case MapKind::kSelfIllum: return "selfillum";
+    case MapKind::kOpacity: return "opacity";
+    case MapKind::kFilterColor: return "filtercolor";
+    case MapKind::kBump: return "bump";
+    case MapKind::kReflect: return "reflect";
+    case MapKind::kRefract: return "refract";
+    case MapKind::kGeneric: return "generic";
+  }
+  return "generic";
+}
+
+std::optional<MapKind> parse_map_kind(std::string_view name) {
+  if (name == "self_illum") return MapKind::kSelfIllum;
+  for (int i = 0; i <= static_cast<int>(MapKind::kGeneric); ++i) {
+    const auto k = static_cast<MapKind>(i);
+    if (name == to_string(k)) return k;
+  }
+  return std::nullopt;
+}
+
 const char* to_string(SourceFormat f) {
   switch (f) {
     case SourceFormat::kAse: return "ase";

@@ -576,7 +576,7 @@ TEST(GltfExport, EmbeddedImageUvTransformShapeAndExtras) {
   asekit::Material mat;
   mat.name = "painted";
   asekit::TextureMap map;
-  map.kind = "diffuse";
+  map.kind = asekit::MapKind::kDiffuse;
   map.path = "embedded:0";
   asekit::image::Image img = asekit::image::make_image(2, 2, 0x3366ccff);
   map.embedded = asekit::image::encode_png(img);

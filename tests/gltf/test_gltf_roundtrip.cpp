@@ -264,9 +264,9 @@ TEST(GltfRoundTrip, CorpusThroughGlbAndGltf) {
       // Embedded (glb) or external (gltf) images come back on the materials.
       std::size_t maps_a = 0, maps_b = 0;
       for (const auto& m : src.materials)
-        for (const auto& t : m.maps) maps_a += t.kind == "diffuse" && !t.resolved.empty();
+        for (const auto& t : m.maps) maps_a += t.kind == asekit::MapKind::kDiffuse && !t.resolved.empty();
       for (const auto& m : back.materials)
-        for (const auto& t : m.maps) maps_b += t.kind == "diffuse" && (binary ? !t.embedded.empty() : !t.resolved.empty());
+        for (const auto& t : m.maps) maps_b += t.kind == asekit::MapKind::kDiffuse && (binary ? !t.embedded.empty() : !t.resolved.empty());
       if (maps_a > 0) {
         EXPECT_GT(maps_b, 0u);
       }

@@ -81,10 +81,10 @@ TEST(ObjExport, D3DScenesAreRewoundAndFlipV) {
 TEST(ObjExport, ProblemsAreDiagnosticsWithCodesReportedOnce) {
   Scene s = triangle_scene();
   TextureMap reflect;
-  reflect.kind = "reflect";  // no MTL key
+  reflect.kind = MapKind::kReflect;  // no MTL key
   reflect.resolved = "/textures/sky.png";
   TextureMap diffuse;
-  diffuse.kind = "diffuse";
+  diffuse.kind = MapKind::kDiffuse;
   diffuse.path = "wood.bmp";
   diffuse.resolved = "/textures/missing.bmp";
   s.materials[0].maps = {reflect, diffuse, reflect};
@@ -116,7 +116,7 @@ TEST(ObjExport, ProblemsAreDiagnosticsWithCodesReportedOnce) {
 TEST(ObjExport, ReadableTexturesAreCopiedUnderSafeNames) {
   Scene s = triangle_scene();
   TextureMap diffuse;
-  diffuse.kind = "diffuse";
+  diffuse.kind = MapKind::kDiffuse;
   diffuse.path = "C:\\maps\\wood grain.bmp";
   diffuse.resolved = "/textures/wood grain.bmp";
   s.materials[0].maps = {diffuse};
@@ -133,6 +133,32 @@ TEST(ObjExport, ReadableTexturesAreCopiedUnderSafeNames) {
   EXPECT_EQ(r.files[2].bytes, "BM/textures/wood grain.bmp");
   EXPECT_NE(r.files[1].bytes.find("map_Kd m_0_wood_grain.bmp\n"), std::string::npos) << r.files[1].bytes;
   EXPECT_TRUE(r.diagnostics.entries().empty());
+}
+
+// glTF's emissive maps ("self_illum" in its importer) and ASE's self-illumination
+// maps ("selfillum") are one kind, so both become the MTL emission map.
+TEST(ObjExport, EmissiveMapsOfEveryFormatAreMapKe) {
+  ASSERT_EQ(parse_map_kind("self_illum"), MapKind::kSelfIllum);
+  ASSERT_EQ(parse_map_kind("selfillum"), MapKind::kSelfIllum);
+  EXPECT_EQ(parse_map_kind("emission"), std::nullopt);
+  for (const char* spelling : {"self_illum", "selfillum"}) {
+    Scene s = triangle_scene();
+    TextureMap glow;
+    glow.kind = *parse_map_kind(spelling);
+    glow.resolved = "/textures/glow.png";
+    s.materials[0].maps = {glow};
+    obj::ExportOptions opt;
+    opt.stem = "m";
+    opt.read_file = [](const std::string&, std::string& b) {
+      b = "PNG";
+      return true;
+    };
+    const obj::ExportResult r = obj::export_obj(s, opt);
+    ASSERT_TRUE(r.ok) << spelling;
+    ASSERT_EQ(r.files.size(), 3u) << spelling;
+    EXPECT_NE(r.files[1].bytes.find("map_Ke m_0_glow.png\n"), std::string::npos) << spelling << r.files[1].bytes;
+    EXPECT_EQ(count_code(r.diagnostics, "obj.map-kind"), 0u) << spelling;
+  }
 }
 
 TEST(ObjExport, UnusableSkinIsAWarningAndTheRestMeshIsWritten) {

@@ -295,7 +295,7 @@ TEST(Render, MissingTextureShowsCheckerAndWarnsOnce) {
     mat.name = "m" + std::to_string(i);
     mat.diffuse = Vec3(0.8f);
     TextureMap map;
-    map.kind = "diffuse";
+    map.kind = asekit::MapKind::kDiffuse;
     map.path = "/nonexistent/asekit/missing_texture.png";
     mat.maps.push_back(map);
     s->materials.push_back(mat);

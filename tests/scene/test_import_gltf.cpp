@@ -585,7 +585,7 @@ TEST(ImportGltf, MaterialsTexturesAndEmbeddedImage) {
   EXPECT_EQ(m.emissive, Vec3(0.1f, 0.2f, 0.3f));
   EXPECT_TRUE(m.two_sided);
   ASSERT_EQ(m.maps.size(), 2u);
-  EXPECT_EQ(m.maps[0].kind, "diffuse");
+  EXPECT_EQ(m.maps[0].kind, asekit::MapKind::kDiffuse);
   EXPECT_EQ(m.maps[0].path, "embedded:0");
   EXPECT_EQ(m.maps[0].embedded, png);
   EXPECT_EQ(m.maps[0].mime, "image/png");
@@ -593,7 +593,7 @@ TEST(ImportGltf, MaterialsTexturesAndEmbeddedImage) {
   EXPECT_NEAR(m.maps[0].offset.y, 0.2f, kTol);
   EXPECT_EQ(m.maps[0].tiling, Vec2(2, 3));
   EXPECT_NEAR(m.maps[0].angle, 0.5f, kTol);
-  EXPECT_EQ(m.maps[1].kind, "bump");
+  EXPECT_EQ(m.maps[1].kind, asekit::MapKind::kBump);
   EXPECT_EQ(m.maps[1].path, "embedded:1");
   EXPECT_EQ(m.maps[1].embedded, png);
   // Defaults of a bare material: white, opaque, rough (shine 0), single-sided.

@@ -500,7 +500,7 @@ TEST(SceneImport, MaterialsAndTextureWarningsOncePerPath) {
   const Scene s = import_ase(doc, opt, d);
   EXPECT_EQ(count_code(d, "scene.texture-not-found"), 1u);
   ASSERT_EQ(s.materials[0].maps.size(), 3u);
-  EXPECT_EQ(s.materials[0].maps[0].kind, "diffuse");
+  EXPECT_EQ(s.materials[0].maps[0].kind, MapKind::kDiffuse);
   EXPECT_EQ(s.materials[0].maps[0].path, map.bitmap);
   EXPECT_TRUE(s.materials[0].maps[0].resolved.empty());
   EXPECT_FLOAT_EQ(s.materials[0].maps[0].tiling.x, 2.f);

@@ -40,12 +40,12 @@
 //     resampled times); other morph targets → the base mesh with the mesh's
 //     default weights applied, with a warning;
 //   - materials: baseColorFactor → diffuse + opacity, baseColorTexture →
-//     "diffuse" map (KHR_texture_transform offset → offset, scale → tiling,
+//     MapKind::kDiffuse map (KHR_texture_transform offset → offset, scale → tiling,
 //     rotation → angle: the renderer's uv · tiling + offset is the KHR
 //     transform when the rotation is 0),
 //     emissive → emissive, doubleSided → two_sided, roughness → shine
 //     (= 1 − roughness), KHR_materials_specular → specular / shine_strength;
-//     normalTexture → "bump", emissiveTexture → "self_illum" maps;
+//     normalTexture → MapKind::kBump, emissiveTexture → kSelfIllum maps;
 //     a primitive without material → Submesh::material kNone;
 //   - images: bufferView / data: URI images → TextureMap::embedded (+ mime,
 //     path "embedded:<image index>"); URI images through resolve_texture();

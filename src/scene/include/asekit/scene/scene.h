@@ -68,9 +68,22 @@ struct TimeInfo {
 enum class TextureMatch : std::uint8_t { kNotFound, kDecodedName, kRawBytes };
 const char* to_string(TextureMatch m);  // "none", "decoded-name", "raw-bytes"
 
+// What a texture map of a material feeds, whichever format it came from.
+enum class MapKind : std::uint8_t {
+  kDiffuse, kAmbient, kSpecular, kShine, kShineStrength, kSelfIllum, kOpacity,
+  kFilterColor, kBump, kReflect, kRefract, kGeneric
+};
+// "diffuse", "ambient", "specular", "shine", "shinestrength", "selfillum",
+// "opacity", "filtercolor", "bump", "reflect", "refract", "generic" (the
+// spelling of `asekit info` and of messages).
+const char* to_string(MapKind k);
+// The importers' spellings: every to_string() name, plus "self_illum" (glTF
+// extras) for kSelfIllum. Anything else: nullopt.
+std::optional<MapKind> parse_map_kind(std::string_view name);
+
 // A texture reference of a material.
 struct TextureMap {
-  std::string kind;              // "diffuse", "bump", "opacity", ... (ase::to_string(MapKind))
+  MapKind kind = MapKind::kDiffuse;
   std::string path;              // as written in the file, converted to UTF-8
   // A readable file found by the resolver, else empty. A file-system path: its
   // bytes are those of the folder entry (not always UTF-8, see `matched`).
