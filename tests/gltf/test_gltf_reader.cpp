@@ -107,7 +107,8 @@ TEST(GltfReader, NormalizedIntegersBySpecFormula) {
   const int e = w.add_accessor(w.add_view(u16, 8, 0), kUShort, 1, "VEC4", {}, {}, true);
   Diagnostics d;
   Reader r(d);
-  ASSERT_TRUE(r.read_json(glb_of(w)));
+  const std::string glb = glb_of(w);  // the Reader views these bytes: they must outlive it
+  ASSERT_TRUE(r.read_json(glb));
   r.read_buffers({});
   int comps = 0;
   // glTF 2.0 §3.11: signed max(c / (2^(b-1) - 1), -1), unsigned c / (2^b - 1).
@@ -138,7 +139,8 @@ TEST(GltfReader, SparseReplacesExactlyItsIndices) {
   w.accessors().push_back(bad);
   Diagnostics d;
   Reader r(d);
-  ASSERT_TRUE(r.read_json(glb_of(w)));
+  const std::string glb = glb_of(w);  // the Reader views these bytes: they must outlive it
+  ASSERT_TRUE(r.read_json(glb));
   r.read_buffers({});
   int comps = 0;
   EXPECT_EQ(read<float>(r, static_cast<std::uint64_t>(acc), comps), (std::vector<float>{7, -1, 7, -2, 7}));
