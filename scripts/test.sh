@@ -28,7 +28,10 @@ if [[ "${ASEKIT_SKIP_SANITIZE:-0}" != 1 ]]; then
   cmake --build build-asan -j "$jobs"
   # The same validator for the glTF tests of this build.
   if [[ -d build/node ]]; then ln -sfn "$PWD/build/node" build-asan/node; fi
-  ASEKIT_SANITIZED=1 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  # llvmpipe draws on the calling thread here (LP_NUM_THREADS=0): LeakSanitizer's
+  # end-of-process scan crashed ("Tracer caught signal 11") when it met llvmpipe's
+  # rasterizer threads under load, failing GL tests that had passed.
+  LP_NUM_THREADS=0 ASEKIT_SANITIZED=1 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan --output-on-failure -j "$jobs"
 fi
 
