@@ -16,10 +16,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// One folder per test process, removed when the process exits.
+struct ScratchDir {
+  fs::path path = fs::temp_directory_path() / ("asekit_test_file_" + std::to_string(::getpid()));
+  ScratchDir() { fs::create_directories(path); }
+  ~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("asekit_test_file_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
+  static const ScratchDir dir;
+  return dir.path / name;
 }
 
 TEST(FileBytes, ReadsARegularFile) {
@@ -83,10 +92,10 @@ TEST(FileBytes, SurvivesAFileTruncatedWhileMapped) {
 
 TEST(FileBytes, AFaultOutsideAnyMappingStillKills) {
   // The guard answers only for its own mappings: other SIGBUS keep their action.
+  const fs::path p = scratch("guarded.txt");  // made here: the dying child cleans nothing
+  std::ofstream(p) << "guarded";
   EXPECT_DEATH(
       {
-        const fs::path p = scratch("guarded.txt");
-        std::ofstream(p) << "guarded";
         FileBytes f;
         std::string err;
         if (f.open(p.string(), &err)) raise(SIGBUS);
