@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <fmt/format.h>
 
+#include "asekit/core/text.h"
 #include "asekit/core/file.h"
 #include "asekit/import/load.h"
 #include "asekit/scene/reorient.h"
@@ -270,11 +271,6 @@ std::vector<std::string> collapsed_diagnostics(const Diagnostics& diags) {
 
 namespace {
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 // Levenshtein distance, case-insensitive (names are short: a row of ints).
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> row(b.size() + 1);
@@ -301,10 +297,10 @@ std::string unknown_name_message(const char* what, const std::string& name, cons
   std::vector<std::string> shown = known;
   if (closest_only) {
     // Names containing the given one (case-insensitive) first, then by edit distance.
-    const std::string want = lower(name);
+    const std::string want = to_lower_ascii(name);
     std::vector<std::pair<std::size_t, std::string>> ranked;
     for (const std::string& k : known) {
-      const std::string l = lower(k);
+      const std::string l = to_lower_ascii(k);
       ranked.emplace_back(l.find(want) != std::string::npos ? 0 : 1 + edit_distance(want, l), k);
     }
     std::stable_sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) { return x.first < y.first; });

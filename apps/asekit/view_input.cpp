@@ -9,6 +9,7 @@
 #include <cctype>
 #include <cmath>
 
+#include "asekit/core/text.h"
 #include "view_app.h"
 
 namespace asekit::view {
@@ -29,11 +30,6 @@ constexpr NamedKey kNamedKeys[] = {
     {"wait", 0},
 };
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t");
   if (b == std::string::npos) return {};
@@ -48,7 +44,7 @@ bool parse_key_script(const std::string& script, std::vector<KeyEvent>& out, std
   std::size_t pos = 0;
   while (pos <= script.size()) {
     const std::size_t comma = script.find(',', pos);
-    std::string tok = lower(trim(script.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos)));
+    std::string tok = to_lower_ascii(trim(script.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos)));
     pos = comma == std::string::npos ? script.size() + 1 : comma + 1;
     KeyEvent e;
     for (;;) {

@@ -11,12 +11,12 @@
 #include <imgui.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <glm/gtc/quaternion.hpp>
 
 #include "asekit/anim/loop_match.h"
 #include "asekit/anim/pose.h"
+#include "asekit/core/text.h"
 #include "asekit/render/picking.h"
 #include "view_app.h"
 #include "view_character.h"
@@ -30,11 +30,6 @@ constexpr float kLoopPanelWidth = 320.f;
 constexpr int kCurveSamples = 121;
 constexpr float kTurntableRadPerS = 0.6f;
 const ImVec4 kWorstColour(0.3f, 1.f, 0.35f, 1.f);  // the loop-match list's worst row and its marker
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 // The height the stats overlay takes below the menu bar (one line of text).
 float stats_bottom() {
@@ -243,7 +238,7 @@ bool Viewer::ui_node_filter() {
   ImGui::InputTextWithHint("##nodefilter", "filter nodes (name contains)", node_filter_, sizeof node_filter_);
   filter_box_ = ImVec4(ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y, ImGui::GetItemRectMax().x,
                        ImGui::GetItemRectMax().y);
-  const std::string f = lower(node_filter_);
+  const std::string f = to_lower_ascii(node_filter_);
   filter_matches_ = 0;
   if (f.empty() || !model_) return false;
   const Scene& sc = *model_->scene;
@@ -251,7 +246,7 @@ bool Viewer::ui_node_filter() {
                     ImGuiWindowFlags_HorizontalScrollbar);
   for (std::size_t i = 0; i < sc.nodes.size(); ++i) {
     const Node& n = sc.nodes[i];
-    if (lower(n.name).find(f) == std::string::npos) continue;
+    if (to_lower_ascii(n.name).find(f) == std::string::npos) continue;
     ++filter_matches_;
     const auto node = static_cast<std::int32_t>(i);
     const std::string label = fmt::format("{} [{}]##f{}", printable(n.name), to_string(n.kind), i);

@@ -8,11 +8,11 @@
 #include <imgui.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cinttypes>
 
 #include "view_app.h"
 
+#include "asekit/core/text.h"
 #include "asekit/text/encoding.h"
 
 namespace asekit::view {
@@ -92,8 +92,7 @@ void matrix_table(const char* id, const Mat4& m) {
 }
 
 bool has_model_extension(const std::filesystem::path& p) {
-  std::string e = p.extension().string();
-  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string e = to_lower_ascii(p.extension().string());
   return e == ".ase" || e == ".x" || e == ".json";  // .json: character files
 }
 

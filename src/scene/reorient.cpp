@@ -1,15 +1,14 @@
 #include "asekit/scene/reorient.h"
 
-#include <cctype>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 #include <string>
 
+#include "asekit/core/text.h"
+
 namespace asekit {
 
 namespace {
-
-Vec3 rotate_dir(const glm::mat3& r, const Vec3& v) { return r * v; }
 
 // The Max-convention track keys of a root node get R_max on the parent side:
 // local' = R_max · local (glm), i.e. p' = R p and rotation matrices R · r.
@@ -17,11 +16,11 @@ void rotate_root_track(NodeTracks& t, const glm::mat3& r) {
   const Quat qr = glm::normalize(glm::quat_cast(r));
   // rotation_matrix(q) = mat_cast(conjugate(q)): conjugate(q') = qr · conjugate(q).
   auto rotate_q = [&qr](const Quat& q) { return glm::normalize(q * glm::conjugate(qr)); };
-  for (Vec3& p : t.position.values) p = rotate_dir(r, p);
-  for (Vec3& p : t.position.in_tangents) p = rotate_dir(r, p);
-  for (Vec3& p : t.position.out_tangents) p = rotate_dir(r, p);
+  for (Vec3& p : t.position.values) p = r * p;
+  for (Vec3& p : t.position.in_tangents) p = r * p;
+  for (Vec3& p : t.position.out_tangents) p = r * p;
   for (Quat& q : t.rotation.values) q = rotate_q(q);
-  t.rest_position = rotate_dir(r, t.rest_position);
+  t.rest_position = r * t.rest_position;
   t.rest_rotation = rotate_q(t.rest_rotation);
 }
 
@@ -43,10 +42,8 @@ void rotate_skinned_mesh(Mesh& m, Skin& skin, const Mat4& rotation) {
 }  // namespace
 
 std::optional<UpAxis> parse_up_axis(std::string_view s) {
-  std::string l(s);
-  for (char& c : l) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (l == "y") return UpAxis::kY;
-  if (l == "z") return UpAxis::kZ;
+  if (iequals_ascii(s, "y")) return UpAxis::kY;
+  if (iequals_ascii(s, "z")) return UpAxis::kZ;
   return std::nullopt;
 }
 
