@@ -119,15 +119,12 @@ double clip_fps(const anim::ClipSet& set, std::int32_t clip) {
   return set.sources()[static_cast<std::size_t>(v.source)].scene->time.frames_per_second;
 }
 
-Loaded load_model(const InputOptions& in) {
+namespace {
+
+// load_model() once the file is known not to be a character.
+Loaded load_plain_model(const InputOptions& in) {
   Loaded m;
   m.diags.set_file(in.path);
-  if (is_character_file(in.path)) {
-    m.diags.error("cli.character", {}, "a character file: this command does not read characters yet "
-                                       "(info, sample, mesh, render, convert, events, view and character check do)");
-    if (in.print_diagnostics) print_diagnostics(m.diags);
-    return m;
-  }
   ImportOptions opt;
   opt.model_path = in.path;
   opt.search_paths = in.texture_dirs;
@@ -144,11 +141,23 @@ Loaded load_model(const InputOptions& in) {
   return m;
 }
 
+}  // namespace
+
+Loaded load_model(const InputOptions& in) {
+  if (!is_character_file(in.path)) return load_plain_model(in);
+  Loaded m;
+  m.diags.set_file(in.path);
+  m.diags.error("cli.character", {}, "a character file: this command does not read characters yet "
+                                     "(info, sample, mesh, render, convert, events, view and character check do)");
+  if (in.print_diagnostics) print_diagnostics(m.diags);
+  return m;
+}
+
 LoadedInput load_input(const InputOptions& in) {
   LoadedInput m;
   m.diags.set_file(in.path);
   if (!is_character_file(in.path)) {
-    Loaded plain = load_model(in);
+    Loaded plain = load_plain_model(in);
     m.ok = plain.ok;
     m.diags = std::move(plain.diags);
     if (m.ok) {
