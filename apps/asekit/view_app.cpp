@@ -44,13 +44,6 @@ void drop_cb(GLFWwindow* w, int count, const char** paths) {
   if (count > 0 && paths[count - 1]) viewer_of(w)->on_drop(paths[count - 1]);
 }
 
-std::optional<std::filesystem::file_time_type> file_mtime(const std::string& path) {
-  std::error_code ec;
-  const auto t = std::filesystem::last_write_time(path, ec);
-  if (ec) return std::nullopt;
-  return t;
-}
-
 }  // namespace
 
 Viewer::~Viewer() { shutdown(); }
@@ -130,7 +123,7 @@ void Viewer::open(const std::string& path) {
   path_ = path;
   diags_ = Diagnostics(path);
   load_failed_ = false;
-  mtime_ = file_mtime(path);
+  file_watch_.take(path);
   if (!path.empty()) browser_dir_ = std::filesystem::absolute(path).parent_path();
   if (path.empty()) return;
 
@@ -215,16 +208,7 @@ void Viewer::poll_file_change() {
     if (!m.empty()) status(m);
     return;
   }
-  const auto t = file_mtime(path_);
-  if (t != mtime_) {
-    // An editor may still be writing: reload on the poll after the time settled.
-    if (changed_mtime_ == t) {
-      reload();
-      changed_mtime_.reset();
-    } else {
-      changed_mtime_ = t;
-    }
-  }
+  if (file_watch_.settled_change(path_)) reload();
 }
 
 void Viewer::select_clip(std::size_t index) {

@@ -181,8 +181,7 @@ class Viewer {
   std::string path_;                   // what open() was last given
   Diagnostics diags_;                  // of the last open() (load + GPU upload)
   bool load_failed_ = false;
-  std::optional<std::filesystem::file_time_type> mtime_;
-  std::optional<std::filesystem::file_time_type> changed_mtime_;  // seen once, not yet reloaded
+  FileWatch file_watch_;               // of path_ (a model; a character watches its own file)
   double next_poll_s_ = 0.0;
   double next_state_s_ = 0.0;          // interactive --state-json: next rewrite
   std::vector<Thumb> thumbs_;

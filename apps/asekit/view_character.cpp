@@ -33,18 +33,11 @@ CharacterTool::CharacterTool(std::shared_ptr<const character::LoadedCharacter> l
       path_(loaded_->path),
       gpu_(std::make_unique<Gpu>()) {
   options_.cache = cache_.get();
-  mtime_ = file_time(path_);
+  file_watch_.take(path_);
   restart_animator(0.0);
 }
 
 CharacterTool::~CharacterTool() = default;
-
-std::optional<std::filesystem::file_time_type> CharacterTool::file_time(const std::string& path) {
-  std::error_code ec;
-  const auto t = std::filesystem::last_write_time(path, ec);
-  if (ec) return std::nullopt;
-  return t;
-}
 
 // --- Playback --------------------------------------------------------------
 
@@ -311,22 +304,14 @@ bool CharacterTool::save_as(const std::string& path, std::string* error) {
     rebind();  // paths are relative to the new folder
   }
   history_.mark_clean();
-  mtime_ = file_time(path_);
+  file_watch_.take(path_);
   return true;
 }
 
 bool CharacterTool::save(std::string* error) { return save_as(path_, error); }
 
 std::string CharacterTool::poll_file() {
-  const auto t = file_time(path_);
-  if (t == mtime_) return {};
-  // An editor may still be writing: act on the poll after the time settled.
-  if (changed_mtime_ != t) {
-    changed_mtime_ = t;
-    return {};
-  }
-  changed_mtime_.reset();
-  mtime_ = t;
+  if (!file_watch_.settled_change(path_)) return {};
   std::string bytes, err;
   if (!read_file(path_, bytes, &err)) return "cannot read " + printable(path_) + ": " + err;
   character::Character disk;

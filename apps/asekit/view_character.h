@@ -28,6 +28,7 @@
 #include "asekit/character/edit.h"
 #include "asekit/character/loaded.h"
 #include "asekit/render/renderer.h"
+#include "view_file_watch.h"
 
 namespace asekit::view {
 
@@ -118,7 +119,6 @@ class CharacterTool {
   enum class TrackDrag : std::uint8_t { kNone, kSeek, kEvent, kRange };
   static constexpr std::size_t kFiredShown = 8;
 
-  static std::optional<std::filesystem::file_time_type> file_time(const std::string& path);
   void edit(std::optional<character::Command> cmd);
   void undo();
   void redo();
@@ -167,7 +167,7 @@ class CharacterTool {
   character::EditHistory history_;
   Diagnostics diags_;               // of the last rebind
   std::string path_;
-  std::optional<std::filesystem::file_time_type> mtime_, changed_mtime_;
+  FileWatch file_watch_;            // of path_
   std::optional<character::Character> external_;    // changed on disk, waiting for the user
   std::unique_ptr<anim::Animator> animator_;
   std::unique_ptr<Gpu> gpu_;
