@@ -159,19 +159,8 @@ void check_roles(const character::LoadedCharacter& c, const Scene& back) {
   EXPECT_EQ(marked, c.attachments.size() + c.hit_volumes.size());
 }
 
-// The whole check: export, extras against the file's numbers, poses back.
-void check_character(const character::LoadedCharacter& c, const std::string& glb_path) {
-  gltf::ExportOptions opt;
-  opt.read_file = test::read_whole;
-  const gltf::ExportResult r = gltf::export_character(c, opt);
-  ASSERT_TRUE(r.ok) << r.error;
-  for (const std::string& w : r.warnings) ADD_FAILURE() << "export warning: " << w;
-  std::string err;
-  ASSERT_TRUE(write_file_atomic(glb_path, r.files[0].bytes, &err)) << err;
-  const Json doc = glb_json(r.files[0].bytes);
-  ASSERT_TRUE(doc.is_object());
-
-  // Animations: the clips in order, their flags and events from the file.
+// Animations: the clips in order, their flags and events from the file.
+void check_animation_extras(const character::LoadedCharacter& c, const Json& doc) {
   const anim::ClipSet& set = *c.clips;
   ASSERT_EQ(doc["animations"].size(), c.doc.clips.size());
   for (std::size_t ci = 0; ci < c.doc.clips.size(); ++ci) {
@@ -195,7 +184,10 @@ void check_character(const character::LoadedCharacter& c, const std::string& glb
       EXPECT_TRUE(found) << cc.name << " / " << e.name;
     }
   }
-  // Scene extras: masks and transitions as the file has them.
+}
+
+// Scene extras: masks and transitions as the file has them.
+void check_scene_extras(const character::LoadedCharacter& c, const Json& doc) {
   const Json& ch = doc["scenes"][0]["extras"]["asekit_character"];
   ASSERT_EQ(ch["masks"].size(), c.doc.masks.size());
   for (std::size_t i = 0; i < c.doc.masks.size(); ++i) {
@@ -205,8 +197,10 @@ void check_character(const character::LoadedCharacter& c, const std::string& glb
   ASSERT_EQ(ch["transitions"].size(), c.doc.transitions.size());
   for (std::size_t i = 0; i < c.doc.transitions.size(); ++i)
     EXPECT_DOUBLE_EQ(ch["transitions"][i]["duration_s"].get<double>(), c.doc.transitions[i].duration_s);
+}
 
-  // Hit volumes: nodes under their bone, the shape in extras.
+// Hit volumes: nodes under their bone, the shape in extras.
+void check_hit_volume_nodes(const character::LoadedCharacter& c, const Json& doc) {
   for (const character::LoadedHitVolume& h : c.hit_volumes) {
     const character::HitVolume& hv = c.doc.hit_volumes[h.index];
     bool found = false;
@@ -221,13 +215,13 @@ void check_character(const character::LoadedCharacter& c, const std::string& glb
     }
     EXPECT_TRUE(found) << hv.name;
   }
+}
 
-  // Read back: every clip by name, poses at its key-free and key times.
-  ImportOptions io;
-  io.axes = Axes::kGL;
-  Diagnostics d;
-  const Scene back = import_gltf(r.files[0].bytes, io, d);
-  EXPECT_FALSE(d.has_errors()) << (d.entries().empty() ? "" : format(d.entries()[0]));
+// Read back: every clip by name, its extras and typed data, and the poses at
+// 13 times of it equal the character's (bones and attachments).
+void check_read_back_poses(const character::LoadedCharacter& c, const Json& doc, const Scene& back,
+                           const std::string& glb_path) {
+  const anim::ClipSet& set = *c.clips;
   const Bounds bounds = c.model->world_bounds();
   const float extent = std::max(1.f, bounds.empty() ? 0.f : glm::length(bounds.max - bounds.min));
   std::vector<Mat4> locals(set.node_count()), worlds(set.node_count());
@@ -274,11 +268,12 @@ void check_character(const character::LoadedCharacter& c, const std::string& glb
     }
   }
   std::printf("%s: %d poses, worst world error %.2g (relative to extent)\n", glb_path.c_str(), poses, worst);
-  check_roles(c, back);
-  // Masks and transitions come back as the scene's extras text.
-  EXPECT_EQ(Json::parse(back.extras_json, nullptr, false)["asekit_character"], ch);
-  // A ClipSet of the read-back model plays the same events: ids are positions
-  // in Clip::events, in the character's order of time.
+}
+
+// A ClipSet of the read-back model plays the same events: ids are positions
+// in Clip::events, in the character's order of time.
+void check_read_back_clip_set(const character::LoadedCharacter& c, const Scene& back) {
+  const anim::ClipSet& set = *c.clips;
   const auto back_set = anim::ClipSet::from_scene(std::make_shared<const Scene>(back));
   for (std::size_t ci = 0; ci < set.clips().size(); ++ci) {
     const std::int32_t bi = back_set->find_clip(set.clips()[ci].name);
@@ -290,12 +285,43 @@ void check_character(const character::LoadedCharacter& c, const std::string& glb
     for (std::size_t k = 0; k < bv.event_times_s.size(); ++k)
       EXPECT_NEAR(bv.event_times_s[k], set.clips()[ci].event_times_s[k], kTimeTol);
   }
+}
 
+void check_validator_clean(const std::string& glb_path) {
   if (!fs::exists(fs::path(ASEKIT_NODE_MODULES) / "gltf-validator")) ASEKIT_SKIP_UNLESS_CI("gltf-validator not installed");
   const Json report = validate(glb_path);
   ASSERT_TRUE(report.is_array() && report.size() == 1) << "validator did not run";
   EXPECT_EQ(report[0]["numErrors"].get<int>(), 0) << report.dump(1);
   EXPECT_EQ(report[0]["numWarnings"].get<int>(), 0) << report.dump(1);
+}
+
+// The whole check: export, extras against the file's numbers, poses back.
+void check_character(const character::LoadedCharacter& c, const std::string& glb_path) {
+  gltf::ExportOptions opt;
+  opt.read_file = test::read_whole;
+  const gltf::ExportResult r = gltf::export_character(c, opt);
+  ASSERT_TRUE(r.ok) << r.error;
+  for (const std::string& w : r.warnings) ADD_FAILURE() << "export warning: " << w;
+  std::string err;
+  ASSERT_TRUE(write_file_atomic(glb_path, r.files[0].bytes, &err)) << err;
+  const Json doc = glb_json(r.files[0].bytes);
+  ASSERT_TRUE(doc.is_object());
+  check_animation_extras(c, doc);
+  check_scene_extras(c, doc);
+  check_hit_volume_nodes(c, doc);
+
+  ImportOptions io;
+  io.axes = Axes::kGL;
+  Diagnostics d;
+  const Scene back = import_gltf(r.files[0].bytes, io, d);
+  EXPECT_FALSE(d.has_errors()) << (d.entries().empty() ? "" : format(d.entries()[0]));
+  check_read_back_poses(c, doc, back, glb_path);
+  check_roles(c, back);
+  // Masks and transitions come back as the scene's extras text.
+  EXPECT_EQ(Json::parse(back.extras_json, nullptr, false)["asekit_character"],
+            doc["scenes"][0]["extras"]["asekit_character"]);
+  check_read_back_clip_set(c, back);
+  check_validator_clean(glb_path);
 }
 
 TEST_F(CharacterExport, DeskLampSample) {
