@@ -45,10 +45,7 @@ void add_up_option(CLI::App& cmd, std::string& up) {
 void apply_up(Scene& scene, const std::string& up) {
   const std::optional<UpAxis> u = parse_up_axis(up);
   if (!u) return;
-  const ModelFormat f = scene.format == SourceFormat::kAse ? ModelFormat::kAse
-                        : scene.format == SourceFormat::kX ? ModelFormat::kX
-                                                           : ModelFormat::kGltf;
-  reorient_up(scene, native_axes(f), *u);
+  reorient_up(scene, native_axes(scene.format), *u);
 }
 
 const CLI::Validator kFinite(

@@ -246,14 +246,7 @@ Mat4 offset_matrix(const Vec3& translation, const Vec3& rotation_deg, float scal
   return glm::scale(m, Vec3(scale));
 }
 
-Axes native_axes(const Scene& model) {
-  switch (model.format) {
-    case SourceFormat::kX: return Axes::kD3D;
-    case SourceFormat::kGltf: return Axes::kGL;
-    case SourceFormat::kAse: break;
-  }
-  return Axes::kMax;
-}
+Axes native_axes(const Scene& model) { return asekit::native_axes(model.format); }
 
 Mat4 native_basis(const Scene& model) {
   // Column i: the image of the native axis i; both conversions are signed

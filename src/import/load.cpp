@@ -32,12 +32,12 @@ ModelFormat detect_model_format(std::string_view bytes) {
 
 Axes native_axes(ModelFormat f) {
   switch (f) {
-    case ModelFormat::kX: return Axes::kD3D;
-    case ModelFormat::kGltf: return Axes::kGL;
+    case ModelFormat::kX: return native_axes(SourceFormat::kX);
+    case ModelFormat::kGltf: return native_axes(SourceFormat::kGltf);
     case ModelFormat::kAse:
     case ModelFormat::kUnknown: break;
   }
-  return Axes::kMax;
+  return native_axes(SourceFormat::kAse);
 }
 
 bool load_model_file(const std::string& path, const ImportOptions& options, Scene& out, Diagnostics& diags,

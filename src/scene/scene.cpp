@@ -64,6 +64,15 @@ const char* to_string(SourceFormat f) {
   return "unknown";
 }
 
+Axes native_axes(SourceFormat f) {
+  switch (f) {
+    case SourceFormat::kX: return Axes::kD3D;
+    case SourceFormat::kGltf: return Axes::kGL;
+    case SourceFormat::kAse: break;
+  }
+  return Axes::kMax;
+}
+
 std::int32_t Scene::find_node(std::string_view name) const {
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     if (nodes[i].name == name) return static_cast<std::int32_t>(i);

@@ -52,6 +52,9 @@ const char* to_string(NodeKind k);  // "mesh", "helper", "shape", "camera", "lig
 
 enum class SourceFormat : std::uint8_t { kAse, kX, kGltf };
 const char* to_string(SourceFormat f);  // "ase", "x", "gltf"
+// The convention a format stores its coordinates in: Max (right-handed, Z up) for
+// ASE, Direct3D (left-handed, Y up) for X, GL (right-handed, Y up) for glTF.
+Axes native_axes(SourceFormat f);
 
 // Scene time (ASE *SCENE). Ticks per second = frames_per_second * ticks_per_frame.
 struct TimeInfo {
