@@ -38,7 +38,7 @@ void add_up_option(CLI::App& cmd, std::string& up) {
   cmd.add_option("--up", up,
                  "The content's up axis in the file's own coordinates when it is not the format's "
                  "(ASE: z, X and glTF: y): y or z. The model is rotated to stand up (e.g. --up z "
-                 "for an .X file exported Z-up); model files only")
+                 "for an .X file exported Z-up); for a character, its model and animation sources")
       ->check(CLI::IsMember({"y", "z", "Y", "Z"}));
 }
 
@@ -163,9 +163,6 @@ LoadedInput load_input(const InputOptions& in) {
     }
     return m;
   }
-  if (!in.up.empty()) {
-    m.diags.warning("cli.up", {}, "--up applies to model files; a character file's models are read as they are");
-  }
   auto c = std::make_shared<character::LoadedCharacter>();
   m.ok = character::load_character(in.path, character_options(in), *c, m.diags);
   if (in.print_diagnostics) print_diagnostics(m.diags);
@@ -186,6 +183,7 @@ character::LoadOptions character_options(const InputOptions& in) {
   opt.encoding = in.encoding;
   opt.ticks_per_second = in.ticks_per_second;
   opt.cache = in.cache;
+  opt.up = parse_up_axis(in.up);
   return opt;
 }
 

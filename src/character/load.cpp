@@ -213,7 +213,8 @@ std::shared_ptr<const Scene> ModelCache::get(const std::string& canonical_path, 
   const Axes axes = options.axes;
   const std::vector<std::string>& search_dirs = options.search_dirs;
   const std::string key = canonical_path + (axes_from_format ? std::string("\n*") : std::string("\n") + std::string(to_string(axes))) +
-                          "\n" + options.encoding + "\n" + std::to_string(options.ticks_per_second);
+                          "\n" + options.encoding + "\n" + std::to_string(options.ticks_per_second) + "\n" +
+                          (options.up ? to_string(*options.up) : "");
   std::lock_guard<std::mutex> lock(mutex_);
   if (const auto it = scenes_.find(key); it != scenes_.end()) return it->second;
   ImportOptions opt;
@@ -226,6 +227,7 @@ std::shared_ptr<const Scene> ModelCache::get(const std::string& canonical_path, 
   auto scene = std::make_shared<Scene>();
   Diagnostics d(canonical_path);
   const bool ok = load_model_file(canonical_path, opt, *scene, d);
+  if (ok && options.up) reorient_up(*scene, native_axes(scene->format), *options.up);
   diags.append(d);
   std::shared_ptr<const Scene> result = ok ? std::shared_ptr<const Scene>(std::move(scene)) : nullptr;
   scenes_[key] = result;
@@ -371,6 +373,7 @@ bool bind_character(Character doc, const std::string& path, const LoadOptions& o
     b.options.axes_from_format = false;
     b.bind_clips();
     for (std::size_t i = 0; i < out.doc.masks.size(); ++i) out.masks.push_back(b.mask_nodes(i));
+    b.options.up.reset();  // attached models are placed by their offsets, not turned
     b.bind_attachments();
   }
   diags.append(doc_diags);

@@ -387,6 +387,62 @@ TEST_F(CharacterFiles, AttachmentsLoadInTheModelsAxes) {
   EXPECT_EQ(c.attachments[0].model->axes, Axes::kMax);
 }
 
+// LoadOptions::up (the CLI's --up) turns the model and its animation sources as
+// one: every posed world, the attachment and the hit volume are R times their
+// pose without it, and tiny_4anim.x (stored Z-up) stands: its head is above its
+// foot along +Y by most of their distance. Attached models are not turned.
+TEST_F(CharacterFiles, UpTurnsModelAndSourcesTogether) {
+  const struct {
+    const char* text;
+    bool stands;  // tiny_4anim.x is stored Z-up; tiny.x is not, so it lies down instead
+  } kCases[] = {
+      // The model plays its own clip.
+      {R"({"asekit_character": 1, "model": "tiny_4anim.x", "clips": [{"name": "walk", "source": "Walk"}],
+          "attachments": [{"name": "pistol", "model": "pistol.x", "bone": "Bip01_R_Hand", "translation": [3, -2, 1]}],
+          "hit_volumes": [{"name": "head", "bone": "Bip01_Head", "shape": "sphere", "center": [1, 2, 3], "radius": 8}]})", true},
+      // Clips from another file: the source is turned with the model.
+      {R"({"asekit_character": 1, "model": "tiny.x",
+          "animation_sources": [{"file": "tiny_4anim.x", "prefix": "4anim/"}],
+          "clips": [{"name": "walk", "source": "4anim/Walk"}],
+          "attachments": [{"name": "pistol", "model": "pistol.x", "bone": "Bip01_R_Hand", "translation": [3, -2, 1]}],
+          "hit_volumes": [{"name": "head", "bone": "Bip01_Head", "shape": "sphere", "center": [1, 2, 3], "radius": 8}]})", false},
+  };
+  for (const auto& k : kCases) {
+    const std::string path = write("c.character.json", k.text);
+    LoadedCharacter plain, up;
+    Diagnostics d;
+    LoadOptions o;
+    o.axes = Axes::kGL;
+    o.search_dirs = {kTinyDir, kAnimDir, kPistolDir};
+    ASSERT_TRUE(load_character(path, o, plain, d)) << all(d);
+    o.up = UpAxis::kZ;
+    ASSERT_TRUE(load_character(path, o, up, d)) << all(d);
+    ASSERT_FALSE(d.has_errors()) << all(d);
+    ASSERT_EQ(up.attachments.size(), 1u);
+    ASSERT_EQ(up.hit_volumes.size(), 1u);
+    EXPECT_EQ(up.attachments[0].model->nodes[0].local, plain.attachments[0].model->nodes[0].local);
+    // The rotation --up z means for a Direct3D file: its +Z becomes +Y (GL here).
+    const Mat4 r = rotation_between(convert_point(Axes::kGL, to_max_point(Axes::kD3D, Vec3(0, 0, 1))),
+                                    convert_point(Axes::kGL, to_max_point(Axes::kD3D, Vec3(0, 1, 0))));
+    const std::size_t n = up.model->nodes.size();
+    std::vector<Mat4> locals(n), w_plain(n), w_up(n);
+    for (double t : {0.0, 0.37}) {
+      ASSERT_TRUE(plain.clips->sample(0, t, locals, w_plain));
+      ASSERT_TRUE(up.clips->sample(0, t, locals, w_up));
+      for (std::size_t i = 0; i < n; ++i) EXPECT_TRUE(near(w_up[i], r * w_plain[i])) << up.model->nodes[i].name;
+      EXPECT_TRUE(near(attachment_world(up.attachments[0], w_up), r * attachment_world(plain.attachments[0], w_plain)));
+      const Vec3 c_up = pose_hit_volume(up, up.hit_volumes[0], w_up).center;
+      const Vec3 c_plain = pose_hit_volume(plain, plain.hit_volumes[0], w_plain).center;
+      EXPECT_LT(glm::length(c_up - Vec3(r * Vec4(c_plain, 1.f))), 1e-3f * std::max(1.f, glm::length(c_plain)));
+    }
+    if (k.stands) {
+      const Vec3 head(w_up[static_cast<std::size_t>(up.model->find_node("Bip01_Head"))][3]);
+      const Vec3 foot(w_up[static_cast<std::size_t>(up.model->find_node("Bip01_L_Foot"))][3]);
+      EXPECT_GT(head.y - foot.y, 0.8f * glm::length(head - foot)) << "tiny_4anim stands with up z";
+    }
+  }
+}
+
 TEST_F(CharacterFiles, AttachmentModelsAreSharedThroughTheCache) {
   ModelCache cache;
   LoadedCharacter a, b;

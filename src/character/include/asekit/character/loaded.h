@@ -36,6 +36,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -43,6 +44,7 @@
 #include "asekit/anim/clip_set.h"
 #include "asekit/character/character.h"
 #include "asekit/core/axes.h"
+#include "asekit/scene/reorient.h"
 #include "asekit/scene/scene.h"
 
 namespace asekit::character {
@@ -56,7 +58,7 @@ class ModelCache {
   // The scene of `canonical_path` as `options` ask (axes, or the file's own with
   // axes_from_format; encoding; ticks per second), loaded on first use with
   // textures resolved next to it and in `options.search_dirs`; one entry per
-  // path and options. Null when the file cannot be read or is not a model.
+  // path and options (turned by options.up if set). Null when the file cannot be read or is not a model.
   std::shared_ptr<const Scene> get(const std::string& canonical_path, const LoadOptions& options,
                                    Diagnostics& diags);
   std::size_t size() const;
@@ -73,6 +75,12 @@ struct LoadOptions {
   std::string encoding;                   // code page of the models' names (empty: detected, docs/encodings.md)
   double ticks_per_second = 0.0;          // X keys' rate override (0: the file's, docs/x-notes.md)
   ModelCache* cache = nullptr;            // null: one private to this load
+  // The content's up axis in each file's own coordinates when it is not the
+  // format's (the CLI's --up): the model and the animation sources are turned to
+  // stand up (asekit/scene/reorient.h reorient_up), so clips, root motion,
+  // attachments and hit volumes follow their bones. Attached models are not
+  // turned: their offsets place them. Empty: as stored.
+  std::optional<UpAxis> up;
 };
 
 struct LoadedAttachment {
