@@ -93,7 +93,7 @@ void matrix_table(const char* id, const Mat4& m) {
 
 bool has_model_extension(const std::filesystem::path& p) {
   const std::string e = to_lower_ascii(p.extension().string());
-  return e == ".ase" || e == ".x" || e == ".json";  // .json: character files
+  return e == ".ase" || e == ".x" || e == ".gltf" || e == ".glb" || e == ".json";  // .json: character files
 }
 
 }  // namespace
