@@ -97,7 +97,8 @@ void Viewer::shutdown() {
 }
 
 void Viewer::status(std::string message) {
-  std::fprintf(stderr, "asekit view: %s\n", message.c_str());
+  std::printf("asekit view: %s\n", message.c_str());
+  std::fflush(stdout);
   status_ = std::move(message);
   fonts_dirty_ = true;
   status_until_s_ = now_s_ + 4.0;
@@ -190,8 +191,7 @@ void Viewer::open(const std::string& path) {
     // Never a crash: whatever escaped the loaders is one more diagnostic.
     model_.reset();
     load_failed_ = true;
-    diags_.error("view.load", {}, std::string("internal error while loading: ") + e.what());
-    status("cannot load " + printable(path) + ": " + e.what());
+    report(Severity::kError, path, "view.load", std::string("internal error while loading: ") + e.what());
   }
 }
 
@@ -204,8 +204,7 @@ void Viewer::poll_file_change() {
   next_poll_s_ = now_s_ + 0.5;
   if (character_) {
     // The character file: its edit history decides (view_character.h).
-    const std::string m = character_->poll_file();
-    if (!m.empty()) status(m);
+    note(character_->poll_file());
     return;
   }
   if (file_watch_.settled_change(path_)) reload();
@@ -325,11 +324,37 @@ bool Viewer::save_screenshot(const std::string& path) {
   const image::Image img = ctx_->read_pixels();
   std::string err;
   if (img.empty() || !image::write_png_file(path, img, &err)) {
-    status("cannot write screenshot " + printable(path) + ": " + (img.empty() ? std::string("empty window") : err));
+    report(Severity::kError, path, "cli.write", "cannot write the screenshot: " + (img.empty() ? std::string("empty window") : err));
     return false;
   }
   status(fmt::format("screenshot {} ({}x{})", printable(path), img.width, img.height));
   return true;
+}
+
+void Viewer::report(Severity severity, const std::string& path, const char* code, const std::string& message) {
+  Diagnostic d;
+  d.severity = severity;
+  d.code = code;
+  d.file = path;
+  d.message = message;
+  note({path.empty() ? message : printable(path) + ": " + message, std::move(d)});
+}
+
+void Viewer::note(const StatusNote& n) {
+  if (n.empty()) return;
+  if (!n.problem) return status(n.text);
+  const Diagnostic& d = *n.problem;
+  if (d.file.empty()) {
+    std::fprintf(stderr, "asekit: %s: %s\n", std::string(to_string(d.severity)).c_str(), d.message.c_str());
+  } else {
+    std::fprintf(stderr, "%s\n", cli::diagnostic_line(d).c_str());
+  }
+  Diagnostics one(d.file);
+  one.report(d.severity, d.code, {d.line, d.column}, d.message);
+  diags_.append(one);
+  status_ = n.text;
+  fonts_dirty_ = true;
+  status_until_s_ = now_s_ + 4.0;
 }
 
 std::string Viewer::next_screenshot_name() const {
@@ -425,12 +450,12 @@ void Viewer::free_thumbnails() {
 int Viewer::run() {
   std::string err;
   if (!parse_key_script(opt_.script, script_, &err)) {
-    std::fprintf(stderr, "asekit view: error: --script: %s\n", err.c_str());
+    cli::usage_error("--script: " + err);
     return cli::kExitUsage;
   }
   if (!init_window(&err)) {
     std::fprintf(stderr,
-                 "asekit view: error: cannot open a window: %s\n"
+                 "asekit: error: cannot open a window: %s\n"
                  "  (no display? `asekit render FILE -o OUT.png` renders without one)\n",
                  err.c_str());
     return cli::kExitLoadFailed;

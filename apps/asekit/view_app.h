@@ -108,7 +108,13 @@ class Viewer {
   void write_state_json(const std::string& path) const;
   const Thumb* thumbnail(const std::string& path);
   void free_thumbnails();
+  // Information (opened, picked, saved): the status bar, and stdout as "asekit view: ...".
   void status(std::string message);
+  // A problem: the status bar, the Diagnostics panel, and stderr in the form of
+  // every command (docs/cli.md "Messages"): `PATH: error: MESSAGE [CODE]`, or
+  // `asekit: warning: MESSAGE` when no file is at fault (a missing font).
+  void report(Severity severity, const std::string& path, const char* code, const std::string& message);
+  void note(const StatusNote& n);  // a character tool's message: status() or, for a problem, its diagnostic
 
   // view_input.cpp
   void fly_move(double dt_s);

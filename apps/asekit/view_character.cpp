@@ -310,23 +310,41 @@ bool CharacterTool::save_as(const std::string& path, std::string* error) {
 
 bool CharacterTool::save(std::string* error) { return save_as(path_, error); }
 
-std::string CharacterTool::poll_file() {
+bool CharacterTool::save_noting(const std::string& path) {
+  std::string err;
+  const bool ok = save_as(path, &err);
+  message_ = ok ? StatusNote{"saved " + printable(path_), {}} : problem(path, Severity::kError, "cli.write", "cannot save: " + err);
+  return ok;
+}
+
+StatusNote CharacterTool::problem(const std::string& path, Severity severity, const char* code, std::string message) {
+  Diagnostic d;
+  d.severity = severity;
+  d.code = code;
+  d.file = path;
+  d.message = std::move(message);
+  return {printable(path) + ": " + d.message, std::move(d)};
+}
+
+StatusNote CharacterTool::poll_file() {
   if (!file_watch_.settled_change(path_)) return {};
   std::string bytes, err;
-  if (!read_file(path_, bytes, &err)) return "cannot read " + printable(path_) + ": " + err;
+  if (!read_file(path_, bytes, &err)) return problem(path_, Severity::kError, "cli.read", "cannot read: " + err);
   character::Character disk;
   Diagnostics d(path_);
-  if (!character::parse_character(bytes, disk, d)) return printable(path_) + " changed and no longer parses; kept the document";
+  if (!character::parse_character(bytes, disk, d)) {
+    return problem(path_, Severity::kWarning, "cli.reload", "changed and no longer parses; kept the document");
+  }
   if (character::to_json(disk) == character::to_json(doc_)) return {};  // our own save, or the same content
   if (history_.dirty()) {
     external_ = std::move(disk);
-    return printable(path_) + " changed on disk while you have unsaved edits";
+    return {printable(path_) + " changed on disk while you have unsaved edits", {}};
   }
   // Nothing unsaved would be lost, but the history describes another document.
   doc_ = std::move(disk);
   history_.clear();
   rebind();
-  return "reloaded " + printable(path_) + " (changed on disk)";
+  return {"reloaded " + printable(path_) + " (changed on disk)", {}};
 }
 
 void CharacterTool::take_external() {
@@ -367,7 +385,6 @@ nlohmann::json CharacterTool::state_json() const {
 
 bool CharacterTool::on_key(const KeyEvent& e, const ToolFrame& f) {
   const bool ctrl = (e.mods & GLFW_MOD_CONTROL) != 0, shift = (e.mods & GLFW_MOD_SHIFT) != 0;
-  std::string err;
   if (ctrl) {
     switch (e.key) {
       case GLFW_KEY_Z: shift ? redo() : undo(); return true;
@@ -375,10 +392,8 @@ bool CharacterTool::on_key(const KeyEvent& e, const ToolFrame& f) {
       case GLFW_KEY_S:
         if (shift) {
           want_save_as_ = true;
-        } else if (!save(&err)) {
-          message_ = "cannot save: " + err;
         } else {
-          message_ = "saved " + printable(path_);
+          save_noting(path_);
         }
         return true;
       case GLFW_KEY_N: new_clip_from_range(); return true;

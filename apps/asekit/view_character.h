@@ -24,6 +24,8 @@
 #include <utility>
 #include <vector>
 
+#include "asekit/core/diagnostics.h"
+
 #include "asekit/anim/animator.h"
 #include "asekit/character/edit.h"
 #include "asekit/character/loaded.h"
@@ -53,6 +55,15 @@ struct ToolFrame {
   float timeline_height = 96.f;       // the bottom panel the timeline fills
 };
 
+// A line for the viewer's status bar. A problem (a save or read that failed, a
+// file that changed into something unreadable) carries its diagnostic too, which
+// the viewer prints as every command prints its own (docs/cli.md "Messages").
+struct StatusNote {
+  std::string text;
+  std::optional<Diagnostic> problem;
+  bool empty() const { return text.empty(); }
+};
+
 class CharacterTool {
  public:
   // `loaded`: a bound character (cli::load_input with `cache`). `options`: how
@@ -67,7 +78,7 @@ class CharacterTool {
   const std::string& path() const { return path_; }
   bool dirty() const { return history_.dirty(); }
   // A message for the status line since the last call (saved, cannot save, ...).
-  std::string take_message() { return std::exchange(message_, {}); }
+  StatusNote take_message() { return std::exchange(message_, {}); }
 
   // Playback: the current clip on the runtime's Animator (loop / one-shot and
   // speed of the clip), events fired into the panel's list.
@@ -108,7 +119,7 @@ class CharacterTool {
   // content differs from the document reloads it when nothing is unsaved (the
   // history is cleared: it described the old file) and asks first otherwise;
   // the same content (e.g. our own save) keeps the history. Returns a message or empty.
-  std::string poll_file();
+  StatusNote poll_file();
 
   // The state for --state-json (tests): clip, time, dirty, history, marks, widget rectangles.
   nlohmann::json state_json() const;
@@ -118,6 +129,10 @@ class CharacterTool {
   enum class Target : std::uint8_t { kNone, kAttachment, kVolume };
   enum class TrackDrag : std::uint8_t { kNone, kSeek, kEvent, kRange };
   static constexpr std::size_t kFiredShown = 8;
+
+  // Saves to `path` and leaves "saved ..." or the failure in message_.
+  bool save_noting(const std::string& path);
+  static StatusNote problem(const std::string& path, Severity severity, const char* code, std::string message);
 
   void edit(std::optional<character::Command> cmd);
   void undo();
@@ -171,7 +186,7 @@ class CharacterTool {
   std::optional<character::Character> external_;    // changed on disk, waiting for the user
   std::unique_ptr<anim::Animator> animator_;
   std::unique_ptr<Gpu> gpu_;
-  std::string message_;
+  StatusNote message_;
 
   std::size_t clip_ = 0;
   bool playing_ = true;

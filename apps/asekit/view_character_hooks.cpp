@@ -118,7 +118,7 @@ void Viewer::new_character() {
   const character::Character c = character::init_character(*model_->scene, model.filename().string());
   std::string err;
   if (!character::save_character(out.string(), c, &err)) {
-    status("cannot write " + printable(out.string()) + ": " + err);
+    report(Severity::kError, out.string(), "cli.write", "cannot write: " + err);
     return;
   }
   open(out.string());
@@ -138,7 +138,7 @@ void Viewer::remember_recent(const std::string& path) {
   const std::string file = recent_files_path();
   if (recent_.empty()) recent_ = read_recent_files(file);
   std::string err;
-  if (!add_recent_file(file, path, recent_, &err)) std::fprintf(stderr, "asekit view: warning: %s: %s\n", file.c_str(), err.c_str());
+  if (!add_recent_file(file, path, recent_, &err)) report(Severity::kWarning, file, "cli.write", err);
 }
 
 void Viewer::ui_recent_menu() {

@@ -80,10 +80,7 @@ void CharacterTool::ui_panel(const ToolFrame& f) {
 
 void CharacterTool::ui_file() {
   ImGui::TextWrapped("%s%s", printable(path_).c_str(), dirty() ? " *" : "");
-  if (ImGui::Button("Save")) {
-    std::string err;
-    message_ = save(&err) ? "saved " + printable(path_) : "cannot save: " + err;
-  }
+  if (ImGui::Button("Save")) save_noting(path_);
   ImGui::SameLine();
   if (ImGui::Button("Save as...") || want_save_as_) {
     want_save_as_ = false;
@@ -103,8 +100,7 @@ void CharacterTool::ui_file() {
     ImGui::SetNextItemWidth(420.f);
     ImGui::InputText("##saveas", save_as_field_, sizeof save_as_field_);
     if (ImGui::Button("Save")) {
-      std::string err;
-      message_ = save_as(save_as_field_, &err) ? "saved " + printable(path_) : "cannot save: " + err;
+      save_noting(save_as_field_);
       ImGui::CloseCurrentPopup();
     }
     ImGui::SameLine();
@@ -220,7 +216,7 @@ void CharacterTool::ui_event_details(const ToolFrame& f) {
     if (ImGui::SmallButton("use selected node##event")) edit(character::set_event_bone(doc_, clip_, e, node_name(f.selected)));
     if (commit_text("data (JSON object)", data_field_, sizeof data_field_)) {
       auto cmd = character::set_event_data(doc_, clip_, e, data_field_);
-      if (!cmd && std::strlen(data_field_) > 0) message_ = "event data must be a JSON object";
+      if (!cmd && std::strlen(data_field_) > 0) message_ = {"event data must be a JSON object", {}};
       edit(std::move(cmd));
     }
     if (ImGui::Button("Delete event")) {
@@ -603,13 +599,7 @@ CharacterTool::Prompt CharacterTool::ui_prompt(const char* action) {
     if (choice != Prompt::kNone) ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
   }
-  if (choice == Prompt::kSave) {
-    std::string err;
-    if (!save(&err)) {
-      message_ = "cannot save: " + err;
-      choice = Prompt::kCancel;
-    }
-  }
+  if (choice == Prompt::kSave && !save_noting(path_)) choice = Prompt::kCancel;
   if (choice != Prompt::kNone) prompt_open_ = false;
   return choice;
 }

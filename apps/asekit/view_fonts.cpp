@@ -65,7 +65,7 @@ void Viewer::update_fonts() {
   std::error_code ec;
   if (font.empty() || !std::filesystem::is_regular_file(font, ec)) {
     if (!font_warned_) {
-      status("no CJK font (install fonts-nanum or fonts-noto-cjk): names beyond Latin-1 show as '?'");
+      report(Severity::kWarning, {}, "view.font", "no CJK font (install fonts-nanum or fonts-noto-cjk): names beyond Latin-1 show as '?'");
       font_warned_ = true;
     }
     return;
@@ -77,7 +77,7 @@ void Viewer::update_fonts() {
   cfg.MergeMode = true;
   cfg.OversampleH = 1;  // thousands of glyphs: keep the atlas small
   if (atlas.AddFontFromFileTTF(font.c_str(), kFontSizePx, &cfg, glyph_ranges_.data()) == nullptr && !font_warned_) {
-    status("cannot read the CJK font " + printable(font) + ": names beyond Latin-1 show as '?'");
+    report(Severity::kWarning, font, "view.font", "cannot read this CJK font: names beyond Latin-1 show as '?'");
     font_warned_ = true;
   }
   atlas.Build();

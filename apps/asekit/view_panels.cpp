@@ -112,8 +112,7 @@ void Viewer::draw_ui() {
   }
   ui_unsaved_prompt();
   if (character_) {
-    const std::string m = character_->take_message();
-    if (!m.empty()) status(m);
+    note(character_->take_message());
   }
   update_title();
   ui_curves();
