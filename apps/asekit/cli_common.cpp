@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <fmt/format.h>
 
+#include "asekit/core/text.h"
 #include "asekit/core/file.h"
 #include "asekit/import/load.h"
 #include "asekit/scene/reorient.h"
@@ -37,17 +38,14 @@ void add_up_option(CLI::App& cmd, std::string& up) {
   cmd.add_option("--up", up,
                  "The content's up axis in the file's own coordinates when it is not the format's "
                  "(ASE: z, X and glTF: y): y or z. The model is rotated to stand up (e.g. --up z "
-                 "for an .X file exported Z-up); model files only")
+                 "for an .X file exported Z-up); for a character, its model and animation sources")
       ->check(CLI::IsMember({"y", "z", "Y", "Z"}));
 }
 
 void apply_up(Scene& scene, const std::string& up) {
   const std::optional<UpAxis> u = parse_up_axis(up);
   if (!u) return;
-  const ModelFormat f = scene.format == SourceFormat::kAse ? ModelFormat::kAse
-                        : scene.format == SourceFormat::kX ? ModelFormat::kX
-                                                           : ModelFormat::kGltf;
-  reorient_up(scene, native_axes(f), *u);
+  reorient_up(scene, native_axes(scene.format), *u);
 }
 
 const CLI::Validator kFinite(
@@ -118,15 +116,12 @@ double clip_fps(const anim::ClipSet& set, std::int32_t clip) {
   return set.sources()[static_cast<std::size_t>(v.source)].scene->time.frames_per_second;
 }
 
-Loaded load_model(const InputOptions& in) {
+namespace {
+
+// load_model() once the file is known not to be a character.
+Loaded load_plain_model(const InputOptions& in) {
   Loaded m;
   m.diags.set_file(in.path);
-  if (is_character_file(in.path)) {
-    m.diags.error("cli.character", {}, "a character file: this command does not read characters yet "
-                                       "(info, sample, mesh, render, convert, events, view and character check do)");
-    if (in.print_diagnostics) print_diagnostics(m.diags);
-    return m;
-  }
   ImportOptions opt;
   opt.model_path = in.path;
   opt.search_paths = in.texture_dirs;
@@ -143,11 +138,23 @@ Loaded load_model(const InputOptions& in) {
   return m;
 }
 
+}  // namespace
+
+Loaded load_model(const InputOptions& in) {
+  if (!is_character_file(in.path)) return load_plain_model(in);
+  Loaded m;
+  m.diags.set_file(in.path);
+  m.diags.error("cli.character", {}, "a character file: this command does not read characters yet "
+                                     "(info, sample, mesh, render, convert, events, view and character check do)");
+  if (in.print_diagnostics) print_diagnostics(m.diags);
+  return m;
+}
+
 LoadedInput load_input(const InputOptions& in) {
   LoadedInput m;
   m.diags.set_file(in.path);
   if (!is_character_file(in.path)) {
-    Loaded plain = load_model(in);
+    Loaded plain = load_plain_model(in);
     m.ok = plain.ok;
     m.diags = std::move(plain.diags);
     if (m.ok) {
@@ -155,9 +162,6 @@ LoadedInput load_input(const InputOptions& in) {
       m.clips = anim::ClipSet::from_scene(m.scene);
     }
     return m;
-  }
-  if (!in.up.empty()) {
-    m.diags.warning("cli.up", {}, "--up applies to model files; a character file's models are read as they are");
   }
   auto c = std::make_shared<character::LoadedCharacter>();
   m.ok = character::load_character(in.path, character_options(in), *c, m.diags);
@@ -179,6 +183,7 @@ character::LoadOptions character_options(const InputOptions& in) {
   opt.encoding = in.encoding;
   opt.ticks_per_second = in.ticks_per_second;
   opt.cache = in.cache;
+  opt.up = parse_up_axis(in.up);
   return opt;
 }
 
@@ -270,11 +275,6 @@ std::vector<std::string> collapsed_diagnostics(const Diagnostics& diags) {
 
 namespace {
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 // Levenshtein distance, case-insensitive (names are short: a row of ints).
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> row(b.size() + 1);
@@ -301,10 +301,10 @@ std::string unknown_name_message(const char* what, const std::string& name, cons
   std::vector<std::string> shown = known;
   if (closest_only) {
     // Names containing the given one (case-insensitive) first, then by edit distance.
-    const std::string want = lower(name);
+    const std::string want = to_lower_ascii(name);
     std::vector<std::pair<std::size_t, std::string>> ranked;
     for (const std::string& k : known) {
-      const std::string l = lower(k);
+      const std::string l = to_lower_ascii(k);
       ranked.emplace_back(l.find(want) != std::string::npos ? 0 : 1 + edit_distance(want, l), k);
     }
     std::stable_sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) { return x.first < y.first; });

@@ -33,18 +33,11 @@ CharacterTool::CharacterTool(std::shared_ptr<const character::LoadedCharacter> l
       path_(loaded_->path),
       gpu_(std::make_unique<Gpu>()) {
   options_.cache = cache_.get();
-  mtime_ = file_time(path_);
+  file_watch_.take(path_);
   restart_animator(0.0);
 }
 
 CharacterTool::~CharacterTool() = default;
-
-std::optional<std::filesystem::file_time_type> CharacterTool::file_time(const std::string& path) {
-  std::error_code ec;
-  const auto t = std::filesystem::last_write_time(path, ec);
-  if (ec) return std::nullopt;
-  return t;
-}
 
 // --- Playback --------------------------------------------------------------
 
@@ -311,37 +304,47 @@ bool CharacterTool::save_as(const std::string& path, std::string* error) {
     rebind();  // paths are relative to the new folder
   }
   history_.mark_clean();
-  mtime_ = file_time(path_);
+  file_watch_.take(path_);
   return true;
 }
 
 bool CharacterTool::save(std::string* error) { return save_as(path_, error); }
 
-std::string CharacterTool::poll_file() {
-  const auto t = file_time(path_);
-  if (t == mtime_) return {};
-  // An editor may still be writing: act on the poll after the time settled.
-  if (changed_mtime_ != t) {
-    changed_mtime_ = t;
-    return {};
-  }
-  changed_mtime_.reset();
-  mtime_ = t;
+bool CharacterTool::save_noting(const std::string& path) {
+  std::string err;
+  const bool ok = save_as(path, &err);
+  message_ = ok ? StatusNote{"saved " + printable(path_), {}} : problem(path, Severity::kError, "cli.write", "cannot save: " + err);
+  return ok;
+}
+
+StatusNote CharacterTool::problem(const std::string& path, Severity severity, const char* code, std::string message) {
+  Diagnostic d;
+  d.severity = severity;
+  d.code = code;
+  d.file = path;
+  d.message = std::move(message);
+  return {printable(path) + ": " + d.message, std::move(d)};
+}
+
+StatusNote CharacterTool::poll_file() {
+  if (!file_watch_.settled_change(path_)) return {};
   std::string bytes, err;
-  if (!read_file(path_, bytes, &err)) return "cannot read " + printable(path_) + ": " + err;
+  if (!read_file(path_, bytes, &err)) return problem(path_, Severity::kError, "cli.read", "cannot read: " + err);
   character::Character disk;
   Diagnostics d(path_);
-  if (!character::parse_character(bytes, disk, d)) return printable(path_) + " changed and no longer parses; kept the document";
+  if (!character::parse_character(bytes, disk, d)) {
+    return problem(path_, Severity::kWarning, "cli.reload", "changed and no longer parses; kept the document");
+  }
   if (character::to_json(disk) == character::to_json(doc_)) return {};  // our own save, or the same content
   if (history_.dirty()) {
     external_ = std::move(disk);
-    return printable(path_) + " changed on disk while you have unsaved edits";
+    return {printable(path_) + " changed on disk while you have unsaved edits", {}};
   }
   // Nothing unsaved would be lost, but the history describes another document.
   doc_ = std::move(disk);
   history_.clear();
   rebind();
-  return "reloaded " + printable(path_) + " (changed on disk)";
+  return {"reloaded " + printable(path_) + " (changed on disk)", {}};
 }
 
 void CharacterTool::take_external() {
@@ -382,7 +385,6 @@ nlohmann::json CharacterTool::state_json() const {
 
 bool CharacterTool::on_key(const KeyEvent& e, const ToolFrame& f) {
   const bool ctrl = (e.mods & GLFW_MOD_CONTROL) != 0, shift = (e.mods & GLFW_MOD_SHIFT) != 0;
-  std::string err;
   if (ctrl) {
     switch (e.key) {
       case GLFW_KEY_Z: shift ? redo() : undo(); return true;
@@ -390,10 +392,8 @@ bool CharacterTool::on_key(const KeyEvent& e, const ToolFrame& f) {
       case GLFW_KEY_S:
         if (shift) {
           want_save_as_ = true;
-        } else if (!save(&err)) {
-          message_ = "cannot save: " + err;
         } else {
-          message_ = "saved " + printable(path_);
+          save_noting(path_);
         }
         return true;
       case GLFW_KEY_N: new_clip_from_range(); return true;

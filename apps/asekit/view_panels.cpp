@@ -8,11 +8,11 @@
 #include <imgui.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cinttypes>
 
 #include "view_app.h"
 
+#include "asekit/core/text.h"
 #include "asekit/text/encoding.h"
 
 namespace asekit::view {
@@ -92,9 +92,8 @@ void matrix_table(const char* id, const Mat4& m) {
 }
 
 bool has_model_extension(const std::filesystem::path& p) {
-  std::string e = p.extension().string();
-  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return e == ".ase" || e == ".x" || e == ".json";  // .json: character files
+  const std::string e = to_lower_ascii(p.extension().string());
+  return e == ".ase" || e == ".x" || e == ".gltf" || e == ".glb" || e == ".json";  // .json: character files
 }
 
 }  // namespace
@@ -113,8 +112,7 @@ void Viewer::draw_ui() {
   }
   ui_unsaved_prompt();
   if (character_) {
-    const std::string m = character_->take_message();
-    if (!m.empty()) status(m);
+    note(character_->take_message());
   }
   update_title();
   ui_curves();
