@@ -211,9 +211,9 @@ void BM_CrowdTiny1000(benchmark::State& state) {
   crowd.reserve(1000);
   for (int i = 0; i < 1000; ++i) crowd.emplace_back(set, 0);
   anim::stagger(crowd, 0);
-  const int threads = static_cast<int>(state.range(0));
+  anim::CrowdUpdater updater(static_cast<int>(state.range(0)));
   for (auto _ : state) {
-    anim::update_parallel(crowd, 1.0 / 60.0, threads);
+    updater.update(crowd, 1.0 / 60.0);
     benchmark::DoNotOptimize(crowd.front().worlds().data());
     benchmark::ClobberMemory();
   }

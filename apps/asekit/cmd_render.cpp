@@ -176,7 +176,7 @@ image::Image render_crowd(render::HeadlessRenderer& r, const std::shared_ptr<con
   crowd.reserve(static_cast<std::size_t>(count));
   for (int i = 0; i < count; ++i) crowd.emplace_back(set, 0);
   anim::stagger(crowd, clip < set->clips().size() ? clip : 0);
-  anim::update_parallel(crowd, t);
+  anim::CrowdUpdater().update(crowd, t);
   const Bounds& one = r.bounds();
   const Vec3 size = one.empty() ? Vec3(1.f) : one.max - one.min;
   const float spacing = 1.25f * std::max({size.x, size.z, 1e-3f});  // rendering is Y up

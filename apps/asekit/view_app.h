@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "asekit/anim/animator.h"
+#include "asekit/anim/crowd.h"
 #include "asekit/anim/model.h"
 #include "asekit/core/diagnostics.h"
 #include "asekit/render/camera.h"
@@ -264,6 +265,7 @@ struct Viewer::Crowd {
   std::size_t clip = 0;
   std::shared_ptr<const anim::ClipSet> set;
   std::vector<anim::Animator> animators;
+  anim::CrowdUpdater updater;           // its worker pool, kept for the crowd's life
   std::vector<render::DrawInstance> draws;
   Bounds box;                           // every instance's animated bounds
   double last_time_s = 0.0;             // the viewer clock at the last update

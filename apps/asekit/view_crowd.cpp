@@ -33,7 +33,7 @@ std::span<const render::DrawInstance> Viewer::crowd_draws() {
   const double now_s = inst.clock().time_s();
   if (crowd_ && crowd_->scene == model_->scene && crowd_->clip == model_->clip_index &&
       crowd_->animators.size() == count) {
-    anim::update_parallel(crowd_->animators, now_s - crowd_->last_time_s);
+    crowd_->updater.update(crowd_->animators, now_s - crowd_->last_time_s);
     crowd_->last_time_s = now_s;
     return crowd_->draws;
   }
@@ -46,7 +46,7 @@ std::span<const render::DrawInstance> Viewer::crowd_draws() {
   anim::stagger(c->animators, c->clip);
   // The staggered clocks start where the viewer's clock is (clip time).
   const auto& clips = model_->scene->animation.clips;
-  anim::update_parallel(c->animators, c->clip < clips.size() ? now_s - clips[c->clip].start_s : 0.0);
+  c->updater.update(c->animators, c->clip < clips.size() ? now_s - clips[c->clip].start_s : 0.0);
   c->last_time_s = now_s;
   const Bounds& one = model_->bounds;
   const Vec3 size = one.empty() ? Vec3(1.f) : one.max - one.min;

@@ -4,9 +4,21 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <optional>
+
 namespace asekit::anim {
 
-void update_parallel(std::span<Animator> animators, double dt_s, int threads) {
+// An arena of its own when a thread count is given, else TBB's implicit one.
+struct CrowdUpdater::Pool {
+  std::optional<tbb::task_arena> arena;
+};
+
+CrowdUpdater::CrowdUpdater(int threads) : pool_(std::make_unique<Pool>()) {
+  if (threads > 0) pool_->arena.emplace(threads);
+}
+CrowdUpdater::~CrowdUpdater() = default;
+
+void CrowdUpdater::update(std::span<Animator> animators, double dt_s) {
   // Blocks of 8: an update costs microseconds, so finer grains pay scheduling.
   const auto body = [&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, animators.size(), 8),
@@ -14,9 +26,8 @@ void update_parallel(std::span<Animator> animators, double dt_s, int threads) {
                         for (std::size_t i = r.begin(); i != r.end(); ++i) animators[i].update(dt_s);
                       });
   };
-  if (threads > 0) {
-    tbb::task_arena arena(threads);
-    arena.execute(body);
+  if (pool_->arena) {
+    pool_->arena->execute(body);
   } else {
     body();
   }

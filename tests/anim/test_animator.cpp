@@ -146,7 +146,8 @@ TEST(Animator, ThreadsBesideEachOther) {
   }
 }
 
-// update_parallel equals updating one after another; stagger spreads the clocks.
+// CrowdUpdater's update equals updating one after another, frame after frame
+// on the same pool; stagger spreads the clocks.
 TEST(Crowd, ParallelUpdateEqualsSerial) {
   auto set = event_set();
   std::vector<Animator> parallel, serial;
@@ -154,8 +155,9 @@ TEST(Crowd, ParallelUpdateEqualsSerial) {
   stagger(parallel, 0);
   stagger(serial, 0);
   EXPECT_NEAR(parallel[50].time_s(), 1.0, 1e-12);
+  CrowdUpdater updater(2);
   for (int k = 0; k < 20; ++k) {
-    update_parallel(parallel, 0.02, 2);
+    updater.update(parallel, 0.02);
     for (Animator& a : serial) a.update(0.02);
   }
   for (std::size_t i = 0; i < parallel.size(); ++i) {
