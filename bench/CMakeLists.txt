@@ -16,6 +16,7 @@ asekit_warnings(bench_load)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_anim.cpp)
   add_executable(bench_anim bench_anim.cpp)
   target_link_libraries(bench_anim PRIVATE asekit_anim asekit_import benchmark::benchmark)
+  target_include_directories(bench_anim PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/counting_alloc.h
   target_compile_definitions(bench_anim PRIVATE ASEKIT_CORPUS_DIR="${ASEKIT_CORPUS_DIR}")
   asekit_warnings(bench_anim)
 endif()

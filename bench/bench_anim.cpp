@@ -14,11 +14,8 @@
 // The classic Model / Instance path (PoseJob alone) is BM_PoseMotionCapture1000.
 #include <benchmark/benchmark.h>
 
-#include <atomic>
 #include <cstddef>
-#include <cstdlib>
 #include <memory>
-#include <new>
 #include <span>
 #include <string>
 #include <vector>
@@ -29,36 +26,7 @@
 #include "asekit/anim/skinning.h"
 #include "asekit/import/load.h"
 #include "asekit/import/import_ase.h"
-
-namespace {
-std::atomic<std::size_t> g_allocations{0};
-
-// Every replaceable form below goes through these two, so each pointer is
-// malloc'd and freed. They stay out of line: GCC warns (-Wmismatched-new-delete)
-// when it inlines a `free` into code whose pointer it saw come from `new`.
-[[gnu::noinline]] void* counted_alloc(std::size_t n, std::size_t align) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (n == 0) n = 1;
-  void* p = align > alignof(std::max_align_t) ? std::aligned_alloc(align, (n + align - 1) / align * align)
-                                              : std::malloc(n);
-  if (!p) throw std::bad_alloc();
-  return p;
-}
-[[gnu::noinline]] void counted_free(void* p) noexcept { std::free(p); }
-}  // namespace
-
-void* operator new(std::size_t n) { return counted_alloc(n, 0); }
-void* operator new[](std::size_t n) { return counted_alloc(n, 0); }
-void* operator new(std::size_t n, std::align_val_t a) { return counted_alloc(n, static_cast<std::size_t>(a)); }
-void* operator new[](std::size_t n, std::align_val_t a) { return counted_alloc(n, static_cast<std::size_t>(a)); }
-void operator delete(void* p) noexcept { counted_free(p); }
-void operator delete[](void* p) noexcept { counted_free(p); }
-void operator delete(void* p, std::size_t) noexcept { counted_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { counted_free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { counted_free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { counted_free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { counted_free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { counted_free(p); }
+#include "support/counting_alloc.h"  // this executable counts global operator new
 
 namespace {
 
@@ -86,13 +54,13 @@ void run_instances(benchmark::State& state, const std::shared_ptr<const anim::Mo
     instances.emplace_back(model);
     instances.back().clock().seek(model->make_clock().start_s() + len * i / count);
   }
-  const std::size_t before = g_allocations.load();
+  const std::size_t before = allocation_count();
   for (auto _ : state) {
     for (auto& inst : instances) inst.frame_move(1.0 / 60.0);
     benchmark::DoNotOptimize(instances.front().worlds().data());
     benchmark::ClobberMemory();
   }
-  const std::size_t allocs = g_allocations.load() - before;
+  const std::size_t allocs = allocation_count() - before;
   const double evaluations = static_cast<double>(state.iterations()) * count;
   state.counters["nodes"] = static_cast<double>(model->node_count());
   state.counters["animated"] = model->clip() ? static_cast<double>(model->clip()->tracks.size()) : 0.0;
@@ -175,7 +143,7 @@ void run_animators(benchmark::State& state, Mode mode) {
   }
   anim::stagger(animators, 0);
   std::size_t frame = 0;
-  const std::size_t before = g_allocations.load();
+  const std::size_t before = allocation_count();
   for (auto _ : state) {
     // A crossfade restarted every 20 frames, so every update blends two clips.
     if (mode == Mode::kCrossfade && frame++ % 20 == 0)
@@ -184,7 +152,7 @@ void run_animators(benchmark::State& state, Mode mode) {
     benchmark::DoNotOptimize(animators.front().worlds().data());
     benchmark::ClobberMemory();
   }
-  const std::size_t allocs = g_allocations.load() - before;
+  const std::size_t allocs = allocation_count() - before;
   const double evaluations = static_cast<double>(state.iterations()) * kCount;
   state.counters["nodes"] = static_cast<double>(set->node_count());
   state.counters["ns_per_node"] = benchmark::Counter(evaluations * static_cast<double>(set->node_count()),

@@ -2,78 +2,13 @@
 // executable (its own, so the other tests keep the ordinary allocator).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
 #include <memory>
-#include <new>
 
 #include "anim_scenes.h"
 #include "asekit/anim/animator.h"
 #include "asekit/import/load.h"
+#include "support/counting_alloc.h"
 #include "test_paths.h"
-
-namespace {
-std::atomic<std::size_t> g_allocations{0};
-
-// Every replaceable form below goes through these two (out of line, so GCC sees
-// no mismatched new / free pairs).
-[[gnu::noinline]] void* counted_alloc(std::size_t n, std::size_t align) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (n == 0) n = 1;
-  void* p = align > alignof(std::max_align_t) ? std::aligned_alloc(align, (n + align - 1) / align * align)
-                                              : std::malloc(n);
-  if (!p) throw std::bad_alloc();
-  return p;
-}
-[[gnu::noinline]] void counted_free(void* p) noexcept { std::free(p); }
-}  // namespace
-
-void* operator new(std::size_t n) { return counted_alloc(n, 0); }
-void* operator new[](std::size_t n) { return counted_alloc(n, 0); }
-void* operator new(std::size_t n, std::align_val_t a) { return counted_alloc(n, static_cast<std::size_t>(a)); }
-void* operator new[](std::size_t n, std::align_val_t a) { return counted_alloc(n, static_cast<std::size_t>(a)); }
-// The nothrow forms too (std::stable_sort's temporary buffer uses them): else
-// their blocks would come from the default allocator and be freed here.
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  try {
-    return counted_alloc(n, 0);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  try {
-    return counted_alloc(n, 0);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
-  try {
-    return counted_alloc(n, static_cast<std::size_t>(a));
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
-  try {
-    return counted_alloc(n, static_cast<std::size_t>(a));
-  } catch (...) {
-    return nullptr;
-  }
-}
-void operator delete(void* p, const std::nothrow_t&) noexcept { counted_free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { counted_free(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { counted_free(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { counted_free(p); }
-void operator delete(void* p) noexcept { counted_free(p); }
-void operator delete[](void* p) noexcept { counted_free(p); }
-void operator delete(void* p, std::size_t) noexcept { counted_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { counted_free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { counted_free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { counted_free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { counted_free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { counted_free(p); }
 
 namespace asekit::anim {
 namespace {
@@ -93,9 +28,9 @@ TEST(AnimatorAlloc, NoAllocationPerUpdate) {
   const std::vector<float> mask = mask_weights(set->model(), include);
   Animator a(set, 2);
   a.update(0.0);
-  const std::size_t before = g_allocations.load();
+  const std::size_t before = allocation_count();
   exercise(a, set->clips().size(), mask);
-  EXPECT_EQ(g_allocations.load() - before, 0u);
+  EXPECT_EQ(allocation_count() - before, 0u);
 }
 
 TEST(AnimatorAlloc, NoAllocationPerUpdateOnTiny4Anim) {
@@ -108,9 +43,9 @@ TEST(AnimatorAlloc, NoAllocationPerUpdateOnTiny4Anim) {
   const std::vector<float> mask = mask_weights(set->model(), include);
   Animator a(set, 2);
   a.update(0.0);
-  const std::size_t before = g_allocations.load();
+  const std::size_t before = allocation_count();
   exercise(a, set->clips().size(), mask);
-  EXPECT_EQ(g_allocations.load() - before, 0u);
+  EXPECT_EQ(allocation_count() - before, 0u);
   EXPECT_GT(before, 0u) << "the counter counts";
 }
 
