@@ -29,6 +29,25 @@ constexpr double kSingularRelative = 1e-12;
 // sums would cost O(degree²); per-group sums are used instead.
 constexpr std::size_t kMaxExactMasks = 64;
 
+// The document's map slot as the Scene's (the same kinds, one for one).
+MapKind scene_map_kind(ase::MapKind k) {
+  switch (k) {
+    case ase::MapKind::kDiffuse: return MapKind::kDiffuse;
+    case ase::MapKind::kAmbient: return MapKind::kAmbient;
+    case ase::MapKind::kSpecular: return MapKind::kSpecular;
+    case ase::MapKind::kShine: return MapKind::kShine;
+    case ase::MapKind::kShineStrength: return MapKind::kShineStrength;
+    case ase::MapKind::kSelfIllum: return MapKind::kSelfIllum;
+    case ase::MapKind::kOpacity: return MapKind::kOpacity;
+    case ase::MapKind::kFilterColor: return MapKind::kFilterColor;
+    case ase::MapKind::kBump: return MapKind::kBump;
+    case ase::MapKind::kReflect: return MapKind::kReflect;
+    case ase::MapKind::kRefract: return MapKind::kRefract;
+    case ase::MapKind::kGeneric: return MapKind::kGeneric;
+  }
+  return MapKind::kGeneric;
+}
+
 // The inverse of a Max-convention matrix. A singular (or non-finite) matrix
 // gets the inverse of its translation alone, so that points stay finite.
 DMat4 safe_inverse(const Mat4& m, bool* singular) {
@@ -409,7 +428,7 @@ void Importer::import_materials() {
     // parent's kind, so a textured child is not lost.
     std::vector<std::pair<const ase::Map*, MapKind>> stack;
     for (auto it = src.maps.rbegin(); it != src.maps.rend(); ++it)
-      stack.emplace_back(&*it, parse_map_kind(ase::to_string(it->kind)).value_or(MapKind::kGeneric));
+      stack.emplace_back(&*it, scene_map_kind(it->kind));
     while (!stack.empty()) {
       auto [map, kind] = stack.back();
       stack.pop_back();
