@@ -59,6 +59,17 @@ std::optional<Command> insert_at_end(std::string label, const std::vector<T>& li
   return Command{std::move(label), {}, {EditStep{list.size(), clip, std::nullopt, EditStep::Value(std::move(value))}}};
 }
 
+// Appends `value` as `label` + its name, unless the name is empty or already in `list`.
+template <typename T>
+std::optional<Command> insert_named(const char* label, const std::vector<T>& list, T value) {
+  if (value.name.empty()) return std::nullopt;
+  for (const T& x : list) {
+    if (x.name == value.name) return std::nullopt;
+  }
+  std::string text = label + value.name;
+  return insert_at_end(std::move(text), list, std::move(value));
+}
+
 template <typename T>
 std::optional<Command> erase(std::string label, const std::vector<T>& list, std::size_t index, std::size_t clip = 0) {
   if (index >= list.size()) return std::nullopt;
@@ -134,9 +145,7 @@ Character init_character(const Scene& s, const std::string& model_ref) {
 // --- Clips -----------------------------------------------------------------
 
 std::optional<Command> add_clip(const Character& c, Clip clip) {
-  if (!name_free(c, clip.name)) return std::nullopt;
-  std::string label = "add clip " + clip.name;
-  return insert_at_end(std::move(label), c.clips, std::move(clip));
+  return insert_named("add clip ", c.clips, std::move(clip));
 }
 
 std::optional<Command> rename_clip(const Character& c, std::size_t clip, const std::string& name) {
@@ -288,9 +297,7 @@ std::optional<Command> set_event_data(const Character& c, std::size_t clip, std:
 // --- Masks -----------------------------------------------------------------
 
 std::optional<Command> add_mask(const Character& c, Mask mask) {
-  if (mask.name.empty() || c.find_mask(mask.name) >= 0) return std::nullopt;
-  std::string label = "add mask " + mask.name;
-  return insert_at_end(std::move(label), c.masks, std::move(mask));
+  return insert_named("add mask ", c.masks, std::move(mask));
 }
 
 std::optional<Command> delete_mask(const Character& c, std::size_t mask) {
@@ -334,12 +341,7 @@ std::optional<Command> set_transition(const Character& c, std::size_t transition
 // --- Attachments -----------------------------------------------------------
 
 std::optional<Command> add_attachment(const Character& c, Attachment a) {
-  if (a.name.empty()) return std::nullopt;
-  for (const Attachment& x : c.attachments) {
-    if (x.name == a.name) return std::nullopt;
-  }
-  std::string label = "attach " + a.name;
-  return insert_at_end(std::move(label), c.attachments, std::move(a));
+  return insert_named("attach ", c.attachments, std::move(a));
 }
 
 std::optional<Command> delete_attachment(const Character& c, std::size_t attachment) {
@@ -369,12 +371,7 @@ std::optional<Command> set_attachment_offset(const Character& c, std::size_t att
 // --- Hit volumes -----------------------------------------------------------
 
 std::optional<Command> add_hit_volume(const Character& c, HitVolume h) {
-  if (h.name.empty()) return std::nullopt;
-  for (const HitVolume& x : c.hit_volumes) {
-    if (x.name == h.name) return std::nullopt;
-  }
-  std::string label = "add hit volume " + h.name;
-  return insert_at_end(std::move(label), c.hit_volumes, std::move(h));
+  return insert_named("add hit volume ", c.hit_volumes, std::move(h));
 }
 
 std::optional<Command> delete_hit_volume(const Character& c, std::size_t volume) {
