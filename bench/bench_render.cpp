@@ -36,11 +36,14 @@ std::shared_ptr<const Scene> load(const std::string& path) {
   return scene;
 }
 
-void frame_time(benchmark::State& state, const std::string& path) {
-  const auto scene = load(path);
+// A 1280x720 headless renderer of the model at `path` (loaded into `scene`),
+// or null after skipping the benchmark with the reason.
+std::unique_ptr<render::HeadlessRenderer> open_renderer(benchmark::State& state, const std::string& path,
+                                                        std::shared_ptr<const Scene>& scene) {
+  scene = load(path);
   if (!scene) {
     state.SkipWithError(("cannot load " + path).c_str());
-    return;
+    return nullptr;
   }
   render::RenderOptions ro;
   ro.width = 1280;
@@ -48,40 +51,67 @@ void frame_time(benchmark::State& state, const std::string& path) {
   Diagnostics diags(path);
   std::string error;
   auto hr = render::HeadlessRenderer::create(scene, ro, diags, &error);
-  if (!hr) {
-    state.SkipWithError(("no GL context: " + error).c_str());
-    return;
-  }
-  const auto count = static_cast<std::size_t>(state.range(0));
-  const Clip* clip = hr->clip();
-  const anim::PoseBindings bindings = anim::PoseBindings::build(*scene, clip);
-  const std::size_t n = scene->nodes.size();
-  // Instances on a square grid, spaced by the model's animated size.
-  const Bounds b = hr->bounds();
+  if (!hr) state.SkipWithError(("no GL context: " + error).c_str());
+  return hr;
+}
+
+// draws.size() instances of the renderer's model on a square grid, `spacing`
+// times the model's animated larger horizontal size apart, instance i posed by
+// its scene-node-count slice of `worlds`; returns the grid's bounds.
+Bounds place_grid(render::HeadlessRenderer& hr, float spacing, std::span<const Mat4> worlds,
+                  std::vector<render::DrawInstance>& draws) {
+  const std::size_t count = draws.size(), n = hr.scene().nodes.size();
+  const Bounds b = hr.bounds();
   const Vec3 size = b.empty() ? Vec3(1.f) : b.max - b.min;
-  const float step = 1.2f * std::max(size.x, size.z);
+  const float step = spacing * std::max(size.x, size.z);
   const auto side = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(count))));
-  std::vector<Mat4> locals(n * count), worlds(n * count);
-  std::vector<std::uint32_t> cache(bindings.cache_size() * count);
-  std::vector<std::unique_ptr<render::InstanceGpu>> dynamic;
-  std::vector<render::DrawInstance> draws(count);
   Bounds all;
   for (std::size_t i = 0; i < count; ++i) {
     const Vec3 offset(step * static_cast<float>(i % side), 0.f, step * static_cast<float>(i / side));
-    draws[i].model = &hr->gpu();
+    draws[i].model = &hr.gpu();
     draws[i].placement = glm::translate(Mat4(1.f), offset);
-    draws[i].worlds = std::span<const Mat4>(worlds.data() + i * n, n);
-    hr->context();
-    dynamic.push_back(render::InstanceGpu::create(hr->gpu()));
-    draws[i].dynamic = dynamic.back().get();
+    draws[i].worlds = worlds.subspan(i * n, n);
     all.add(b.min + offset);
     all.add(b.max + offset);
   }
+  return all;
+}
+
+// The frame's camera: the orbit camera's default angle framing `all`.
+render::FrameSettings framed(const Bounds& all) {
   render::OrbitCamera cam;
   cam.frame(all, 1280.f / 720.f);
   render::FrameSettings fs;
   fs.camera = cam.view_camera(all);
   fs.scene_box = all;
+  return fs;
+}
+
+void report(benchmark::State& state, render::HeadlessRenderer& hr, std::size_t count) {
+  state.counters["instances"] = static_cast<double>(count);
+  state.counters["triangles"] = static_cast<double>(hr.renderer().stats().triangles);
+  state.counters["draw_calls"] = static_cast<double>(hr.renderer().stats().draw_calls);
+}
+
+void frame_time(benchmark::State& state, const std::string& path) {
+  std::shared_ptr<const Scene> scene;
+  auto hr = open_renderer(state, path, scene);
+  if (!hr) return;
+  const auto count = static_cast<std::size_t>(state.range(0));
+  const Clip* clip = hr->clip();
+  const anim::PoseBindings bindings = anim::PoseBindings::build(*scene, clip);
+  const std::size_t n = scene->nodes.size();
+  std::vector<Mat4> locals(n * count), worlds(n * count);
+  std::vector<std::uint32_t> cache(bindings.cache_size() * count);
+  std::vector<render::DrawInstance> draws(count);
+  // Instances on a square grid, spaced by the model's animated size.
+  const render::FrameSettings fs = framed(place_grid(*hr, 1.2f, worlds, draws));
+  std::vector<std::unique_ptr<render::InstanceGpu>> dynamic;
+  for (render::DrawInstance& d : draws) {
+    hr->context();
+    dynamic.push_back(render::InstanceGpu::create(hr->gpu()));
+    d.dynamic = dynamic.back().get();
+  }
   const double start = hr->start_s(), length = std::max(1e-6, hr->end_s() - hr->start_s());
   double t = 0.0;
   for (auto _ : state) {
@@ -98,52 +128,20 @@ void frame_time(benchmark::State& state, const std::string& path) {
     hr->renderer().render(ctx, fs, draws);
     benchmark::DoNotOptimize(ctx.read_pixels());
   }
-  state.counters["instances"] = static_cast<double>(count);
-  state.counters["triangles"] = static_cast<double>(hr->renderer().stats().triangles);
-  state.counters["draw_calls"] = static_cast<double>(hr->renderer().stats().draw_calls);
+  report(state, *hr, count);
 }
 
 void crowd_frame_time(benchmark::State& state, render::InstanceDrawing drawing) {
-  const std::string path = std::string(ASEKIT_CORPUS_DIR) + "/directx-sdk/Media/Tiny/tiny.x";
-  const auto scene = load(path);
-  if (!scene) {
-    state.SkipWithError(("cannot load " + path).c_str());
-    return;
-  }
-  render::RenderOptions ro;
-  ro.width = 1280;
-  ro.height = 720;
-  Diagnostics diags(path);
-  std::string error;
-  auto hr = render::HeadlessRenderer::create(scene, ro, diags, &error);
-  if (!hr) {
-    state.SkipWithError(("no GL context: " + error).c_str());
-    return;
-  }
+  std::shared_ptr<const Scene> scene;
+  auto hr = open_renderer(state, std::string(ASEKIT_CORPUS_DIR) + "/directx-sdk/Media/Tiny/tiny.x", scene);
+  if (!hr) return;
   const auto count = static_cast<std::size_t>(state.range(0));
   const Clip* clip = hr->clip();
   const anim::PoseBindings bindings = anim::PoseBindings::build(*scene, clip);
   const std::size_t n = scene->nodes.size();
-  const Bounds b = hr->bounds();
-  const Vec3 size = b.max - b.min;
-  const float step = 1.25f * std::max(size.x, size.z);
-  const auto side = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(count))));
   std::vector<Mat4> locals(n), worlds(n * count);
   std::vector<render::DrawInstance> draws(count);
-  Bounds all;
-  for (std::size_t i = 0; i < count; ++i) {
-    const Vec3 offset(step * static_cast<float>(i % side), 0.f, step * static_cast<float>(i / side));
-    draws[i].model = &hr->gpu();
-    draws[i].placement = glm::translate(Mat4(1.f), offset);
-    draws[i].worlds = std::span<const Mat4>(worlds.data() + i * n, n);
-    all.add(b.min + offset);
-    all.add(b.max + offset);
-  }
-  render::OrbitCamera cam;
-  cam.frame(all, 1280.f / 720.f);
-  render::FrameSettings fs;
-  fs.camera = cam.view_camera(all);
-  fs.scene_box = all;
+  render::FrameSettings fs = framed(place_grid(*hr, 1.25f, worlds, draws));
   fs.instancing = drawing;
   const double start = hr->start_s(), length = std::max(1e-6, hr->end_s() - hr->start_s());
   double t = 0.0;
@@ -159,9 +157,7 @@ void crowd_frame_time(benchmark::State& state, render::InstanceDrawing drawing) 
   };
   frame();  // warm-up: shader variants compiled, buffers allocated
   for (auto _ : state) frame();
-  state.counters["instances"] = static_cast<double>(count);
-  state.counters["triangles"] = static_cast<double>(hr->renderer().stats().triangles);
-  state.counters["draw_calls"] = static_cast<double>(hr->renderer().stats().draw_calls);
+  report(state, *hr, count);
 }
 
 }  // namespace
