@@ -197,14 +197,15 @@ image::Image render_crowd(render::HeadlessRenderer& r, const std::shared_ptr<con
   return r.render_instances(draws, box, drawing);
 }
 
-int run_render(RenderArgs a) {
-  render::RenderOptions ro;
+// --size, --background, --frames, --contact-sheet and the display switches into
+// `ro` (and the frame range); false after a usage message.
+bool render_options(const RenderArgs& a, render::RenderOptions& ro, std::optional<FrameRange>& range) {
   int w = 0, h = 0;
   char x = 0;
   if (std::sscanf(a.size.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w < 1 || h < 1 ||
       w > 16384 || h > 16384) {
     usage_error("--size must be WxH (pixels; per cell with --contact-sheet), e.g. 640x480");
-    return kExitUsage;
+    return false;
   }
   ro.width = w;
   ro.height = h;
@@ -212,24 +213,23 @@ int run_render(RenderArgs a) {
     ro.background = render::parse_hex_color(a.background);
     if (!ro.background) {
       usage_error("--background must be RRGGBB (hex), e.g. 202830");
-      return kExitUsage;
+      return false;
     }
   }
-  std::optional<FrameRange> range;
   if (!a.frames.empty()) {
     range = parse_range(a.frames);
     if (!range) {
       usage_error("--frames must be A:B or A:B:STEP with A <= B and STEP > 0");
-      return kExitUsage;
+      return false;
     }
     if (a.output.find("{frame}") == std::string::npos) {
       usage_error("with --frames the output name must contain {frame}");
-      return kExitUsage;
+      return false;
     }
   }
   if (a.contact_sheet < 0 || a.contact_sheet > 1024) {
     usage_error("--contact-sheet takes 1..1024 frames");
-    return kExitUsage;
+    return false;
   }
   ro.camera = a.camera;
   ro.overlays.grid = !a.no_grid;
@@ -243,6 +243,105 @@ int run_render(RenderArgs a) {
   ro.samples = a.samples;
   // The import has already warned about texture paths it could not resolve.
   ro.warn_unresolved_textures = false;
+  return true;
+}
+
+// --clip (a character's clip poses the model: `character_pose`, `character_clip`),
+// --hit-volumes and --show-weights checked against the loaded input; false after
+// a usage message.
+bool scene_options(const LoadedInput& m, const RenderArgs& a, render::RenderOptions& ro,
+                   render::HeadlessRenderer::PoseFn& character_pose, std::int32_t& character_clip) {
+  const Scene& scene = *m.scene;
+  if (m.character) {
+    character_pose = pose_character(m, a, ro, character_clip);
+    if (!character_pose) return false;
+  } else if (!a.clip.empty()) {
+    bool found = false;
+    for (std::size_t i = 0; i < scene.animation.clips.size(); ++i) {
+      if (scene.animation.clips[i].name == a.clip) {
+        ro.clip_index = i;
+        found = true;
+      }
+    }
+    if (!found) {
+      std::vector<std::string> names;
+      for (const Clip& c : scene.animation.clips) names.push_back(c.name);
+      usage_error(unknown_name_message("clip", a.clip, names, false));
+      return false;
+    }
+  }
+  if (a.hit_volumes && !m.character) {
+    usage_error("--hit-volumes needs a character file");
+    return false;
+  }
+  if (a.show_weights.empty()) return true;
+  ro.weight_joint = scene.find_node(a.show_weights);
+  bool is_joint = false;
+  for (const Skin& skin : scene.skins) {
+    is_joint |= std::find(skin.joints.begin(), skin.joints.end(), ro.weight_joint) != skin.joints.end();
+  }
+  if (ro.weight_joint != kNone && is_joint) return true;
+  std::vector<std::string> names;
+  for (const Skin& skin : scene.skins)
+    for (std::int32_t j : skin.joints)
+      if (j >= 0 && static_cast<std::size_t>(j) < scene.nodes.size()) names.push_back(scene.nodes[static_cast<std::size_t>(j)].name);
+  usage_error("--show-weights: " + unknown_name_message("bone", a.show_weights, names, true));
+  return false;
+}
+
+// --pose: the recipe poses every image; false after a usage message.
+bool set_pose_recipe(render::HeadlessRenderer& r, const LoadedInput& m, const RenderArgs& a,
+                     const render::RenderOptions& ro, std::int32_t character_clip) {
+  const Scene& scene = *m.scene;
+  bool bad_pose = false;
+  const Clip* clip = ro.clip_index < scene.animation.clips.size() ? &scene.animation.clips[ro.clip_index] : nullptr;
+  // A character's time is its clip's own (0..duration); a model's the scene timeline.
+  std::optional<PoseRecipe> recipe = m.character ? make_recipe(m, character_clip, a.pose, bad_pose)
+                                                 : make_recipe(scene, clip, a.pose, bad_pose);
+  if (bad_pose) return false;
+  auto shared = std::make_shared<PoseRecipe>(std::move(*recipe));
+  const bool own_time = m.character != nullptr;
+  r.set_pose([shared, own_time](double time_s, std::span<Mat4> locals, std::span<Mat4> worlds) {
+    return shared->evaluate(own_time ? time_s : time_s - shared->base_start_s(), locals, worlds);
+  });
+  return true;
+}
+
+// --contact-sheet: --size is per cell; the figure is framed on its posed
+// vertices over the sheet's frames (centred, filling the cell), each cell labelled.
+int render_contact_sheet(render::HeadlessRenderer& r, const LoadedInput& m, const RenderArgs& a,
+                         std::int32_t character_clip, double fps) {
+  const std::vector<double> times = render::spread_times(r.start_s(), r.end_s(), a.contact_sheet);
+  if (a.camera == "auto") r.frame_times(times);
+  const double frame_fps = character_clip >= 0 ? clip_fps(*m.clips, character_clip) : fps;
+  std::vector<image::Image> frames;
+  for (double t : times) {
+    frames.push_back(r.render(t));
+    label_cell(frames.back(), cell_label(t * frame_fps, t));
+  }
+  const int cols = a.columns > 0 ? a.columns
+                                 : static_cast<int>(std::ceil(std::sqrt(static_cast<double>(a.contact_sheet))));
+  const image::Image sheet = image::make_contact_sheet(frames, cols, 4, 0x101214ff);
+  if (!write(a.output, sheet)) return kExitLoadFailed;
+  return exit_code(m, a.in);
+}
+
+// --frames A:B[:STEP], one PNG per frame. Counted, not accumulated, so a
+// fractional step cannot drift past B.
+int render_sequence(render::HeadlessRenderer& r, const LoadedInput& m, const RenderArgs& a, const FrameRange& range,
+                    double fps) {
+  const auto count = static_cast<long long>(std::floor((range.last - range.first) / range.step + 1e-9)) + 1;
+  for (long long i = 0; i < count; ++i) {
+    const double f = range.first + static_cast<double>(i) * range.step;
+    if (!write(frame_name(a.output, f), r.render(f / fps))) return kExitLoadFailed;
+  }
+  return exit_code(m, a.in);
+}
+
+int run_render(RenderArgs a) {
+  render::RenderOptions ro;
+  std::optional<FrameRange> range;
+  if (!render_options(a, ro, range)) return kExitUsage;
 
   // Rendering needs right-handed Y up.
   a.in.axes = "gl";
@@ -251,43 +350,7 @@ int run_render(RenderArgs a) {
   std::shared_ptr<const Scene> scene = m.scene;
   render::HeadlessRenderer::PoseFn character_pose;
   std::int32_t character_clip = -1;
-  if (m.character) {
-    character_pose = pose_character(m, a, ro, character_clip);
-    if (!character_pose) return kExitUsage;
-  } else if (!a.clip.empty()) {
-    bool found = false;
-    for (std::size_t i = 0; i < scene->animation.clips.size(); ++i) {
-      if (scene->animation.clips[i].name == a.clip) {
-        ro.clip_index = i;
-        found = true;
-      }
-    }
-    if (!found) {
-      std::vector<std::string> names;
-      for (const Clip& c : scene->animation.clips) names.push_back(c.name);
-      usage_error(unknown_name_message("clip", a.clip, names, false));
-      return kExitUsage;
-    }
-  }
-  if (a.hit_volumes && !m.character) {
-    usage_error("--hit-volumes needs a character file");
-    return kExitUsage;
-  }
-  if (!a.show_weights.empty()) {
-    ro.weight_joint = scene->find_node(a.show_weights);
-    bool is_joint = false;
-    for (const Skin& skin : scene->skins) {
-      is_joint |= std::find(skin.joints.begin(), skin.joints.end(), ro.weight_joint) != skin.joints.end();
-    }
-    if (ro.weight_joint == kNone || !is_joint) {
-      std::vector<std::string> names;
-      for (const Skin& skin : scene->skins)
-        for (std::int32_t j : skin.joints)
-          if (j >= 0 && static_cast<std::size_t>(j) < scene->nodes.size()) names.push_back(scene->nodes[static_cast<std::size_t>(j)].name);
-      usage_error("--show-weights: " + unknown_name_message("bone", a.show_weights, names, true));
-      return kExitUsage;
-    }
-  }
+  if (!scene_options(m, a, ro, character_pose, character_clip)) return kExitUsage;
   Diagnostics rdiags(a.in.path);
   std::string err;
   auto r = render::HeadlessRenderer::create(scene, ro, rdiags, &err);
@@ -299,19 +362,7 @@ int run_render(RenderArgs a) {
     return usage ? kExitUsage : kExitLoadFailed;
   }
   if (character_pose) r->set_pose(character_pose);
-  if (a.pose.given()) {
-    bool bad_pose = false;
-    const Clip* clip = ro.clip_index < scene->animation.clips.size() ? &scene->animation.clips[ro.clip_index] : nullptr;
-    // A character's time is its clip's own (0..duration); a model's the scene timeline.
-    std::optional<PoseRecipe> recipe = m.character ? make_recipe(m, character_clip, a.pose, bad_pose)
-                                                   : make_recipe(*scene, clip, a.pose, bad_pose);
-    if (bad_pose) return kExitUsage;
-    auto shared = std::make_shared<PoseRecipe>(std::move(*recipe));
-    const bool own_time = m.character != nullptr;
-    r->set_pose([shared, own_time](double time_s, std::span<Mat4> locals, std::span<Mat4> worlds) {
-      return shared->evaluate(own_time ? time_s : time_s - shared->base_start_s(), locals, worlds);
-    });
-  }
+  if (a.pose.given() && !set_pose_recipe(*r, m, a, ro, character_clip)) return kExitUsage;
   const double fps = scene->time.frames_per_second > 0 ? scene->time.frames_per_second : 30.0;
   if (a.crowd > 0) {
     double t = 0.0;
@@ -322,38 +373,15 @@ int run_render(RenderArgs a) {
     if (!write(a.output, render_crowd(*r, scene, ro.clip_index, a.crowd, t, drawing))) return kExitLoadFailed;
     return exit_code(m, a.in);
   }
-
-  if (a.contact_sheet > 0) {
-    // --size is per cell; the figure is framed on its posed vertices over the
-    // sheet's frames (centred, filling the cell), each cell labelled.
-    const std::vector<double> times = render::spread_times(r->start_s(), r->end_s(), a.contact_sheet);
-    if (a.camera == "auto") r->frame_times(times);
-    const double frame_fps = character_clip >= 0 ? clip_fps(*m.clips, character_clip) : fps;
-    std::vector<image::Image> frames;
-    for (double t : times) {
-      frames.push_back(r->render(t));
-      label_cell(frames.back(), cell_label(t * frame_fps, t));
-    }
-    const int cols = a.columns > 0 ? a.columns
-                                   : static_cast<int>(std::ceil(std::sqrt(static_cast<double>(a.contact_sheet))));
-    const image::Image sheet = image::make_contact_sheet(frames, cols, 4, 0x101214ff);
-    if (!write(a.output, sheet)) return kExitLoadFailed;
-    return exit_code(m, a.in);
-  }
-  if (range) {
-    // Counted, not accumulated, so a fractional step cannot drift past B.
-    const auto count = static_cast<long long>(std::floor((range->last - range->first) / range->step + 1e-9)) + 1;
-    for (long long i = 0; i < count; ++i) {
-      const double f = range->first + static_cast<double>(i) * range->step;
-      if (!write(frame_name(a.output, f), r->render(f / fps))) return kExitLoadFailed;
-    }
-    return exit_code(m, a.in);
-  }
+  if (a.contact_sheet > 0) return render_contact_sheet(*r, m, a, character_clip, fps);
+  if (range) return render_sequence(*r, m, a, *range, fps);
   double t = r->start_s();
   if (a.frame) t = *a.frame / fps;
   if (a.time_s) t = *a.time_s;
   if (!write(a.output, r->render(t))) return kExitLoadFailed;
-  if (!a.camera_json.empty() && !write_camera_json(a.camera_json, r->camera(t), w, h, t)) return kExitLoadFailed;
+  if (!a.camera_json.empty() && !write_camera_json(a.camera_json, r->camera(t), ro.width, ro.height, t)) {
+    return kExitLoadFailed;
+  }
   return exit_code(m, a.in);
 }
 
