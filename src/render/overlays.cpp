@@ -41,6 +41,159 @@ float nice_step(float x) {
   return 10.f * p;
 }
 
+// About 10 cells across the model's larger horizontal extent, 3x as wide as it,
+// on the floor of `box`; every fifth line brighter.
+void grid_lines(std::vector<LineVertex>& out, const Bounds& box, const Vec3& size) {
+  const float extent = std::max({size.x, size.z, size.y * 0.5f, 1e-3f});
+  const float step = nice_step(extent / 8.f);
+  const int half = std::max(5, static_cast<int>(std::ceil(extent * 1.5f / step)));
+  const Vec3 c = box.empty() ? Vec3(0.f) : (box.min + box.max) * 0.5f;
+  const float y = box.empty() ? 0.f : box.min.y;
+  const float cx = std::round(c.x / step) * step, cz = std::round(c.z / step) * step;
+  const float e = static_cast<float>(half) * step;
+  for (int i = -half; i <= half; ++i) {
+    const float t = static_cast<float>(i) * step;
+    const bool major = (static_cast<int>(std::lround((cx + t) / step)) % 5) == 0;
+    const Vec4 col = major ? Vec4(0.55f, 0.57f, 0.6f, 0.9f) : Vec4(0.42f, 0.44f, 0.47f, 0.7f);
+    line(out, Vec3(cx + t, y, cz - e), Vec3(cx + t, y, cz + e), col);
+    const bool major_z = (static_cast<int>(std::lround((cz + t) / step)) % 5) == 0;
+    const Vec4 colz = major_z ? Vec4(0.55f, 0.57f, 0.6f, 0.9f) : Vec4(0.42f, 0.44f, 0.47f, 0.7f);
+    line(out, Vec3(cx - e, y, cz + t), Vec3(cx + e, y, cz + t), colz);
+  }
+}
+
+void axes_lines(std::vector<LineVertex>& out, float radius) {
+  const float l = radius * 0.3f;
+  line(out, Vec3(0.f), Vec3(l, 0, 0), Vec4(0.95f, 0.2f, 0.2f, 1));
+  line(out, Vec3(0.f), Vec3(0, l, 0), Vec4(0.2f, 0.9f, 0.2f, 1));
+  line(out, Vec3(0.f), Vec3(0, 0, l), Vec4(0.25f, 0.4f, 1.f, 1));
+}
+
+// One instance's nodes, each at placement · world.
+class InstanceLines {
+ public:
+  InstanceLines(const DrawInstance& di, const Overlays& o, float radius, LineBatch& out)
+      : di_(di), sc_(di.model->scene()), o_(o), radius_(radius), out_(out) {}
+
+  void node(std::size_t i) {
+    const Node& n = sc_.nodes[i];
+    const Mat4 wm = world(i);
+    const bool selected = static_cast<std::int32_t>(i) == o_.selected;
+    if (o_.skeleton && n.kind != NodeKind::kTarget) bone(n, Vec3(wm[3]), selected);
+    if (n.mesh != kNone) {
+      mesh(sc_.meshes[static_cast<std::size_t>(n.mesh)], wm, selected);
+      return;
+    }
+    if (!o_.gizmos) return;
+    if (n.helper != kNone) {
+      helper(sc_.helpers[static_cast<std::size_t>(n.helper)], wm);
+    } else if (n.shape != kNone) {
+      shape(sc_.shapes[static_cast<std::size_t>(n.shape)], n, wm);
+    } else if (n.camera != kNone) {
+      camera(sc_.cameras[static_cast<std::size_t>(n.camera)], wm);
+    } else if (n.light != kNone) {
+      light(sc_.lights[static_cast<std::size_t>(n.light)], wm);
+    }
+  }
+
+ private:
+  Mat4 world(std::size_t i) const { return di_.placement * di_.worlds[i]; }
+  float gizmo_size() const { return radius_ * 0.06f; }
+
+  // The selected node's bones (its segments to its children) and joint in cyan.
+  void bone(const Node& n, const Vec3& origin, bool selected) {
+    const Vec4 cyan(0.2f, 0.95f, 1.f, 1.f);
+    if (n.parent != kNone) {
+      line(out_.on_top, Vec3(world(static_cast<std::size_t>(n.parent))[3]), origin,
+           n.parent == o_.selected ? cyan : Vec4(1.f, 0.85f, 0.2f, 1.f));
+    }
+    cross(out_.on_top, origin, radius_ * (selected ? 0.04f : 0.015f), selected ? cyan : Vec4(1.f, 0.45f, 0.1f, 1.f));
+  }
+
+  void mesh(const Mesh& mesh, const Mat4& wm, bool selected) {
+    if ((o_.bounds || selected) && !mesh.bounds.empty()) {
+      box_lines(selected ? out_.on_top : out_.depth_tested, mesh.bounds, wm,
+                selected ? Vec4(1.f, 0.55f, 0.1f, 1.f) : Vec4(0.3f, 0.8f, 0.9f, 1.f));
+    }
+    if (!o_.normals || out_.depth_tested.size() >= 400000) return;
+    const glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(wm)));
+    const float l = radius_ * 0.03f;
+    for (std::size_t v = 0; v < mesh.positions.size() && v < mesh.normals.size(); ++v) {
+      const Vec3 p = transform_point(wm, mesh.positions[v]);
+      const Vec3 d = nm * mesh.normals[v];
+      if (glm::length(d) > 1e-12f) line(out_.depth_tested, p, p + glm::normalize(d) * l, Vec4(0.3f, 0.6f, 1.f, 1.f));
+    }
+  }
+
+  void helper(const Helper& hp, const Mat4& wm) {
+    if (!hp.bounds.empty()) {
+      box_lines(out_.depth_tested, hp.bounds, wm, Vec4(0.4f, 0.9f, 0.4f, 1.f));
+    } else {
+      cross(out_.depth_tested, Vec3(wm[3]), gizmo_size() * 0.5f, Vec4(0.4f, 0.9f, 0.4f, 1.f));
+    }
+  }
+
+  void shape(const Shape& sh, const Node& n, const Mat4& wm) {
+    const Vec3 wc = n.wireframe_color.value_or(Vec3(0.6f, 0.8f, 1.f));
+    for (const Shape::Line& ln : sh.lines) {
+      for (std::size_t k = 1; k < ln.points.size(); ++k) {
+        line(out_.depth_tested, transform_point(wm, ln.points[k - 1]), transform_point(wm, ln.points[k]), Vec4(wc, 1.f));
+      }
+      if (ln.closed && ln.points.size() > 2) {
+        line(out_.depth_tested, transform_point(wm, ln.points.back()), transform_point(wm, ln.points.front()),
+             Vec4(wc, 1.f));
+      }
+    }
+  }
+
+  // A frustum of the camera's field of view with a tick on its up side.
+  void camera(const Camera& cam, const Mat4& wm) {
+    Mat4 cw = wm;
+    if (cam.has_target && cam.target_node != kNone && static_cast<std::size_t>(cam.target_node) < di_.worlds.size()) {
+      cw = anim::look_at_target(wm, world(static_cast<std::size_t>(cam.target_node)), sc_.axes);
+    }
+    const Vec3 origin(wm[3]);
+    const Vec3 f = anim::view_direction(cw, sc_.axes);
+    Vec3 up = transform_dir(cw, convert_point(sc_.axes, Vec3(0, 1, 0)));
+    up = glm::length(up) > 1e-8f ? glm::normalize(up) : Vec3(0, 1, 0);
+    const Vec3 right = glm::normalize(glm::cross(f, up));
+    const float len = gizmo_size() * 2.f;
+    const float hx = std::tan(cam.fov_x * 0.5f) * len, hy = std::tan(cam.fov_y * 0.5f) * len;
+    const Vec4 col(0.8f, 0.8f, 0.85f, 1.f);
+    std::vector<LineVertex>& out = out_.depth_tested;
+    Vec3 c[4];
+    for (int k = 0; k < 4; ++k) {
+      c[k] = origin + f * len + right * ((k & 1) ? hx : -hx) + up * ((k & 2) ? hy : -hy);
+      line(out, origin, c[k], col);
+    }
+    line(out, c[0], c[1], col);
+    line(out, c[1], c[3], col);
+    line(out, c[3], c[2], col);
+    line(out, c[2], c[0], col);
+    line(out, origin + f * len + up * hy, origin + f * len + up * (hy * 1.5f), col);
+  }
+
+  // A cross, and for spot / directional lights a segment along the light.
+  void light(const Light& l, const Mat4& wm) {
+    const Vec3 origin(wm[3]);
+    const float g = gizmo_size();
+    const Vec4 col(1.f, 0.9f, 0.4f, 1.f);
+    cross(out_.depth_tested, origin, g * 0.5f, col);
+    if (l.type == LightType::kOmni) return;
+    Mat4 lw = wm;
+    if (l.has_target && l.target_node != kNone && static_cast<std::size_t>(l.target_node) < di_.worlds.size()) {
+      lw = anim::look_at_target(wm, world(static_cast<std::size_t>(l.target_node)), sc_.axes);
+    }
+    line(out_.depth_tested, origin, origin + anim::view_direction(lw, sc_.axes) * g * 2.f, col);
+  }
+
+  const DrawInstance& di_;
+  const Scene& sc_;
+  const Overlays& o_;
+  float radius_;
+  LineBatch& out_;
+};
+
 }  // namespace
 
 void build_overlays(const FrameSettings& s, std::span<const DrawInstance> instances, const Bounds& box,
@@ -50,129 +203,12 @@ void build_overlays(const FrameSettings& s, std::span<const DrawInstance> instan
   const Overlays& o = s.overlays;
   const Vec3 size = box.empty() ? Vec3(2.f) : box.max - box.min;
   const float radius = std::max(1e-3f, glm::length(size) * 0.5f);
-
-  if (o.grid) {
-    // About 10 cells across the model's larger horizontal extent, 3x as wide as it.
-    const float extent = std::max({size.x, size.z, size.y * 0.5f, 1e-3f});
-    const float step = nice_step(extent / 8.f);
-    const int half = std::max(5, static_cast<int>(std::ceil(extent * 1.5f / step)));
-    const Vec3 c = box.empty() ? Vec3(0.f) : (box.min + box.max) * 0.5f;
-    const float y = box.empty() ? 0.f : box.min.y;
-    const float cx = std::round(c.x / step) * step, cz = std::round(c.z / step) * step;
-    const float e = static_cast<float>(half) * step;
-    for (int i = -half; i <= half; ++i) {
-      const float t = static_cast<float>(i) * step;
-      const bool major = (static_cast<int>(std::lround((cx + t) / step)) % 5) == 0;
-      const Vec4 col = major ? Vec4(0.55f, 0.57f, 0.6f, 0.9f) : Vec4(0.42f, 0.44f, 0.47f, 0.7f);
-      line(out.depth_tested, Vec3(cx + t, y, cz - e), Vec3(cx + t, y, cz + e), col);
-      const bool major_z = (static_cast<int>(std::lround((cz + t) / step)) % 5) == 0;
-      const Vec4 colz = major_z ? Vec4(0.55f, 0.57f, 0.6f, 0.9f) : Vec4(0.42f, 0.44f, 0.47f, 0.7f);
-      line(out.depth_tested, Vec3(cx - e, y, cz + t), Vec3(cx + e, y, cz + t), colz);
-    }
-  }
-  if (o.axes) {
-    const float l = radius * 0.3f;
-    line(out.on_top, Vec3(0.f), Vec3(l, 0, 0), Vec4(0.95f, 0.2f, 0.2f, 1));
-    line(out.on_top, Vec3(0.f), Vec3(0, l, 0), Vec4(0.2f, 0.9f, 0.2f, 1));
-    line(out.on_top, Vec3(0.f), Vec3(0, 0, l), Vec4(0.25f, 0.4f, 1.f, 1));
-  }
-
+  if (o.grid) grid_lines(out.depth_tested, box, size);
+  if (o.axes) axes_lines(out.on_top, radius);
   for (const DrawInstance& di : instances) {
-    if (!di.model) continue;
-    const Scene& sc = di.model->scene();
-    if (di.worlds.size() < sc.nodes.size()) continue;
-    auto world = [&](std::size_t i) { return di.placement * di.worlds[i]; };
-    for (std::size_t i = 0; i < sc.nodes.size(); ++i) {
-      const Node& n = sc.nodes[i];
-      const Mat4 wm = world(i);
-      const Vec3 origin(wm[3]);
-      const bool selected = static_cast<std::int32_t>(i) == o.selected;
-      if (o.skeleton && n.kind != NodeKind::kTarget) {
-        // The selected node's bones (its segments to its children) and joint in cyan.
-        const Vec4 cyan(0.2f, 0.95f, 1.f, 1.f);
-        if (n.parent != kNone) {
-          line(out.on_top, Vec3(world(static_cast<std::size_t>(n.parent))[3]), origin,
-               n.parent == o.selected ? cyan : Vec4(1.f, 0.85f, 0.2f, 1.f));
-        }
-        cross(out.on_top, origin, radius * (selected ? 0.04f : 0.015f), selected ? cyan : Vec4(1.f, 0.45f, 0.1f, 1.f));
-      }
-      if (n.mesh != kNone) {
-        const Mesh& mesh = sc.meshes[static_cast<std::size_t>(n.mesh)];
-        if ((o.bounds || selected) && !mesh.bounds.empty()) {
-          box_lines(selected ? out.on_top : out.depth_tested, mesh.bounds, wm,
-                    selected ? Vec4(1.f, 0.55f, 0.1f, 1.f) : Vec4(0.3f, 0.8f, 0.9f, 1.f));
-        }
-        if (o.normals && out.depth_tested.size() < 400000) {
-          const glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(wm)));
-          const float l = radius * 0.03f;
-          for (std::size_t v = 0; v < mesh.positions.size() && v < mesh.normals.size(); ++v) {
-            const Vec3 p = transform_point(wm, mesh.positions[v]);
-            const Vec3 d = nm * mesh.normals[v];
-            if (glm::length(d) > 1e-12f) {
-              line(out.depth_tested, p, p + glm::normalize(d) * l, Vec4(0.3f, 0.6f, 1.f, 1.f));
-            }
-          }
-        }
-        continue;
-      }
-      if (!o.gizmos) continue;
-      const float g = radius * 0.06f;
-      if (n.helper != kNone) {
-        const Helper& hp = sc.helpers[static_cast<std::size_t>(n.helper)];
-        if (!hp.bounds.empty()) {
-          box_lines(out.depth_tested, hp.bounds, wm, Vec4(0.4f, 0.9f, 0.4f, 1.f));
-        } else {
-          cross(out.depth_tested, origin, g * 0.5f, Vec4(0.4f, 0.9f, 0.4f, 1.f));
-        }
-      } else if (n.shape != kNone) {
-        const Shape& sh = sc.shapes[static_cast<std::size_t>(n.shape)];
-        const Vec3 wc = n.wireframe_color.value_or(Vec3(0.6f, 0.8f, 1.f));
-        for (const Shape::Line& ln : sh.lines) {
-          for (std::size_t k = 1; k < ln.points.size(); ++k) {
-            line(out.depth_tested, transform_point(wm, ln.points[k - 1]), transform_point(wm, ln.points[k]),
-                 Vec4(wc, 1.f));
-          }
-          if (ln.closed && ln.points.size() > 2) {
-            line(out.depth_tested, transform_point(wm, ln.points.back()), transform_point(wm, ln.points.front()),
-                 Vec4(wc, 1.f));
-          }
-        }
-      } else if (n.camera != kNone) {
-        const Camera& cam = sc.cameras[static_cast<std::size_t>(n.camera)];
-        Mat4 cw = wm;
-        if (cam.has_target && cam.target_node != kNone && static_cast<std::size_t>(cam.target_node) < di.worlds.size()) {
-          cw = anim::look_at_target(wm, world(static_cast<std::size_t>(cam.target_node)), sc.axes);
-        }
-        const Vec3 f = anim::view_direction(cw, sc.axes);
-        Vec3 up = transform_dir(cw, convert_point(sc.axes, Vec3(0, 1, 0)));
-        up = glm::length(up) > 1e-8f ? glm::normalize(up) : Vec3(0, 1, 0);
-        const Vec3 right = glm::normalize(glm::cross(f, up));
-        const float len = g * 2.f;
-        const float hx = std::tan(cam.fov_x * 0.5f) * len, hy = std::tan(cam.fov_y * 0.5f) * len;
-        const Vec4 col(0.8f, 0.8f, 0.85f, 1.f);
-        Vec3 c[4];
-        for (int k = 0; k < 4; ++k) {
-          c[k] = origin + f * len + right * ((k & 1) ? hx : -hx) + up * ((k & 2) ? hy : -hy);
-          line(out.depth_tested, origin, c[k], col);
-        }
-        line(out.depth_tested, c[0], c[1], col);
-        line(out.depth_tested, c[1], c[3], col);
-        line(out.depth_tested, c[3], c[2], col);
-        line(out.depth_tested, c[2], c[0], col);
-        line(out.depth_tested, origin + f * len + up * hy, origin + f * len + up * (hy * 1.5f), col);
-      } else if (n.light != kNone) {
-        const Light& l = sc.lights[static_cast<std::size_t>(n.light)];
-        const Vec4 col(1.f, 0.9f, 0.4f, 1.f);
-        cross(out.depth_tested, origin, g * 0.5f, col);
-        if (l.type != LightType::kOmni) {
-          Mat4 lw = wm;
-          if (l.has_target && l.target_node != kNone && static_cast<std::size_t>(l.target_node) < di.worlds.size()) {
-            lw = anim::look_at_target(wm, world(static_cast<std::size_t>(l.target_node)), sc.axes);
-          }
-          line(out.depth_tested, origin, origin + anim::view_direction(lw, sc.axes) * g * 2.f, col);
-        }
-      }
-    }
+    if (!di.model || di.worlds.size() < di.model->scene().nodes.size()) continue;
+    InstanceLines lines(di, o, radius, out);
+    for (std::size_t i = 0; i < di.model->scene().nodes.size(); ++i) lines.node(i);
   }
 }
 
