@@ -22,6 +22,7 @@
 #include "asekit/anim/pose.h"
 #include "asekit/anim/sampling.h"
 #include "asekit/core/diagnostics.h"
+#include "asekit/core/math.h"
 #include "asekit/core/text.h"
 #include "asekit/gltf/writer.h"
 
@@ -55,8 +56,6 @@ inline Json vec(std::initializer_list<float> v) {
   for (float f : v) a.push_back(num(f));
   return a;
 }
-
-inline bool finite3(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 // A colour channel / factor as glTF allows it: in [0, 1], `fallback` when not finite.
 inline float unit(float v, float fallback = 0.f) { return std::isfinite(v) ? std::clamp(v, 0.f, 1.f) : fallback; }
@@ -126,7 +125,7 @@ inline Trs decompose_trs(const Mat4& m) {
       const float d = std::abs(back[c][r] - a[c][r]);
       out.residual = std::max(out.residual, std::isfinite(d) ? d : 1e30f);
     }
-  if (!finite3(out.t)) out.t = Vec3(0.f);
+  if (!is_finite(out.t)) out.t = Vec3(0.f);
   return out;
 }
 
@@ -139,7 +138,7 @@ struct Chain {
 };
 inline Chain decompose_chain(const Mat4& m, const Quat& prefer) {
   Chain c;
-  c.t = finite3(Vec3(m[3])) ? Vec3(m[3]) : Vec3(0.f);
+  c.t = is_finite(Vec3(m[3])) ? Vec3(m[3]) : Vec3(0.f);
   const Polar p = polar_decompose(glm::mat3(m), glm::mat3_cast(prefer));
   c.r = glm::normalize(glm::quat_cast(p.rotation));
   c.v = glm::normalize(glm::quat_cast(p.axes));

@@ -43,7 +43,7 @@ int Builder::mesh(std::int32_t mesh_index, bool flip, bool skinned, const Mat4* 
     for (Vec3& p : pos) p = transform_point(*bake, p);
   bool bad = false;
   for (Vec3& p : pos)
-    if (!finite3(p)) p = Vec3(0.f), bad = true;
+    if (!is_finite(p)) p = Vec3(0.f), bad = true;
   if (bad) warn("mesh of node with non-finite positions: those vertices written at the origin");
   Json attrs = {{"POSITION", vec3_accessor(pos, kArrayBuffer, true)}};
   if (m.normals.size() == n) {
@@ -106,7 +106,7 @@ int Builder::mesh(std::int32_t mesh_index, bool flip, bool skinned, const Mat4* 
       std::vector<Vec3> d(n);
       for (std::size_t v = 0; v < n; ++v) {
         d[v] = (bake ? transform_point(*bake, s.positions[v]) : s.positions[v]) - pos[v];
-        if (!finite3(d[v])) d[v] = Vec3(0.f);
+        if (!is_finite(d[v])) d[v] = Vec3(0.f);
       }
       Json t = {{"POSITION", vec3_accessor(d, kArrayBuffer, true)}};
       if (attrs.contains("NORMAL") && s.normals.size() == n) {
@@ -116,7 +116,7 @@ int Builder::mesh(std::int32_t mesh_index, bool flip, bool skinned, const Mat4* 
           Vec3 a = len > 1e-20f ? sn / len : Vec3(0.f, 1.f, 0.f);
           const float len0 = glm::length(rn);
           const Vec3 b = len0 > 1e-20f ? rn / len0 : Vec3(0.f, 1.f, 0.f);
-          d[v] = finite3(a - b) ? a - b : Vec3(0.f);
+          d[v] = is_finite(a - b) ? a - b : Vec3(0.f);
         }
         t["NORMAL"] = vec3_accessor(d, kArrayBuffer, false);
       }
@@ -195,7 +195,7 @@ int Builder::shape_mesh(std::int32_t shape_index, const Node& node) {
   for (const Shape::Line& line : sh.lines) {
     std::vector<Vec3> pts;
     for (const Vec3& p : line.points)
-      if (finite3(p)) pts.push_back(p);
+      if (is_finite(p)) pts.push_back(p);
     if (pts.size() < 2) continue;
     if (material_index < 0) {
       materials_.push_back(mat);

@@ -35,7 +35,7 @@ Json Builder::node_json(std::int32_t i) {
   const Node& n = scene_.nodes[static_cast<std::size_t>(i)];
   Json j = {{"name", n.name}};
   Json extras = {{"kind", to_string(n.kind)}};
-  if (n.wireframe_color && finite3(*n.wireframe_color))
+  if (n.wireframe_color && is_finite(*n.wireframe_color))
     extras["wireframe_color"] = vec({n.wireframe_color->r, n.wireframe_color->g, n.wireframe_color->b});
   // glTF nodes hold only TRS-decomposable transforms (a sheared `matrix` is
   // invalid too): a local TRS cannot hold becomes the stretch chain (below).
@@ -45,7 +45,7 @@ Json Builder::node_json(std::int32_t i) {
   if (n.helper >= 0 && static_cast<std::size_t>(n.helper) < scene_.helpers.size()) {
     const Helper& h = scene_.helpers[static_cast<std::size_t>(n.helper)];
     Json hj = {{"class", h.helper_class}};
-    if (!h.bounds.empty() && finite3(h.bounds.min) && finite3(h.bounds.max)) {
+    if (!h.bounds.empty() && is_finite(h.bounds.min) && is_finite(h.bounds.max)) {
       hj["min"] = vec({h.bounds.min.x, h.bounds.min.y, h.bounds.min.z});
       hj["max"] = vec({h.bounds.max.x, h.bounds.max.y, h.bounds.max.z});
     }

@@ -219,7 +219,7 @@ void Importer::weights_channel(const Channel& c, double start) {
       }
     }
     if (any_normal)
-      for (std::size_t v = 0; v < nvtx; ++v) snap.normals[v] = safe_normalize(mesh.normals[v] + dn[v], mesh.normals[v]);
+      for (std::size_t v = 0; v < nvtx; ++v) snap.normals[v] = normalize_or(mesh.normals[v] + dn[v], mesh.normals[v]);
     mesh.snapshots.push_back(std::move(snap));
   }
 }

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "asekit/core/axes.h"
+#include "asekit/core/math.h"
 #include "asekit/core/text.h"
 #include "asekit/gltf/reader.h"
 #include "asekit/import/options.h"
@@ -40,7 +41,6 @@ using gltf::str;
 inline constexpr int kCubicSteps = 8;
 inline constexpr std::size_t kMaxMorphTargets = 1024;
 inline constexpr int kMaxTexcoords = 8;
-inline constexpr float kTinyLength2 = 1e-30f;
 
 enum class Kind : std::uint8_t { kNone, kCamera, kLight, kSkinnedMesh, kRestJoint, kSkeletonRoot, kStretch, kUnstretch };
 
@@ -50,19 +50,6 @@ inline std::string show(const std::string& s) { return "'" + printable(s) + "'";
 inline const Json* asekit_extras(const Json& o) {
   const Json* e = member(o, "extras");
   return e ? member(*e, "asekit") : nullptr;
-}
-
-inline Vec3 safe_normalize(const Vec3& v, const Vec3& fallback) {
-  const float l2 = glm::dot(v, v);
-  if (!(l2 > kTinyLength2) || !std::isfinite(l2)) return fallback;
-  return v / std::sqrt(l2);
-}
-
-inline bool finite(const Mat4& m) {
-  for (int c = 0; c < 4; ++c)
-    for (int r = 0; r < 4; ++r)
-      if (!std::isfinite(m[c][r])) return false;
-  return true;
 }
 
 // glTF TRS of a node (glTF's own axes), kept for animation rest values.

@@ -16,7 +16,7 @@ Mat4 Importer::skin_rebind(std::int64_t gskin) {
     if (!(*rb)[static_cast<std::size_t>(c)].is_number()) return Mat4(1.f);
     m[c / 4][c % 4] = (*rb)[static_cast<std::size_t>(c)].get<float>();
   }
-  return finite(m) && std::abs(glm::determinant(glm::mat3(m))) > 1e-12f ? m : Mat4(1.f);
+  return is_finite(m) && std::abs(glm::determinant(glm::mat3(m))) > 1e-12f ? m : Mat4(1.f);
 }
 
 // What every primitive shares: UV channels, colours, the morph target count
@@ -247,7 +247,7 @@ void Importer::add_vertices(const Primitive& prim, const std::vector<std::uint32
       normal = glm::cross(prim.position(src[t0 + 1]) - prim.position(src[t0]),
                           prim.position(src[t0 + 2]) - prim.position(src[t0]));
     }
-    mesh.normals.push_back(safe_normalize(cp(normal), cp(Vec3(0.f, 1.f, 0.f))));
+    mesh.normals.push_back(normalize_or(cp(normal), cp(Vec3(0.f, 1.f, 0.f))));
     mesh.source_vertex.push_back(v);
     for (int c = 0; c < b.uv_channels; ++c) {
       const auto& u = uv[static_cast<std::size_t>(c)];
@@ -413,7 +413,7 @@ void Importer::build_skin(MeshBuild& b, std::int32_t mi) {
       for (int c = 0; c < 4; ++c)
         for (int r = 0; r < 4; ++r) m[c][r] = ibm[k * 16 + static_cast<std::size_t>(c * 4 + r)];
       m = m * b.rebind;
-      if (!finite(m)) m = Mat4(1.f);
+      if (!is_finite(m)) m = Mat4(1.f);
     }
     if (node == kNone && rest == kNone) rest = static_cast<std::int32_t>(k);
     skin.joints.push_back(node);

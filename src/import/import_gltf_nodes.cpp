@@ -47,7 +47,7 @@ void Importer::read_nodes() {
       }
       glocal_[i] = glm::translate(Mat4(1.f), t.t) * glm::mat4_cast(t.r) * glm::scale(Mat4(1.f), t.s);
     }
-    if (!finite(glocal_[i])) {
+    if (!is_finite(glocal_[i])) {
       error("gltf.node-transform", path, "non-finite transform; identity used");
       glocal_[i] = Mat4(1.f);
       t = NodeTrs{};
