@@ -97,38 +97,27 @@ bool base64_decode(std::string_view in, std::string& out) {
   return true;
 }
 
+// One component of type T at p (unaligned), as a double; `normalized` maps an
+// integer onto [0, 1] (unsigned: v / max) or [-1, 1] (signed: max(v / max, -1)).
+template <typename T>
+double load(const char* p, bool normalized) {
+  T v;
+  std::memcpy(&v, p, sizeof v);
+  if constexpr (std::is_integral_v<T>) {
+    constexpr double kMax = std::numeric_limits<T>::max();
+    if (normalized) return std::is_signed_v<T> ? std::max(v / kMax, -1.0) : v / kMax;
+  }
+  return v;
+}
+
 double read_component(const char* p, std::uint64_t type, bool normalized) {
   switch (type) {
-    case kByte: {
-      std::int8_t v;
-      std::memcpy(&v, p, 1);
-      return normalized ? std::max(v / 127.0, -1.0) : v;
-    }
-    case kUByte: {
-      std::uint8_t v;
-      std::memcpy(&v, p, 1);
-      return normalized ? v / 255.0 : v;
-    }
-    case kShort: {
-      std::int16_t v;
-      std::memcpy(&v, p, 2);
-      return normalized ? std::max(v / 32767.0, -1.0) : v;
-    }
-    case kUShort: {
-      std::uint16_t v;
-      std::memcpy(&v, p, 2);
-      return normalized ? v / 65535.0 : v;
-    }
-    case kUInt: {
-      std::uint32_t v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-    default: {
-      float v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
+    case kByte: return load<std::int8_t>(p, normalized);
+    case kUByte: return load<std::uint8_t>(p, normalized);
+    case kShort: return load<std::int16_t>(p, normalized);
+    case kUShort: return load<std::uint16_t>(p, normalized);
+    case kUInt: return load<std::uint32_t>(p, false);
+    default: return load<float>(p, false);
   }
 }
 
