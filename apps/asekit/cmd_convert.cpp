@@ -51,6 +51,13 @@ struct Outcome {
     lines.push_back(printable(path) + ": warning: " + message + " [" + code + "]");
     ++warnings;
   }
+  // An exporter's diagnostics (about Scene data, no position): each as PATH's, with its code.
+  void add(const std::string& path, const Diagnostics& diags) {
+    for (const Diagnostic& d : diags.entries()) {
+      if (d.severity == Severity::kError) error(path, d.code, d.message);
+      else if (d.severity == Severity::kWarning) warning(path, d.code, d.message);
+    }
+  }
 };
 
 std::string lower_ext(const fs::path& p) {
@@ -129,9 +136,9 @@ Outcome convert_one(const ConvertArgs& a, const std::string& input, const fs::pa
       }
     }
     obj::ExportResult e = obj::export_obj(scene, opt);
-    if (!e.ok) error = e.error;
+    r.add(input, e.diagnostics);
+    if (!e.ok) return r;
     for (obj::OutputFile& f : e.files) files.emplace_back(std::move(f.name), std::move(f.bytes));
-    warnings = std::move(e.warnings);
   } else {
     gltf::ExportOptions opt;
     opt.binary = format == "glb";

@@ -102,7 +102,6 @@ class Writer {
 
 void Writer::warn(std::string_view code, std::string message) {
   if (!warned_.insert(message).second) return;
-  res_.warnings.push_back(message);
   res_.diagnostics.warning(code, {}, std::move(message));
 }
 
@@ -115,8 +114,7 @@ bool Writer::evaluate_pose() {
   const anim::PoseBindings bindings = anim::PoseBindings::build(scene_, clip);
   anim::PoseJob job{&scene_, clip, &bindings, opt_.time_s, {}, locals, worlds_};
   if (!job.Run()) {
-    res_.error = "cannot evaluate the pose";
-    res_.diagnostics.error("obj.pose", {}, res_.error);
+    res_.diagnostics.error("obj.pose", {}, "cannot evaluate the pose");
     return false;
   }
   if (!opt_.posed)

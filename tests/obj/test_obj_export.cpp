@@ -65,7 +65,6 @@ TEST(ObjExport, WritesWorldVerticesMaterialAndFaces) {
             "# asekit OBJ export\n"
             "\nnewmtl Mat_A\nKa 0 0 0\nKd 0.5 0.25 1\nKs 0 0 0\nNs 1\nd 1\nillum 1\n");
   EXPECT_EQ(r.diagnostics.entries().size(), 0u);
-  EXPECT_TRUE(r.warnings.empty());
 }
 
 TEST(ObjExport, D3DScenesAreRewoundAndFlipV) {
@@ -106,9 +105,11 @@ TEST(ObjExport, ProblemsAreDiagnosticsWithCodesReportedOnce) {
   for (const Diagnostic& d : r.diagnostics.entries()) {
     EXPECT_EQ(d.severity, Severity::kWarning);
     EXPECT_EQ(d.line, 0u);  // about Scene data, not a position in a file
-    EXPECT_NE(std::find(r.warnings.begin(), r.warnings.end(), d.message), r.warnings.end()) << d.message;
+    EXPECT_FALSE(d.message.empty());
   }
-  EXPECT_EQ(r.warnings.size(), 2u);
+  // Reported once: the map-kind warning names the kind, the read warning the file.
+  ASSERT_EQ(r.diagnostics.entries().size(), 2u);
+  EXPECT_NE(r.diagnostics.entries()[0].message, r.diagnostics.entries()[1].message);
   EXPECT_EQ(r.files.size(), 2u);  // no texture copied
   EXPECT_EQ(r.files[1].bytes.find("map_"), std::string::npos) << r.files[1].bytes;
 }

@@ -47,10 +47,6 @@ struct ExportResult {
   bool ok = false;
   std::vector<OutputFile> files;
   Diagnostics diagnostics;  // codes "obj.*" (above)
-  // The same messages as text, for callers that print them without a code:
-  // the error diagnostic's message (empty when ok) and each warning's.
-  std::string error;
-  std::vector<std::string> warnings;
 };
 
 ExportResult export_obj(const Scene& scene, const ExportOptions& opt);
