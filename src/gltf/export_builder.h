@@ -147,6 +147,23 @@ inline Chain decompose_chain(const Mat4& m, const Quat& prefer) {
   return c;
 }
 
+// One clip's samples per animated node (a) and time (k), at a * nt + k:
+// translation, rotation, scale, and the stretch chain's axes (av).
+struct ClipSamples {
+  std::vector<std::int32_t> animated;  // Scene nodes with a track
+  std::size_t nt = 0;
+  std::vector<Vec3> tv, sv;
+  std::vector<Quat> rv, av;
+};
+
+// The glTF animation being built: its channels and samplers, and the clip's
+// times (seconds from its start) with their accessor (−1 until first used).
+struct ChannelSet {
+  Json channels = Json::array(), samplers = Json::array();
+  std::vector<float> times;
+  int input = -1;
+};
+
 class Builder {
  public:
   Builder(const Scene& s, const ExportOptions& o) : scene_(s), opt_(o) {}
@@ -194,12 +211,25 @@ class Builder {
   int shape_mesh(std::int32_t shape_index, const Node& node);
   int mesh(std::int32_t mesh_index, bool flip, bool skinned, const Mat4* bake = nullptr, int bake_key = -1,
            std::int32_t wire_node = kNone);
+  Json vertex_attributes(const Mesh& m, bool skinned, const Mat4* bake, std::vector<Vec3>& pos);
+  void skin_attributes(const Skin& sk, std::size_t n, Json& attrs);
+  Json morph_targets(const Mesh& m, bool skinned, const Mat4* bake, const std::vector<Vec3>& pos, bool with_normals);
+  int index_accessor(std::span<const std::uint32_t> src, std::uint32_t hi, bool flip);
   int wire_material(std::int32_t node);
   void cameras_and_lights();
   void skins();
   int skeleton_root(std::int32_t root);
   Mat4 rest_rebind(const Skin& sk) const;
   void animations();
+  std::vector<double> clip_times(const Clip& clip, double t0, double t1, double rate, std::size_t& budget);
+  ClipSamples sample_clip(const Clip& clip, const std::vector<double>& times, std::vector<Mat4>& locals,
+                          std::vector<Mat4>& worlds);
+  int time_input(ChannelSet& cs);
+  void add_channel(ChannelSet& cs, int node, const char* path, const void* data, std::size_t bytes, std::size_t count,
+                   const char* type, int input);
+  void quat_channel(ChannelSet& cs, int node, const std::vector<Quat>& values, std::size_t a, bool conjugate);
+  void node_channels(const ClipSamples& s, ChannelSet& cs);
+  void morph_channels(double t0, ChannelSet& cs);
   void settings_channels(const Clip& clip, const std::vector<double>& times, const std::function<int()>& input,
                          Json& samplers, Json& channels);
   Json node_json(std::int32_t i);

@@ -20,25 +20,27 @@ int Builder::wire_material(std::int32_t node) {
   return k;
 }
 
-int Builder::mesh(std::int32_t mesh_index, bool flip, bool skinned, const Mat4* bake, int bake_key,
-                  std::int32_t wire_node) {
-  const Mesh& mm = scene_.meshes[static_cast<std::size_t>(mesh_index)];
-  const bool needs_wire = std::any_of(mm.submeshes.begin(), mm.submeshes.end(),
-                                      [](const Submesh& sm) { return sm.material == kNone; });
-  if (!needs_wire) wire_node = kNone;
-  const auto key = std::make_tuple(mesh_index, flip, skinned, bake_key, wire_node);
-  if (auto it = mesh_of_.find(key); it != mesh_of_.end()) return it->second;
-  const Mesh& m = scene_.meshes[static_cast<std::size_t>(mesh_index)];
-  int result = -1;
+namespace {
+
+// Normals go through the inverse transpose of the baked matrix.
+glm::mat3 normal_matrix(const Mat4* bake) {
+  return glm::transpose(glm::inverse(bake ? glm::mat3(*bake) : glm::mat3(1.f)));
+}
+
+// Unit normal for glTF: a degenerate one gets an arbitrary unit axis.
+Vec3 unit_normal(const Vec3& v) {
+  const float len = glm::length(v);
+  return (len > 1e-20f && std::isfinite(len)) ? v / len : Vec3(0.f, 1.f, 0.f);
+}
+
+}  // namespace
+
+// The attributes every primitive of mesh `m` shares: POSITION (baked,
+// non-finite ones at the origin; also returned in `pos`), NORMAL, TEXCOORD_n,
+// COLOR_0 and, when skinned, JOINTS_0 / WEIGHTS_0.
+Json Builder::vertex_attributes(const Mesh& m, bool skinned, const Mat4* bake, std::vector<Vec3>& pos) {
   const std::size_t n = m.positions.size();
-  if (n == 0 || m.indices.size() < 3) {
-    mesh_of_[key] = result;
-    return result;
-  }
-  // Attributes shared by all primitives of the mesh.
-  std::vector<Vec3> pos(m.positions);
-  const glm::mat3 bake3 = bake ? glm::mat3(*bake) : glm::mat3(1.f);
-  const glm::mat3 bake_n = glm::transpose(glm::inverse(bake3));
+  pos = m.positions;
   if (bake)
     for (Vec3& p : pos) p = transform_point(*bake, p);
   bool bad = false;
@@ -47,13 +49,9 @@ int Builder::mesh(std::int32_t mesh_index, bool flip, bool skinned, const Mat4* 
   if (bad) warn("mesh of node with non-finite positions: those vertices written at the origin");
   Json attrs = {{"POSITION", vec3_accessor(pos, kArrayBuffer, true)}};
   if (m.normals.size() == n) {
+    const glm::mat3 bake_n = normal_matrix(bake);
     std::vector<Vec3> nor(m.normals);
-    for (Vec3& v : nor) {
-      v = bake_n * v;
-      const float len = glm::length(v);
-      // glTF requires unit normals; a degenerate one gets an arbitrary unit axis.
-      v = (len > 1e-20f && std::isfinite(len)) ? v / len : Vec3(0.f, 1.f, 0.f);
-    }
+    for (Vec3& v : nor) v = unit_normal(bake_n * v);
     attrs["NORMAL"] = vec3_accessor(nor, kArrayBuffer, false);
   }
   for (std::size_t c = 0; c < m.uvs.size(); ++c) {
@@ -71,62 +69,129 @@ int Builder::mesh(std::int32_t mesh_index, bool flip, bool skinned, const Mat4* 
     const int view = add_view(col.data(), col.size() * sizeof(Vec4), kArrayBuffer);
     attrs["COLOR_0"] = add_accessor(view, kFloat, n, "VEC4");
   }
-  if (skinned && m.skin >= 0 && static_cast<std::size_t>(m.skin) < scene_.skins.size()) {
-    const Skin& sk = scene_.skins[static_cast<std::size_t>(m.skin)];
-    if (sk.joint_indices.size() == n && sk.joint_weights.size() == n) {
-      std::vector<std::array<std::uint16_t, 4>> joints(sk.joint_indices);
-      std::vector<Vec4> weights(n);
-      for (std::size_t v = 0; v < n; ++v) {
-        // Renormalised in double: the validator checks the sum at float precision.
-        double w[4], sum = 0.0;
-        for (int k = 0; k < 4; ++k) {
-          w[k] = std::isfinite(sk.joint_weights[v][k]) ? std::max(0.0, double(sk.joint_weights[v][k])) : 0.0;
-          if (joints[v][k] >= sk.joints.size()) w[k] = 0.0;
-          sum += w[k];
-        }
-        if (!(sum > 0.0)) w[0] = sum = 1.0, joints[v] = {0, 0, 0, 0};
-        for (int k = 0; k < 4; ++k) {
-          weights[v][k] = static_cast<float>(w[k] / sum);
-          if (weights[v][k] == 0.f) joints[v][k] = 0;
-        }
-      }
-      attrs["JOINTS_0"] = add_accessor(add_view(joints.data(), joints.size() * 8, kArrayBuffer), kUShort, n, "VEC4");
-      attrs["WEIGHTS_0"] =
-          add_accessor(add_view(weights.data(), weights.size() * sizeof(Vec4), kArrayBuffer), kFloat, n, "VEC4");
-    }
-  }
-  // MESH_ANIMATION snapshots as morph targets: target k = snapshot k − rest, so
-  // one-hot weights reproduce a snapshot and linear weights asekit's blend.
-  Json targets = Json::array();
-  if (!skinned && !m.snapshots.empty() && m.snapshots.size() <= 1024) {
-    bool fits = true;
-    for (const Mesh::Snapshot& s : m.snapshots) fits = fits && s.positions.size() == n;
-    for (std::size_t k = 0; fits && k < m.snapshots.size(); ++k) {
-      const Mesh::Snapshot& s = m.snapshots[k];
-      std::vector<Vec3> d(n);
-      for (std::size_t v = 0; v < n; ++v) {
-        d[v] = (bake ? transform_point(*bake, s.positions[v]) : s.positions[v]) - pos[v];
-        if (!is_finite(d[v])) d[v] = Vec3(0.f);
-      }
-      Json t = {{"POSITION", vec3_accessor(d, kArrayBuffer, true)}};
-      if (attrs.contains("NORMAL") && s.normals.size() == n) {
-        for (std::size_t v = 0; v < n; ++v) {
-          const Vec3 sn = bake_n * s.normals[v], rn = bake_n * m.normals[v];
-          const float len = glm::length(sn);
-          Vec3 a = len > 1e-20f ? sn / len : Vec3(0.f, 1.f, 0.f);
-          const float len0 = glm::length(rn);
-          const Vec3 b = len0 > 1e-20f ? rn / len0 : Vec3(0.f, 1.f, 0.f);
-          d[v] = is_finite(a - b) ? a - b : Vec3(0.f);
-        }
-        t["NORMAL"] = vec3_accessor(d, kArrayBuffer, false);
-      }
-      targets.push_back(std::move(t));
-    }
-    if (!fits) targets = Json::array();
-  } else if (!m.snapshots.empty()) {
-    warn("vertex animation of a skinned or very long mesh animation not exported");
-  }
+  if (skinned && m.skin >= 0 && static_cast<std::size_t>(m.skin) < scene_.skins.size())
+    skin_attributes(scene_.skins[static_cast<std::size_t>(m.skin)], n, attrs);
+  return attrs;
+}
 
+// JOINTS_0 / WEIGHTS_0 of `n` vertices: weights clamped to ≥ 0, those of
+// joints out of range dropped, renormalised (a vertex with none bound to
+// joint 0), unused slots on joint 0.
+void Builder::skin_attributes(const Skin& sk, std::size_t n, Json& attrs) {
+  if (sk.joint_indices.size() != n || sk.joint_weights.size() != n) return;
+  std::vector<std::array<std::uint16_t, 4>> joints(sk.joint_indices);
+  std::vector<Vec4> weights(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    // Renormalised in double: the validator checks the sum at float precision.
+    double w[4], sum = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      w[k] = std::isfinite(sk.joint_weights[v][k]) ? std::max(0.0, double(sk.joint_weights[v][k])) : 0.0;
+      if (joints[v][k] >= sk.joints.size()) w[k] = 0.0;
+      sum += w[k];
+    }
+    if (!(sum > 0.0)) w[0] = sum = 1.0, joints[v] = {0, 0, 0, 0};
+    for (int k = 0; k < 4; ++k) {
+      weights[v][k] = static_cast<float>(w[k] / sum);
+      if (weights[v][k] == 0.f) joints[v][k] = 0;
+    }
+  }
+  attrs["JOINTS_0"] = add_accessor(add_view(joints.data(), joints.size() * 8, kArrayBuffer), kUShort, n, "VEC4");
+  attrs["WEIGHTS_0"] =
+      add_accessor(add_view(weights.data(), weights.size() * sizeof(Vec4), kArrayBuffer), kFloat, n, "VEC4");
+}
+
+// MESH_ANIMATION snapshots as morph targets: target k = snapshot k − rest
+// (`pos`, the baked positions), so one-hot weights reproduce a snapshot and
+// linear weights asekit's blend; NORMAL deltas when `with_normals`. None when
+// a snapshot's vertex count differs; skinned or over-long ones are not
+// exported (a warning).
+Json Builder::morph_targets(const Mesh& m, bool skinned, const Mat4* bake, const std::vector<Vec3>& pos,
+                            bool with_normals) {
+  Json targets = Json::array();
+  if (m.snapshots.empty()) return targets;
+  if (skinned || m.snapshots.size() > 1024) {
+    warn("vertex animation of a skinned or very long mesh animation not exported");
+    return targets;
+  }
+  const std::size_t n = m.positions.size();
+  for (const Mesh::Snapshot& s : m.snapshots)
+    if (s.positions.size() != n) return targets;
+  const glm::mat3 bake_n = normal_matrix(bake);
+  for (const Mesh::Snapshot& s : m.snapshots) {
+    std::vector<Vec3> d(n);
+    for (std::size_t v = 0; v < n; ++v) {
+      d[v] = (bake ? transform_point(*bake, s.positions[v]) : s.positions[v]) - pos[v];
+      if (!is_finite(d[v])) d[v] = Vec3(0.f);
+    }
+    Json t = {{"POSITION", vec3_accessor(d, kArrayBuffer, true)}};
+    if (with_normals && s.normals.size() == n) {
+      for (std::size_t v = 0; v < n; ++v) {
+        const Vec3 sn = bake_n * s.normals[v], rn = bake_n * m.normals[v];
+        const float len = glm::length(sn);
+        Vec3 a = len > 1e-20f ? sn / len : Vec3(0.f, 1.f, 0.f);
+        const float len0 = glm::length(rn);
+        const Vec3 b = len0 > 1e-20f ? rn / len0 : Vec3(0.f, 1.f, 0.f);
+        d[v] = is_finite(a - b) ? a - b : Vec3(0.f);
+      }
+      t["NORMAL"] = vec3_accessor(d, kArrayBuffer, false);
+    }
+    targets.push_back(std::move(t));
+  }
+  return targets;
+}
+
+namespace {
+
+// Triangle indices as `T`, each triangle's last two swapped when `flip`.
+template <typename T>
+std::vector<T> narrowed(std::span<const std::uint32_t> src, bool flip) {
+  std::vector<T> idx(src.size());
+  for (std::size_t i = 0; i < src.size(); i += 3) {
+    idx[i] = static_cast<T>(src[i]);
+    idx[i + 1] = static_cast<T>(src[flip ? i + 2 : i + 1]);
+    idx[i + 2] = static_cast<T>(src[flip ? i + 1 : i + 2]);
+  }
+  return idx;
+}
+
+}  // namespace
+
+// The index accessor of a submesh's triangles (`src`, all below `hi`) in the
+// smallest type whose primitive-restart value (all ones) is never used.
+int Builder::index_accessor(std::span<const std::uint32_t> src, std::uint32_t hi, bool flip) {
+  int view = 0, type = kUInt;
+  if (hi < 0xFFu) {
+    const std::vector<std::uint8_t> idx = narrowed<std::uint8_t>(src, flip);
+    view = add_view(idx.data(), idx.size(), kElementArrayBuffer), type = kUByte;
+  } else if (hi < 0xFFFFu) {
+    const std::vector<std::uint16_t> idx = narrowed<std::uint16_t>(src, flip);
+    view = add_view(idx.data(), idx.size() * 2, kElementArrayBuffer), type = kUShort;
+  } else if (flip) {
+    const std::vector<std::uint32_t> idx = narrowed<std::uint32_t>(src, flip);
+    view = add_view(idx.data(), idx.size() * 4, kElementArrayBuffer);
+  } else {
+    view = add_view(src.data(), src.size_bytes(), kElementArrayBuffer);
+  }
+  return add_accessor(view, type, src.size(), "SCALAR");
+}
+
+int Builder::mesh(std::int32_t mesh_index, bool flip, bool skinned, const Mat4* bake, int bake_key,
+                  std::int32_t wire_node) {
+  const Mesh& m = scene_.meshes[static_cast<std::size_t>(mesh_index)];
+  const bool needs_wire = std::any_of(m.submeshes.begin(), m.submeshes.end(),
+                                      [](const Submesh& sm) { return sm.material == kNone; });
+  if (!needs_wire) wire_node = kNone;
+  const auto key = std::make_tuple(mesh_index, flip, skinned, bake_key, wire_node);
+  if (auto it = mesh_of_.find(key); it != mesh_of_.end()) return it->second;
+  int result = -1;
+  const std::size_t n = m.positions.size();
+  if (n == 0 || m.indices.size() < 3) {
+    mesh_of_[key] = result;
+    return result;
+  }
+  std::vector<Vec3> pos;
+  const Json attrs = vertex_attributes(m, skinned, bake, pos);
+  const Json targets = morph_targets(m, skinned, bake, pos, attrs.contains("NORMAL"));
   Json prims = Json::array();
   for (const Submesh& sm : m.submeshes) {
     if (sm.index_count < 3 || std::size_t(sm.first_index) + sm.index_count > m.indices.size()) continue;
@@ -138,32 +203,7 @@ int Builder::mesh(std::int32_t mesh_index, bool flip, bool skinned, const Mat4* 
       warn("submesh with out-of-range indices skipped");
       continue;
     }
-    // Smallest type whose primitive-restart value (all ones) is never used.
-    int view = 0, type = kUInt;
-    if (hi < 0xFFu) {
-      std::vector<std::uint8_t> idx(count);
-      for (std::uint32_t i = 0; i < count; i += 3) {
-        idx[i] = static_cast<std::uint8_t>(src[i]);
-        idx[i + 1] = static_cast<std::uint8_t>(src[flip ? i + 2 : i + 1]);
-        idx[i + 2] = static_cast<std::uint8_t>(src[flip ? i + 1 : i + 2]);
-      }
-      view = add_view(idx.data(), idx.size(), kElementArrayBuffer), type = kUByte;
-    } else if (hi < 0xFFFFu) {
-      std::vector<std::uint16_t> idx(count);
-      for (std::uint32_t i = 0; i < count; i += 3) {
-        idx[i] = static_cast<std::uint16_t>(src[i]);
-        idx[i + 1] = static_cast<std::uint16_t>(src[flip ? i + 2 : i + 1]);
-        idx[i + 2] = static_cast<std::uint16_t>(src[flip ? i + 1 : i + 2]);
-      }
-      view = add_view(idx.data(), idx.size() * 2, kElementArrayBuffer), type = kUShort;
-    } else if (flip) {
-      std::vector<std::uint32_t> idx(count);
-      for (std::uint32_t i = 0; i < count; i += 3) idx[i] = src[i], idx[i + 1] = src[i + 2], idx[i + 2] = src[i + 1];
-      view = add_view(idx.data(), idx.size() * 4, kElementArrayBuffer);
-    } else {
-      view = add_view(src.data(), src.size_bytes(), kElementArrayBuffer);
-    }
-    Json p = {{"attributes", attrs}, {"indices", add_accessor(view, type, count, "SCALAR")}, {"mode", 4}};
+    Json p = {{"attributes", attrs}, {"indices", index_accessor(src, hi, flip)}, {"mode", 4}};
     const int mat = sm.material == kNone && wire_node != kNone ? wire_material(wire_node) : material(sm.material);
     if (mat >= 0) p["material"] = mat;
     if (!targets.empty()) p["targets"] = targets;

@@ -203,6 +203,12 @@ class Importer {
   void read_nodes();
   void read_role(const Json& gnode, Node& node);
   void build_hierarchy();
+  void link_children();
+  std::vector<std::vector<std::int32_t>> children_and_worlds();
+  void fold_helpers(const std::vector<std::vector<std::int32_t>>& kids);
+  void fold_chains(const std::vector<std::vector<std::int32_t>>& kids);
+  void make_nodes(const std::vector<std::vector<std::int32_t>>& kids);
+  void read_node_extras(const Json& gnode, std::size_t scene_index);
   void attach_content();
   std::pair<std::int32_t, std::int32_t> build_mesh(std::uint64_t gm, std::int64_t gskin, bool flip);
   Mat4 skin_rebind(std::int64_t gskin);

@@ -67,7 +67,9 @@ void Importer::read_nodes() {
   }
 }
 
-void Importer::build_hierarchy() {
+// gparent_ from the nodes' children, each link checked: a bad index, a second
+// parent or a cycle drops the link (an error).
+void Importer::link_children() {
   const Json& nodes = array("nodes");
   // Union–find over trees whose representative knows the tree's root: linking
   // c (a root) under p closes a cycle exactly when p's root is c.
@@ -113,7 +115,10 @@ void Importer::build_hierarchy() {
       dsu[static_cast<std::size_t>(find(static_cast<std::int32_t>(ci)))] = rp;
     }
   }
-  // World matrices in an iterative parents-first walk.
+}
+
+// gworld_ in an iterative parents-first walk; returns each node's children.
+std::vector<std::vector<std::int32_t>> Importer::children_and_worlds() {
   std::vector<std::vector<std::int32_t>> kids(gcount_);
   std::vector<std::int32_t> stack;
   for (std::size_t i = 0; i < gcount_; ++i) {
@@ -126,8 +131,13 @@ void Importer::build_hierarchy() {
     gworld_[i] = gparent_[i] == kNone ? glocal_[i] : gworld_[static_cast<std::size_t>(gparent_[i])] * glocal_[i];
     for (const std::int32_t c : kids[i]) stack.push_back(c);
   }
-  // asekit's own helper nodes are folded away when they look as asekit writes them.
-  scene_of_.assign(gcount_, kNone);
+  return kids;
+}
+
+// asekit's own helper nodes are folded away when they look as asekit writes
+// them: role_ keeps the kind of those that fold, kNone elsewhere.
+void Importer::fold_helpers(const std::vector<std::vector<std::int32_t>>& kids) {
+  const Json& nodes = array("nodes");
   for (std::size_t i = 0; i < gcount_; ++i) {
     const Json& n = nodes[i];
     const bool leaf = kids[i].empty();
@@ -161,7 +171,11 @@ void Importer::build_hierarchy() {
     }
     if (!fold) role_[i] = Kind::kNone;
   }
-  // A chain folds only whole: both parts, under a node of its own.
+}
+
+// A stretch chain folds only whole: both parts, under a node of its own
+// (chain_top_, chain_stretch_); a part of a broken chain is kept as a node.
+void Importer::fold_chains(const std::vector<std::vector<std::int32_t>>& kids) {
   chain_top_.assign(gcount_, kNone);
   chain_stretch_.assign(gcount_, kNone);
   for (std::size_t i = 0; i < gcount_; ++i) {
@@ -178,6 +192,13 @@ void Importer::build_hierarchy() {
   }
   for (std::size_t i = 0; i < gcount_; ++i)
     if (role_[i] == Kind::kUnstretch && chain_top_[i] == kNone) role_[i] = Kind::kNone;
+}
+
+// The Scene nodes of the glTF nodes that are not folded (scene_of_), a folded
+// chain's parts mapped to its top.
+void Importer::make_nodes(const std::vector<std::vector<std::int32_t>>& kids) {
+  const Json& nodes = array("nodes");
+  scene_of_.assign(gcount_, kNone);
   for (std::size_t i = 0; i < gcount_; ++i) {
     if (role_[i] != Kind::kNone) continue;
     scene_of_[i] = static_cast<std::int32_t>(scene_.nodes.size());
@@ -196,33 +217,48 @@ void Importer::build_hierarchy() {
     scene_of_[i] = scene_of_[tip] = scene_of_[head];
     scene_.nodes[static_cast<std::size_t>(scene_of_[head])].local = cm(glocal_[head] * glocal_[i] * glocal_[tip]);
   }
+}
+
+// extras.asekit of a glTF node: its kind, wireframe colour and helper object.
+void Importer::read_node_extras(const Json& gnode, std::size_t scene_index) {
+  Node& node = scene_.nodes[scene_index];
+  const Json* ax = asekit_extras(gnode);
+  if (!ax) return;
+  static constexpr NodeKind kKinds[] = {NodeKind::kMesh,  NodeKind::kHelper, NodeKind::kShape, NodeKind::kCamera,
+                                        NodeKind::kLight, NodeKind::kTarget, NodeKind::kFrame, NodeKind::kBone};
+  const std::string kind = str(member(*ax, "kind"));
+  for (const NodeKind k : kKinds)
+    if (kind == to_string(k)) node.kind = k, explicit_kind_[scene_index] = true;
+  float wc[3];
+  if (num_array(member(*ax, "wireframe_color"), 3, wc)) node.wireframe_color = Vec3(wc[0], wc[1], wc[2]);
+  // asekit's helper objects: class and local box (docs/gltf.md "Conventions").
+  if (const Json* hj = member(*ax, "helper"); hj && hj->is_object()) {
+    Helper h;
+    h.helper_class = str(member(*hj, "class"));
+    float lo[3], hi[3];
+    if (num_array(member(*hj, "min"), 3, lo) && num_array(member(*hj, "max"), 3, hi)) {
+      h.bounds.add(cp(Vec3(lo[0], lo[1], lo[2])));
+      h.bounds.add(cp(Vec3(hi[0], hi[1], hi[2])));
+    }
+    node.helper = static_cast<std::int32_t>(scene_.helpers.size());
+    scene_.helpers.push_back(std::move(h));
+  }
+}
+
+void Importer::build_hierarchy() {
+  link_children();
+  const std::vector<std::vector<std::int32_t>> kids = children_and_worlds();
+  fold_helpers(kids);
+  fold_chains(kids);
+  make_nodes(kids);
+  const Json& nodes = array("nodes");
   explicit_kind_.assign(scene_.nodes.size(), false);
   for (std::size_t i = 0; i < gcount_; ++i) {
     if (scene_of_[i] == kNone || chain_top_[i] != kNone) continue;
     Node& node = scene_.nodes[static_cast<std::size_t>(scene_of_[i])];
     if (gparent_[i] != kNone) node.parent = scene_of_[static_cast<std::size_t>(gparent_[i])];
     read_role(nodes[i], node);
-    if (const Json* ax = asekit_extras(nodes[i])) {
-      static constexpr NodeKind kKinds[] = {NodeKind::kMesh,  NodeKind::kHelper, NodeKind::kShape, NodeKind::kCamera,
-                                            NodeKind::kLight, NodeKind::kTarget, NodeKind::kFrame, NodeKind::kBone};
-      const std::string kind = str(member(*ax, "kind"));
-      for (const NodeKind k : kKinds)
-        if (kind == to_string(k)) node.kind = k, explicit_kind_[static_cast<std::size_t>(scene_of_[i])] = true;
-      float wc[3];
-      if (num_array(member(*ax, "wireframe_color"), 3, wc)) node.wireframe_color = Vec3(wc[0], wc[1], wc[2]);
-      // asekit's helper objects: class and local box (docs/gltf.md "Conventions").
-      if (const Json* hj = member(*ax, "helper"); hj && hj->is_object()) {
-        Helper h;
-        h.helper_class = str(member(*hj, "class"));
-        float lo[3], hi[3];
-        if (num_array(member(*hj, "min"), 3, lo) && num_array(member(*hj, "max"), 3, hi)) {
-          h.bounds.add(cp(Vec3(lo[0], lo[1], lo[2])));
-          h.bounds.add(cp(Vec3(hi[0], hi[1], hi[2])));
-        }
-        node.helper = static_cast<std::int32_t>(scene_.helpers.size());
-        scene_.helpers.push_back(std::move(h));
-      }
-    }
+    read_node_extras(nodes[i], static_cast<std::size_t>(scene_of_[i]));
   }
 }
 
