@@ -69,9 +69,15 @@ inline Json colour_material(const std::string& name, const Vec3& c, float fallba
             {"roughnessFactor", 1.0}}}};
 }
 
-// A local (glm column-vector) matrix as glTF TRS: T·R·S with unit R; a
-// negative determinant becomes a negative scale on all three axes so that R
-// stays a proper rotation (glTF allows negative scale).
+// A local (glm column-vector) matrix as glTF TRS: T·R·S with unit R, from
+// asekit::decompose (scene/animation.h: its rotation is Max's, the conjugate
+// of glTF's; its degenerate-axis rule completes R). A negative determinant
+// becomes a negative scale on all three axes so that R stays a proper rotation
+// (glTF allows negative scale). A stretch off the node's axes (shear, which
+// TRS cannot hold) keeps the stretch's diagonal as scale; `residual` is the
+// largest absolute difference between the local's upper 3x3 and R·S (1e30
+// when not finite). A non-finite axis counts as a zero one, a non-finite
+// translation as the origin.
 struct Trs {
   Vec3 t{0.f};
   Quat r{1.f, 0.f, 0.f, 0.f};
@@ -80,52 +86,27 @@ struct Trs {
 };
 
 inline Trs decompose_trs(const Mat4& m) {
+  Mat4 finite_axes = m;
+  for (int c = 0; c < 3; ++c)
+    if (!is_finite(Vec3(m[c]))) finite_axes[c] = Vec4(0.f);
+  const TransformParts p = decompose(finite_axes);
   Trs out;
-  out.t = Vec3(m[3]);
+  out.t = is_finite(p.position) ? p.position : Vec3(0.f);
+  out.r = glm::conjugate(p.rotation);
+  out.s = p.scale;
+  if (p.scale_axis != Quat(1.f, 0.f, 0.f, 0.f)) {
+    const glm::mat3 u = glm::mat3_cast(glm::conjugate(p.scale_axis));
+    const glm::mat3 stretch = u * glm::mat3(p.scale.x, 0.f, 0.f, 0.f, p.scale.y, 0.f, 0.f, 0.f, p.scale.z) *
+                              glm::transpose(u);
+    out.s = Vec3(stretch[0][0], stretch[1][1], stretch[2][2]);
+  }
   const glm::mat3 a(m);
-  const float sign = glm::determinant(a) < 0.f ? -1.f : 1.f;
-  Vec3 axis[3];
-  bool ok[3];
-  int good = 0;
-  for (int i = 0; i < 3; ++i) {
-    const float len = glm::length(a[i]);
-    ok[i] = len > 1e-12f && std::isfinite(len);
-    out.s[i] = ok[i] ? sign * len : 0.f;
-    if (ok[i]) axis[i] = a[i] / out.s[i], ++good;
-  }
-  // Degenerate locals (a zero axis: scene.x's "Camera") are still TRS with a
-  // zero scale; the missing axes of the rotation are completed to a proper
-  // orthonormal basis, as the validator's own decomposition expects.
-  if (good == 3) {
-    // Gram–Schmidt absorbs the file's rounding.
-    axis[0] = glm::normalize(axis[0]);
-    axis[1] = glm::normalize(axis[1] - glm::dot(axis[1], axis[0]) * axis[0]);
-    axis[2] = glm::cross(axis[0], axis[1]);
-  } else if (good == 2) {
-    const int miss = !ok[0] ? 0 : !ok[1] ? 1 : 2;
-    const int i = (miss + 1) % 3, j = (miss + 2) % 3;
-    axis[i] = glm::normalize(axis[i]);
-    axis[j] = glm::normalize(axis[j] - glm::dot(axis[j], axis[i]) * axis[i]);
-    axis[miss] = glm::cross(axis[i], axis[j]);
-  } else if (good == 1) {
-    const int i = ok[0] ? 0 : ok[1] ? 1 : 2, j = (i + 1) % 3, k = (i + 2) % 3;
-    axis[i] = glm::normalize(axis[i]);
-    const Vec3 helper = std::abs(axis[i].x) < 0.9f ? Vec3(1.f, 0.f, 0.f) : Vec3(0.f, 1.f, 0.f);
-    axis[j] = glm::normalize(glm::cross(helper, axis[i]));
-    axis[k] = glm::cross(axis[i], axis[j]);
-  } else {
-    axis[0] = Vec3(1.f, 0.f, 0.f), axis[1] = Vec3(0.f, 1.f, 0.f), axis[2] = Vec3(0.f, 0.f, 1.f);
-  }
-  out.r = glm::normalize(glm::quat_cast(glm::mat3(axis[0], axis[1], axis[2])));
-  if (!std::isfinite(out.r.w) || !std::isfinite(out.r.x) || !std::isfinite(out.r.y) || !std::isfinite(out.r.z))
-    out.r = Quat(1.f, 0.f, 0.f, 0.f);
   const glm::mat3 back = glm::mat3_cast(out.r) * glm::mat3(out.s.x, 0.f, 0.f, 0.f, out.s.y, 0.f, 0.f, 0.f, out.s.z);
   for (int c = 0; c < 3; ++c)
     for (int r = 0; r < 3; ++r) {
       const float d = std::abs(back[c][r] - a[c][r]);
       out.residual = std::max(out.residual, std::isfinite(d) ? d : 1e30f);
     }
-  if (!is_finite(out.t)) out.t = Vec3(0.f);
   return out;
 }
 

@@ -26,6 +26,7 @@
 #include "asekit/gltf/export.h"
 #include "asekit/image/image.h"
 #include "asekit/obj/export.h"
+#include "asekit/scene/animation.h"
 #include "asekit/import/import_ase.h"
 #include "asekit/import/import_x.h"
 #include "asekit/import/load.h"
@@ -476,6 +477,36 @@ TEST(GltfExport, MirroredNodeIsNegativeScaleAndRewound) {
   EXPECT_LE(max_diff(trs[0].local(), n.local), 1e-6f);
   const std::vector<float> idx = g.read(g.doc["meshes"][0]["primitives"][0]["indices"]);
   EXPECT_EQ(idx, (std::vector<float>{0.f, 2.f, 1.f}));
+}
+
+// A local with only its z axis kept (zero x / y scale) is TRS with a zero
+// scale; its rotation is completed by asekit::decompose's rule (scene/
+// animation.h): kept column z, then normalize(z × X) = Y and z × Y = −X, the
+// columns of +90° about z (the exporter's own rule gave −90°). The node keeps
+// its local, and the rotation is the conjugate of decompose's (Max's) one.
+TEST(GltfExport, ZeroScaleAxesCompleteAsDecompose) {
+  asekit::Scene s;
+  s.axes = asekit::Axes::kGL;
+  asekit::Node n;
+  n.name = "flat";
+  n.kind = asekit::NodeKind::kHelper;
+  n.local = n.world = glm::translate(Mat4(1.f), Vec3(1.f, 2.f, 3.f)) * glm::scale(Mat4(1.f), Vec3(0.f, 0.f, 2.f));
+  s.nodes.push_back(n);
+  s.roots = {0};
+  s.order = {0};
+  const auto r = asekit::gltf::export_gltf(s, {});
+  ASSERT_TRUE(r.ok);
+  const fs::path f = out_dir() / "zero_scale.glb";
+  ASSERT_TRUE(asekit::write_file_atomic(f.string(), r.files[0].bytes, nullptr));
+  Gltf g;
+  ASSERT_TRUE(Gltf::parse(f.string(), g));
+  ASSERT_EQ(g.doc["nodes"].size(), 1u);
+  const NodeTrs trs = rest_trs(g)[0];
+  const Quat quarter_z = glm::angleAxis(glm::half_pi<float>(), Vec3(0.f, 0.f, 1.f));
+  EXPECT_GT(std::abs(glm::dot(trs.r, quarter_z)), 1.f - 1e-6f);
+  EXPECT_GT(std::abs(glm::dot(trs.r, glm::conjugate(asekit::decompose(n.local).rotation))), 1.f - 1e-6f);
+  EXPECT_LE(glm::length(trs.s - Vec3(0.f, 0.f, 2.f)), 1e-6f);
+  EXPECT_LE(max_diff(trs.local(), n.local), 1e-6f);
 }
 
 // Static nodes whose local TRS cannot hold, built from the formula: local =
