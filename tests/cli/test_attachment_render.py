@@ -20,7 +20,7 @@ import subprocess
 import sys
 import tempfile
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 import pngutil  # noqa: E402
 
 BIN, SRC, CORPUS = sys.argv[1], sys.argv[2], sys.argv[3]

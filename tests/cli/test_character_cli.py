@@ -8,11 +8,9 @@ import os
 import random
 import re
 import shutil
-import struct
 import subprocess
 import sys
 import tempfile
-import zlib
 
 BIN, SRC, CORPUS = sys.argv[1], sys.argv[2], sys.argv[3]
 SAMPLES = os.path.join(SRC, 'samples')

@@ -18,7 +18,7 @@ import subprocess
 import sys
 import tempfile
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 import pngutil  # noqa: E402
 
 BIN, SRC, CORPUS, NODE_MODULES = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4]
@@ -71,22 +71,21 @@ def contact_sheet(what, model, tmp):
     sheet = os.path.join(tmp, 'sheet.png')
     rc, _, err = run('render', *model, '-o', sheet, '--contact-sheet', '6', '--columns', '3', '--size', '120x90',
                      '--no-grid', '--background', '00ff00', '--samples', '0')
-    img = pngutil.read_png(sheet) if rc == 0 else (0, 0, [])
+    img = pngutil.read_png(sheet) if rc == 0 else (0, 0, 3, [])
     gap = 4
     check(what + ' contact sheet: --size is the size of each cell', img[:2] == (3 * 120 + 4 * gap, 2 * 90 + 3 * gap), img[:2])
     if img[0]:
-        rows = img[2]
         labels, bands, union = [], set(), []
         for i in range(6):
             ox, oy = gap + (i % 3) * (120 + gap), gap + (i // 3) * (90 + gap)
             # The label: light text on a dark band in the cell's top-left corner.
-            band = [rows[oy + y][ox + x] for y in range(12) for x in range(60)]
+            band = [pngutil.pixel(img, ox + x, oy + y) for y in range(12) for x in range(60)]
             labels.append(sum(1 for p in band if min(p) > 200) >= 10 and sum(1 for p in band if max(p) < 40) >= 50)
             bands.add(tuple(band))
             # The figure: pixels that are not the green background, outside the label band.
             for y in range(90):
                 for x in range(120):
-                    r, g, b = rows[oy + y][ox + x]
+                    r, g, b = pngutil.pixel(img, ox + x, oy + y)
                     if not (g > 200 and r < 60 and b < 60) and not (x < 64 and y < 14):
                         union.append((x, y))
         check(what + ' contact sheet: every cell has a label (text on a band)', all(labels), labels)

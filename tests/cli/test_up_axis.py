@@ -18,8 +18,8 @@ import subprocess
 import sys
 
 asekit, source, corpus, node_modules, out = sys.argv[1:6]
-sys.path.insert(0, os.path.join(source, "tests", "view"))
-from png import read_png  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from pngutil import read_png  # noqa: E402
 
 os.makedirs(out, exist_ok=True)
 tiny = os.path.join(corpus, "directx-sdk", "Direct3D", "MultiAnimation", "tiny_4anim.x")

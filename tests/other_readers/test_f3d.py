@@ -9,44 +9,15 @@ lies away from the drawn pose loses whole limbs (tiny.x: head, arm, leg).
 
 Usage: test_f3d.py ASEKIT CORPUS_DIR. Without f3d or xvfb-run it skips
 (exit 77) unless CI=true, where it fails."""
-import os, shutil, struct, subprocess, sys, tempfile, zlib
+import os, shutil, subprocess, sys, tempfile
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from pngutil import alpha_mask, read_png  # noqa: E402
 
 MODELS = ["directx-sdk/Media/Tiny/tiny.x", "directx-sdk/Direct3D/MultiAnimation/tiny_4anim.x",
           "assimp/models/X/test.x", "blitz3d/zenith/scare/models/pistol/pistol.x"]
 SIZE = 160
 MIN_IOU = 0.9
-
-
-def png_alpha(path):
-    """Alpha mask (list of rows of bools) of an 8-bit RGBA, non-interlaced PNG."""
-    d = open(path, "rb").read()
-    i, idat = 8, b""
-    while i < len(d):
-        n, kind = struct.unpack(">I4s", d[i:i + 8])
-        if kind == b"IHDR":
-            w, h, depth, ctype = struct.unpack(">IIBB", d[i + 8:i + 18])
-        if kind == b"IDAT":
-            idat += d[i + 8:i + 8 + n]
-        i += 12 + n
-    assert depth == 8 and ctype == 6, "expected RGBA8 from f3d --no-background"
-    raw, bpp, pos = zlib.decompress(idat), 4, 0
-    prev, rows = bytearray(w * 4), []
-    for _ in range(h):
-        f, line = raw[pos], bytearray(raw[pos + 1:pos + 1 + w * bpp])
-        pos += 1 + w * bpp
-        for x in range(len(line)):
-            a = line[x - bpp] if x >= bpp else 0
-            b, c = prev[x], (prev[x - bpp] if x >= bpp else 0)
-            if f == 1: line[x] = (line[x] + a) & 255
-            elif f == 2: line[x] = (line[x] + b) & 255
-            elif f == 3: line[x] = (line[x] + (a + b) // 2) & 255
-            elif f == 4:
-                p = a + b - c
-                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-        rows.append([line[x * 4 + 3] > 0 for x in range(w)])
-        prev = line
-    return rows
 
 
 def obj_bounds(path):
@@ -62,7 +33,7 @@ def obj_bounds(path):
 def render(f3d_args, model, out):
     cmd = ["xvfb-run", "-a", "f3d", "--no-background", "--resolution=%d,%d" % (SIZE, SIZE), "--output=" + out]
     subprocess.run(cmd + f3d_args + [model], check=True, timeout=120, capture_output=True)
-    return png_alpha(out)
+    return alpha_mask(read_png(out))
 
 
 def main():

@@ -26,8 +26,8 @@ import subprocess
 import sys
 
 asekit, source, corpus, out = sys.argv[1:5]
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from png import crop, far_pixels, read_png, write_png  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from pngutil import crop, far_pixels, read_png, write_png  # noqa: E402
 
 os.makedirs(out, exist_ok=True)
 ci = os.environ.get("CI") == "true"

@@ -15,8 +15,8 @@ import shutil
 import subprocess
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from view_png import read_png, distinct_colours, differing_pixels, crop, write_png, far_pixels  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from pngutil import read_png, distinct_colours, differing_pixels, crop, write_png, far_pixels  # noqa: E402
 
 asekit, source, out = sys.argv[1], sys.argv[2], sys.argv[3]
 sample = os.path.join(source, "samples", "desk_lamp.ase")

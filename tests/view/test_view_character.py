@@ -29,7 +29,7 @@ import subprocess
 import sys
 import time
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
 asekit, source, out = sys.argv[1], sys.argv[2], os.path.abspath(sys.argv[3])
 asekit = os.path.abspath(asekit) if os.path.exists(asekit) else asekit
@@ -51,7 +51,7 @@ if os.environ.get("ASEKIT_VIEW_INNER") != "1":
     r = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1600x1200x24", sys.executable, *sys.argv], env=env)
     sys.exit(r.returncode)
 
-from view_png import read_png, crop, write_png, far_pixels, differing_pixels  # noqa: E402
+from pngutil import read_png, crop, write_png, far_pixels, differing_pixels  # noqa: E402
 
 
 def check(cond, what):
