@@ -16,9 +16,10 @@ import json
 import math
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
+
+from cliutil import check, finish, runner
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 import pngutil  # noqa: E402
@@ -30,18 +31,7 @@ ANIM_DIR = os.path.join(CORPUS, 'directx-sdk', 'Direct3D', 'MultiAnimation')
 PISTOL_DIR = os.path.join(CORPUS, 'blitz3d', 'zenith', 'scare', 'models', 'pistol')
 SIZE = (256, 192)
 MARGIN_PX = 2  # antialiasing (MSAA) may touch the pixels next to the projected box
-failures = []
-
-
-def run(*args):
-    p = subprocess.run([BIN, *args], capture_output=True, text=True, errors='replace', timeout=300)
-    return p.returncode, p.stdout, p.stderr
-
-
-def check(name, cond, detail=''):
-    print(('ok   ' if cond else 'FAIL ') + name + ('' if cond else ': ' + str(detail)[:2000]))
-    if not cond:
-        failures.append(name)
+run = runner(BIN)
 
 
 def matmul(a, b):
@@ -153,5 +143,4 @@ try:
 finally:
     shutil.rmtree(tmp, ignore_errors=True)
 
-print('%d failed' % len(failures))
-sys.exit(1 if failures else 0)
+finish()

@@ -8,9 +8,10 @@ import os
 import random
 import re
 import shutil
-import subprocess
 import sys
 import tempfile
+
+from cliutil import check, finish, runner
 
 BIN, SRC, CORPUS = sys.argv[1], sys.argv[2], sys.argv[3]
 SAMPLES = os.path.join(SRC, 'samples')
@@ -18,18 +19,7 @@ LAMP = os.path.join(SAMPLES, 'desk_lamp.character.json')
 TINY_DIR = os.path.join(CORPUS, 'directx-sdk', 'Media', 'Tiny')
 ANIM_DIR = os.path.join(CORPUS, 'directx-sdk', 'Direct3D', 'MultiAnimation')
 PISTOL_DIR = os.path.join(CORPUS, 'blitz3d', 'zenith', 'scare', 'models', 'pistol')
-failures = []
-
-
-def run(*args):
-    p = subprocess.run([BIN, *args], capture_output=True, text=True, errors='replace', timeout=300)
-    return p.returncode, p.stdout, p.stderr
-
-
-def check(name, cond, detail=''):
-    print(('ok   ' if cond else 'FAIL ') + name + ('' if cond else ': ' + str(detail)[:2000]))
-    if not cond:
-        failures.append(name)
+run = runner(BIN)
 
 
 def where(text, needle):
@@ -256,5 +246,4 @@ try:
 finally:
     shutil.rmtree(tmp, ignore_errors=True)
 
-print('%d failed' % len(failures))
-sys.exit(1 if failures else 0)
+finish()

@@ -7,24 +7,14 @@ Runs each check, prints one line per check, exits non-zero if any failed.
 import json
 import os
 import re
-import subprocess
 import sys
+
+from cliutil import check, finish, runner
 
 BIN, SRC, CORPUS = sys.argv[1], sys.argv[2], sys.argv[3]
 SAMPLE = os.path.join(SRC, 'samples', 'desk_lamp.ase')
 PYRAMID = os.path.join(CORPUS, '..', 'fixtures', 'lecture_pyramid.ase')
-failures = []
-
-
-def run(*args):
-    p = subprocess.run([BIN, *args], capture_output=True, text=True, errors='replace', timeout=120)
-    return p.returncode, p.stdout, p.stderr
-
-
-def check(name, cond, detail=''):
-    print(('ok   ' if cond else 'FAIL ') + name + ('' if cond else ': ' + detail))
-    if not cond:
-        failures.append(name)
+run = runner(BIN, timeout=120)
 
 
 # --version / --help / usage errors
@@ -308,5 +298,4 @@ if os.path.exists(MAK):
 elif os.environ.get('CI') == 'true':
     check('corpus has mak_running.x', False, MAK)
 
-print('%d failed' % len(failures))
-sys.exit(1 if failures else 0)
+finish()

@@ -13,12 +13,12 @@ import subprocess
 import sys
 import tempfile
 
+from cliutil import check, finish
+
 BIN, SRC = sys.argv[1], sys.argv[2]
 SAMPLE = os.path.join(SRC, 'samples', 'desk_lamp.ase')
 sys.path.insert(0, os.path.join(SRC, 'tests', 'fixtures', 'hostile'))
 import make_hostile  # noqa: E402
-
-failures = []
 
 
 def run(*args, timeout=60):
@@ -28,12 +28,6 @@ def run(*args, timeout=60):
         return p.returncode, p.stdout, p.stderr
     except subprocess.TimeoutExpired:
         return 'timeout', '', ''
-
-
-def check(name, cond, detail=''):
-    print(('ok   ' if cond else 'FAIL ') + name + ('' if cond else ': ' + str(detail)[:2000]))
-    if not cond:
-        failures.append(name)
 
 
 def has_render():
@@ -173,5 +167,4 @@ try:
 finally:
     shutil.rmtree(tmp, ignore_errors=True)
 
-print('%d failed' % len(failures))
-sys.exit(1 if failures else 0)
+finish()

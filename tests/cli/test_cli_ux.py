@@ -18,6 +18,8 @@ import subprocess
 import sys
 import tempfile
 
+from cliutil import check, finish, runner
+
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 import pngutil  # noqa: E402
 
@@ -28,22 +30,11 @@ LAMP = os.path.join(SAMPLES, 'desk_lamp.ase')
 LAMP_CHAR = os.path.join(SAMPLES, 'desk_lamp.character.json')
 CUBE_X = os.path.join(CORPUS, 'assimp', 'models', 'X', 'test_cube_text.x')
 TINY_4ANIM = os.path.join(CORPUS, 'directx-sdk', 'Direct3D', 'MultiAnimation', 'tiny_4anim.x')
-failures = []
+run = runner(BIN)
 
 USAGE_LINE = re.compile(r'^asekit: error: \S')
 FILE_LINE = re.compile(r'^.+?(:\d+:\d+|:@\d+)?: (error|warning|note): .+')
 CODED = re.compile(r' \[[a-z0-9_]+(\.[a-z0-9_-]+)+\]( \(\d+ more like this\))?$')
-
-
-def run(*args):
-    p = subprocess.run([BIN, *args], capture_output=True, text=True, errors='replace', timeout=300)
-    return p.returncode, p.stdout, p.stderr
-
-
-def check(name, cond, detail=''):
-    print(('ok   ' if cond else 'FAIL ') + name + ('' if cond else ': ' + str(detail)[:2000]))
-    if not cond:
-        failures.append(name)
 
 
 def run_pty(*args):
@@ -248,5 +239,4 @@ try:
 finally:
     shutil.rmtree(tmp, ignore_errors=True)
 
-print('%d failed' % len(failures))
-sys.exit(1 if failures else 0)
+finish()

@@ -13,21 +13,16 @@ import subprocess
 import sys
 import tempfile
 
+from cliutil import check, finish
+
 BIN, SRC, CORPUS = sys.argv[1], sys.argv[2], sys.argv[3]
 FIX = os.path.join(SRC, 'tests', 'fixtures', 'encoding')
 TEX = os.path.join(FIX, 'textures')
-failures = []
 
 
 def run(*args):
     p = subprocess.run([BIN, *args], capture_output=True, timeout=120)
     return p.returncode, p.stdout, p.stderr.decode('utf-8', 'replace')
-
-
-def check(name, cond, detail=''):
-    print(('ok   ' if cond else 'FAIL ') + name + ('' if cond else ': ' + str(detail)[:400]))
-    if not cond:
-        failures.append(name)
 
 
 # 1. The committed fixtures are the generator's output.
@@ -107,7 +102,4 @@ with tempfile.TemporaryDirectory() as tmp:
         check('MTL: material name and a copied map under its Hangul name', 'newmtl 램프재질' in mtl and len(maps) == 1
               and maps[0].endswith('램프.png') and os.path.isfile(os.path.join(tmp, maps[0])), mtl)
 
-if failures:
-    print('%d check(s) failed' % len(failures))
-    sys.exit(1)
-print('all encoding CLI checks passed')
+finish()
