@@ -5,6 +5,7 @@
 // above its feet along +Y.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <glm/gtc/matrix_transform.hpp>
 #include <vector>
 
@@ -97,7 +98,8 @@ void expect_pose_rotated(const std::string& path, Axes axes, Axes file_axes, UpA
 TEST(Reorient, Tiny4AnimStandsUpWithUpZ) {
   const std::string path = test::corpus("directx-sdk/Direct3D/MultiAnimation/tiny_4anim.x");
   Scene before, after;
-  if (!load(path, Axes::kGL, before)) ASEKIT_SKIP_UNLESS_CI("corpus file missing: " + path);
+  if (!std::filesystem::exists(path)) ASEKIT_SKIP_UNLESS_CI("corpus file missing: " + path);
+  ASSERT_TRUE(load(path, Axes::kGL, before)) << path;
   ASSERT_TRUE(load(path, Axes::kGL, after));
   reorient_up(after, Axes::kD3D, UpAxis::kZ);
   const std::int32_t head = after.find_node("Bip01_Head"), foot = after.find_node("Bip01_L_Foot");
@@ -115,8 +117,7 @@ TEST(Reorient, Tiny4AnimStandsUpWithUpZ) {
 
 TEST(Reorient, PoseIsTheRotatedPose) {
   const std::string tiny = test::corpus("directx-sdk/Direct3D/MultiAnimation/tiny_4anim.x");
-  Scene probe;
-  if (!load(tiny, Axes::kGL, probe)) ASEKIT_SKIP_UNLESS_CI("corpus file missing: " + tiny);
+  if (!std::filesystem::exists(tiny)) ASEKIT_SKIP_UNLESS_CI("corpus file missing: " + tiny);
   expect_pose_rotated(tiny, Axes::kGL, Axes::kD3D, UpAxis::kZ);
   expect_pose_rotated(tiny, Axes::kD3D, Axes::kD3D, UpAxis::kZ);
   expect_pose_rotated(tiny, Axes::kMax, Axes::kD3D, UpAxis::kZ);

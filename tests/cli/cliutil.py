@@ -1,8 +1,13 @@
-"""Plumbing the CLI test scripts share: run asekit, record named checks, exit
+"""Plumbing the CLI test scripts share: run asekit, record named checks, leave
+out (or under CI=true fail) a part whose corpus files or tools are missing, exit
 with the count of failures. Scripts in this folder `import cliutil` (their own
 folder is on sys.path when Python runs them)."""
+import os
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+import needs  # noqa: E402
 
 failures = []
 
@@ -21,6 +26,12 @@ def check(name, cond, detail=''):
     print(('ok   ' if cond else 'FAIL ') + name + ('' if cond else ': ' + str(detail)[:2000]))
     if not cond:
         failures.append(name)
+
+
+def have(paths=(), tools=(), hint=''):
+    """True when the corpus files and tools are there; else False, a failed check under CI=true and
+    a SKIP line elsewhere (tests/needs.py)."""
+    return needs.have(lambda cond, why: check(why, cond), paths, tools, hint)
 
 
 def finish():

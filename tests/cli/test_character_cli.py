@@ -11,7 +11,7 @@ import shutil
 import sys
 import tempfile
 
-from cliutil import check, finish, runner
+from cliutil import check, finish, have, runner
 
 BIN, SRC, CORPUS = sys.argv[1], sys.argv[2], sys.argv[3]
 SAMPLES = os.path.join(SRC, 'samples')
@@ -144,7 +144,7 @@ try:
             same = False
             detail = '%r: character %r, GLB %r' % (args, a, b)
     check('events on the GLB equal events on the character', same, detail)
-    if os.path.exists(os.path.join(TINY_DIR, 'tiny.x')) and os.path.exists(os.path.join(ANIM_DIR, 'tiny_4anim.x')):
+    if have([os.path.join(TINY_DIR, 'tiny.x'), os.path.join(ANIM_DIR, 'tiny_4anim.x')]):
         tiny = os.path.join(tmp, 'tiny.character.json')
         with open(tiny, 'w') as f:
             json.dump({'asekit_character': 1, 'model': 'tiny.x',
@@ -163,8 +163,6 @@ try:
             check('events with bone and data on the GLB equal the character\'s (%s)' % ' '.join(args),
                   rc == 0 and a[0] == 0 and a[:2] == b[:2] and 'Bip01_L_Foot' in a[1] and 'left' in a[1],
                   '%r / %r' % (a, b))
-    elif os.environ.get('CI') == 'true':
-        check('corpus for the Tiny read-back', False, TINY_DIR)
 
     # Bad input table: the diagnostic, its position into the JSON and the exit code.
     with open(os.path.join(tmp, 'notes.txt'), 'w') as f:

@@ -9,7 +9,7 @@ import os
 import re
 import sys
 
-from cliutil import check, finish, runner
+from cliutil import check, finish, have, runner
 
 BIN, SRC, CORPUS = sys.argv[1], sys.argv[2], sys.argv[3]
 SAMPLE = os.path.join(SRC, 'samples', 'desk_lamp.ase')
@@ -287,7 +287,7 @@ finally:
 
 # X time (docs/x-notes.md): a frame-keyed file is noted by info; --ticks-per-second overrides.
 MAK = os.path.join(CORPUS, 'blitz3d', 'mak', 'anim', 'makbot', 'mak_running.x')
-if os.path.exists(MAK):
+if have([MAK]):
     rc, out, err = run('info', MAK)
     check('info notes a frame-keyed X file', rc == 0 and 'keys taken as frames at 30 per second' in err, err)
     check('a frame-keyed X file plays its 24 frames', 'frames 0..23 at 30 fps' in out, out)
@@ -295,7 +295,5 @@ if os.path.exists(MAK):
     check('--ticks-per-second overrides the rule', rc == 0 and '0.005s' in out and 'frames at 30' not in err, out + err)
     rc, out, err = run('info', '--ticks-per-second', '0', MAK)
     check('--ticks-per-second 0 is a usage error', rc == 2, err)
-elif os.environ.get('CI') == 'true':
-    check('corpus has mak_running.x', False, MAK)
 
 finish()

@@ -18,13 +18,12 @@ import subprocess
 import sys
 import tempfile
 
-from cliutil import check, finish, runner
+from cliutil import check, finish, have, runner
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 import pngutil  # noqa: E402
 
 BIN, SRC, CORPUS, NODE_MODULES = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4]
-CI = os.environ.get('CI') == 'true'
 SAMPLES = os.path.join(SRC, 'samples')
 LAMP = os.path.join(SAMPLES, 'desk_lamp.ase')
 LAMP_CHAR = os.path.join(SAMPLES, 'desk_lamp.character.json')
@@ -119,7 +118,7 @@ check('sample --node unknown: usage error naming close names', rc == 2 and USAGE
 rc, _, err = run('sample', LAMP_CHAR, '--clip', 'wave', '--time', '0')
 check('--clip unknown on a character lists its clips', rc == 2 and USAGE_LINE.match(err) and
       'no clip named "wave"' in err and '"raise"' in err and '"spin"' in err, err)
-if os.path.exists(TINY_4ANIM) or CI:
+if have([TINY_4ANIM]):
     rc, _, err = run('render', TINY_4ANIM, '--clip', 'wave', '-o', os.devnull)
     check('render --clip unknown on an X file lists its AnimationSets', rc == 2 and
           re.search(r'^asekit: error: no clip named "wave"; the clips are: ', err, re.M) and
@@ -201,18 +200,15 @@ try:
         doc = json.loads(data[20:20 + n])
     check('convert FOLDER: the character .glb has one animation per character clip',
           [a['name'] for a in doc.get('animations', [])] == ['raise', 'spin'], doc.get('animations'))
-    validator = os.path.join(NODE_MODULES, 'gltf-validator')
-    node = shutil.which('node')
-    if node and os.path.isdir(validator):
+    if have([os.path.join(NODE_MODULES, 'gltf-validator')], ['node'],
+            'npm install --prefix build/node gltf-validator@2.0.0-dev.3.10'):
+        node = shutil.which('node')
         env = dict(os.environ, NODE_PATH=NODE_MODULES)
         p = subprocess.run([node, os.path.join(SRC, 'tests', 'gltf', 'validate.mjs'), char_glb], capture_output=True,
                            text=True, env=env, timeout=300)
         report = json.loads(p.stdout) if p.returncode == 0 else [{}]
         check('convert FOLDER: the character .glb is validator clean',
               report[0].get('numErrors') == 0 and report[0].get('numWarnings') == 0, (p.stderr, report))
-    else:
-        check('glTF validator installed (CI requires it)', not CI, validator)
-        print('skip the validator: not installed (npm install --prefix build/node gltf-validator@2.0.0-dev.3.10)')
 
     rc, out, err = run('convert', src, '-o', os.path.join(tmp, 'out_obj'), '--format', 'obj')
     check('convert FOLDER --format obj skips characters (noted, not failed)',
@@ -232,7 +228,7 @@ try:
 
     # ---- Contact sheets ----
     sheets = [('desk lamp', [LAMP])]
-    if os.path.exists(TINY_4ANIM) or CI:
+    if have([TINY_4ANIM]):
         sheets.append(('tiny_4anim Walk', [TINY_4ANIM, '--clip', 'Walk']))
     for what, model in sheets:
         contact_sheet(what, model, tmp)

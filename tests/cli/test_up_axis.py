@@ -19,11 +19,11 @@ import sys
 
 asekit, source, corpus, node_modules, out = sys.argv[1:6]
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from needs import have, require  # noqa: E402
 from pngutil import read_png  # noqa: E402
 
 os.makedirs(out, exist_ok=True)
 tiny = os.path.join(corpus, "directx-sdk", "Direct3D", "MultiAnimation", "tiny_4anim.x")
-ci = os.environ.get("CI") == "true"
 failures = []
 
 
@@ -37,9 +37,7 @@ def run(*args):
     return subprocess.run([asekit, *args], capture_output=True, text=True, timeout=300)
 
 
-if not os.path.exists(tiny):
-    print(("FAIL" if ci else "SKIP") + ": corpus file missing: " + tiny)
-    sys.exit(1 if ci else 77)
+require(paths=[tiny])
 
 
 def head_and_foot_y(model):
@@ -66,14 +64,13 @@ check(hy - fy > 0.8 * length, "convert --up z: head %.1f above foot %.1f (length
 hy0, fy0, length0 = head_and_foot_y(plain_glb)
 check(abs(hy0 - fy0) < 0.3 * length0, "without --up the glTF lies flat (head %.1f, foot %.1f)" % (hy0, fy0))
 
-node = shutil.which("node")
-if node and os.path.isdir(os.path.join(node_modules, "gltf-validator")):
+if have(check, paths=[os.path.join(node_modules, "gltf-validator")], tools=["node"],
+        hint="npm install --prefix build/node gltf-validator"):
+    node = shutil.which("node")
     v = subprocess.run([node, os.path.join(source, "tests", "gltf", "validate.mjs"), glb], capture_output=True,
                        text=True, timeout=300, env={**os.environ, "NODE_PATH": node_modules})
     rep = json.loads(v.stdout)[0] if v.returncode == 0 and v.stdout.strip() else {}
     check(rep.get("numErrors") == 0, "validator: no errors in the --up z glTF (%s)" % rep.get("messages", v.stderr)[:3])
-else:
-    check(not ci, "validator present (npm install --prefix build/node gltf-validator)")
 
 
 # 2. render --up z stands, like the standing glTF.

@@ -9,9 +9,10 @@ lies away from the drawn pose loses whole limbs (tiny.x: head, arm, leg).
 
 Usage: test_f3d.py ASEKIT CORPUS_DIR. Without f3d or xvfb-run it skips
 (exit 77) unless CI=true, where it fails."""
-import os, shutil, subprocess, sys, tempfile
+import os, subprocess, sys, tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from needs import have, require  # noqa: E402
 from pngutil import alpha_mask, read_png  # noqa: E402
 
 MODELS = ["directx-sdk/Media/Tiny/tiny.x", "directx-sdk/Direct3D/MultiAnimation/tiny_4anim.x",
@@ -38,18 +39,12 @@ def render(f3d_args, model, out):
 
 def main():
     asekit, corpus = sys.argv[1], sys.argv[2]
-    ci = os.environ.get("CI") == "true"
-    missing = [t for t in ("f3d", "xvfb-run") if shutil.which(t) is None]
-    if missing:
-        print("missing:", " ".join(missing))
-        return 1 if ci else 77
+    require(tools=["f3d", "xvfb-run"])
     failures, checked = [], 0
     with tempfile.TemporaryDirectory(prefix="asekit_f3d_") as tmp:
         for rel in MODELS:
             src = os.path.join(corpus, rel)
-            if not os.path.exists(src):
-                if ci:
-                    failures.append(rel + ": missing from the corpus")
+            if not have(lambda ok, why: failures.append(why), paths=[src]):
                 continue
             stem = os.path.join(tmp, os.path.basename(rel).replace(".", "_"))
             for ext in (".glb", ".obj"):

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <glm/gtc/matrix_transform.hpp>
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -229,6 +230,13 @@ void posed_vertices(const Scene& s, std::span<const Mat4> worlds, std::vector<Ve
   }
 }
 
+// The corpus (../shared/corpus) holds 50 model files (.ase, .x, .gltf, .glb):
+// one holds no vertex to frame (StateManager/Media/scene.x) and two are
+// empty (assimp/models/invalid/empty.ase, empty.x).
+constexpr std::size_t kCorpusModelFiles = 50;
+constexpr int kCorpusModelsWithNothingToFrame = 1;
+constexpr int kCorpusEmptyModels = 2;
+
 TEST(FramingRule, CorpusModelsStayInsideTheUncoveredViewport) {
   const std::filesystem::path root = test::corpus("");
   std::error_code ec;
@@ -246,17 +254,33 @@ TEST(FramingRule, CorpusModelsStayInsideTheUncoveredViewport) {
     ScreenRect free;
   };
   const Window windows[] = {{1280.f, 720.f, {330.f, 58.f, 1280.f, 624.f}}, {640.f, 480.f, {330.f, 58.f, 640.f, 384.f}}};
-  int checked = 0;
+  // Every model file is framed, holds nothing to frame (no mesh, or no
+  // vertex), or is empty, which must be refused: a file that fails to load
+  // fails the test instead of dropping out.
+  int checked = 0, nothing_to_frame = 0, empty = 0;
   for (const auto& path : files) {
     Scene s;
     Diagnostics d(path.string());
     ImportOptions o;
     o.axes = Axes::kGL;
     o.model_path = path.string();
-    if (!load_model_file(path.string(), o, s, d) || s.meshes.empty()) continue;
+    const bool loaded = load_model_file(path.string(), o, s, d);
+    if (std::filesystem::file_size(path, ec) == 0) {
+      EXPECT_FALSE(loaded) << path << " is empty, yet loads";
+      ++empty;
+      continue;
+    }
+    if (!loaded) {
+      ADD_FAILURE() << path << " does not load";
+      continue;
+    }
     const Clip* clip = s.animation.clips.empty() ? nullptr : &s.animation.clips.front();
-    const Bounds bounds = animated_bounds(s, clip);
-    if (bounds.empty()) continue;
+    const Bounds bounds = s.meshes.empty() ? Bounds{} : animated_bounds(s, clip);
+    if (bounds.empty()) {
+      std::printf("nothing to frame in %s\n", path.string().c_str());
+      ++nothing_to_frame;
+      continue;
+    }
     const anim::PoseBindings bind = anim::PoseBindings::build(s, clip);
     std::vector<std::uint32_t> cache(bind.cache_size());
     std::vector<Mat4> locals(s.nodes.size()), worlds(s.nodes.size());
@@ -290,8 +314,11 @@ TEST(FramingRule, CorpusModelsStayInsideTheUncoveredViewport) {
     }
     ++checked;
   }
-  EXPECT_GE(checked, 10) << "corpus models framed";
-  std::printf("framed %d corpus models\n", checked);
+  EXPECT_EQ(checked + nothing_to_frame + empty, static_cast<int>(files.size())) << "corpus model files under " << root;
+  EXPECT_GE(files.size(), kCorpusModelFiles) << "corpus model files under " << root;
+  EXPECT_LE(nothing_to_frame, kCorpusModelsWithNothingToFrame);
+  EXPECT_LE(empty, kCorpusEmptyModels);
+  std::printf("framed %d corpus models (%d with nothing to frame, %d empty)\n", checked, nothing_to_frame, empty);
 }
 
 }  // namespace

@@ -27,19 +27,14 @@ import sys
 
 asekit, source, corpus, out = sys.argv[1:5]
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from needs import require  # noqa: E402
 from pngutil import crop, far_pixels, read_png, write_png  # noqa: E402
 
 os.makedirs(out, exist_ok=True)
-ci = os.environ.get("CI") == "true"
-xvfb, xdotool = shutil.which("xvfb-run"), shutil.which("xdotool")
-if not xvfb or not xdotool:
-    print(("FAIL" if ci else "SKIP") + ": xvfb-run and xdotool are needed (scripts/install-deps.sh)")
-    sys.exit(1 if ci else 77)
 tiny = os.path.join(corpus, "directx-sdk", "Media", "Tiny", "tiny.x")
 tiny4 = os.path.join(corpus, "directx-sdk", "Direct3D", "MultiAnimation", "tiny_4anim.x")
-if not os.path.exists(tiny) or not os.path.exists(tiny4):
-    print(("FAIL" if ci else "SKIP") + ": corpus files missing under " + corpus)
-    sys.exit(1 if ci else 77)
+require(paths=[tiny, tiny4], tools=["xvfb-run", "xdotool"], hint="scripts/install-deps.sh")
+xvfb = shutil.which("xvfb-run")
 failures = []
 W, H = 1280, 720
 

@@ -16,6 +16,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from needs import have, require  # noqa: E402
 from pngutil import read_png, distinct_colours, differing_pixels, crop, write_png, far_pixels  # noqa: E402
 
 asekit, source, out = sys.argv[1], sys.argv[2], sys.argv[3]
@@ -23,13 +24,8 @@ sample = os.path.join(source, "samples", "desk_lamp.ase")
 os.makedirs(out, exist_ok=True)
 failures = []
 
+require(tools=["xvfb-run"], hint="apt-get install xvfb xauth, or scripts/install-deps.sh")
 xvfb = shutil.which("xvfb-run")
-if not xvfb:
-    if os.environ.get("CI") == "true":  # under CI a missing tool fails the run
-        print("FAIL: xvfb-run not found (apt-get install xvfb xauth, or scripts/install-deps.sh)")
-        sys.exit(1)
-    print("SKIP: xvfb-run not found (apt-get install xvfb xauth, or scripts/install-deps.sh)")
-    sys.exit(77)
 
 
 def check(cond, what):
@@ -158,15 +154,13 @@ check(r10 is not None and r10.returncode == 0 and st10 is not None and not st10[
 # joint colours the skin by that joint's weights, so the picture changes.
 corpus = os.environ.get("ASEKIT_CORPUS_DIR", os.path.join(source, "..", "shared", "corpus"))
 tiny = os.path.join(corpus, "directx-sdk", "Media", "Tiny", "tiny.x")
-if os.path.exists(tiny):
+if have(check, paths=[tiny]):
     ra, pa, sa = view("tiny", [tiny, "--frame", "10", "--select", "Bip01_Spine"])
     rb, pb, sb = view("tiny_weights", [tiny, "--frame", "10", "--select", "Bip01_Spine", "--script", "K"])
     check(ra is not None and ra.returncode == 0 and sa is not None and sa["loaded"] and sa["triangles"] > 0,
           "tiny.x: loaded and drawn")
     check(pa is not None and pb is not None and differing_pixels(pa, pb) > 500,
           "tiny.x: K shows the selected joint's bone weights")
-else:
-    check(False, "tiny.x not found at " + tiny)
 
 # 6c. glTF: the sample's own .glb export opens and draws like the sample.
 glb = os.path.join(out, "sample_export.glb")

@@ -30,6 +30,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from needs import require  # noqa: E402
 
 asekit, source, out = sys.argv[1], sys.argv[2], os.path.abspath(sys.argv[3])
 asekit = os.path.abspath(asekit) if os.path.exists(asekit) else asekit
@@ -38,14 +39,7 @@ failures = []
 SIZE = (1280, 800)
 
 if os.environ.get("ASEKIT_VIEW_INNER") != "1":
-    missing = [t for t in ("xvfb-run", "xdotool") if not shutil.which(t)]
-    if missing:
-        why = "%s not found (apt-get install xvfb xauth xdotool, or scripts/install-deps.sh)" % ", ".join(missing)
-        if os.environ.get("CI") == "true":
-            print("FAIL: " + why)
-            sys.exit(1)
-        print("SKIP: " + why)
-        sys.exit(77)
+    require(tools=["xvfb-run", "xdotool"], hint="apt-get install xvfb xauth xdotool, or scripts/install-deps.sh")
     # Everything below runs inside one virtual X server, so xdotool reaches the window.
     env = dict(os.environ, ASEKIT_VIEW_INNER="1")
     r = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1600x1200x24", sys.executable, *sys.argv], env=env)
