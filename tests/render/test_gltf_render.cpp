@@ -16,8 +16,8 @@
 #include "asekit/gltf/export.h"
 #include "asekit/render/offline.h"
 #include "asekit/import/import_gltf.h"
-#include "asekit/import/load.h"
 #include "golden.h"
+#include "render_test_util.h"
 #include "test_paths.h"
 
 using namespace asekit;
@@ -47,17 +47,14 @@ class GltfRender : public ::testing::TestWithParam<Case> {};
 TEST_P(GltfRender, ExportRendersLikeTheSource) {
   const Case& c = GetParam();
   const std::string path = path_of(c.file);
-  Scene src;
-  Diagnostics d(path);
-  ImportOptions io;
-  io.axes = Axes::kGL;
-  io.model_path = path;
-  if (c.texture_dir) io.search_paths = {test::corpus(c.texture_dir)};
-  ASSERT_TRUE(load_model_file(path, io, src, d)) << path;
+  std::vector<std::string> texture_dirs;
+  if (c.texture_dir) texture_dirs.push_back(test::corpus(c.texture_dir));
+  const auto a = test::load_scene(path, texture_dirs);
+  ASSERT_TRUE(a) << path;
 
   gltf::ExportOptions eo;
   eo.read_file = [](const std::string& p, std::string& b) { return read_file(p, b); };
-  const gltf::ExportResult r = gltf::export_gltf(src, eo);
+  const gltf::ExportResult r = gltf::export_gltf(*a, eo);
   ASSERT_TRUE(r.ok) << r.error;
   Diagnostics gd("export.glb");
   ImportOptions gi;
@@ -66,7 +63,6 @@ TEST_P(GltfRender, ExportRendersLikeTheSource) {
   Scene back = import_gltf(r.files[0].bytes, gi, gd);
   EXPECT_FALSE(gd.has_errors()) << (gd.entries().empty() ? "" : format(gd.entries().front()));
 
-  const auto a = std::make_shared<const Scene>(std::move(src));
   const auto b = std::make_shared<const Scene>(std::move(back));
   const std::size_t clips = std::max<std::size_t>(1, a->animation.clips.size());
   ASSERT_EQ(b->animation.clips.size(), a->animation.clips.size());

@@ -27,8 +27,8 @@
 #include "asekit/anim/pose.h"
 #include "asekit/render/offline.h"
 #include "asekit/render/testing.h"
-#include "asekit/import/load.h"
 #include "golden.h"
+#include "render_test_util.h"
 #include "test_paths.h"
 
 using namespace asekit;
@@ -36,20 +36,11 @@ using namespace asekit::render;
 using namespace asekit::image;
 using asekit::test::compare_golden;
 using asekit::test::kGoldenMaxFraction;
+using asekit::test::load_scene;
 
 namespace {
 
 const char* const kTiny = "directx-sdk/Media/Tiny/tiny.x";
-
-std::shared_ptr<const Scene> load(const std::string& path) {
-  auto scene = std::make_shared<Scene>();
-  Diagnostics diags(path);
-  ImportOptions o;
-  o.axes = Axes::kGL;
-  o.model_path = path;
-  if (!load_model_file(path, o, *scene, diags)) return nullptr;
-  return scene;
-}
 
 // `count` instances on a square grid, instance i posed at i/count of the clip
 // (every instance differs), and the box covering them.
@@ -105,7 +96,7 @@ struct CrowdCase {
 
 void expect_same_crowd(const std::string& path, const std::string& name, const CrowdCase& cc) {
   if (!std::filesystem::exists(path)) ASEKIT_SKIP_UNLESS_CI("missing " + path);
-  const auto scene = load(path);
+  const auto scene = load_scene(path);
   ASSERT_TRUE(scene) << path;
   RenderOptions o;
   o.width = 320;
@@ -193,7 +184,7 @@ TEST(Instanced, OneInstanceEqualsSingleRender) {
   for (const std::string& path :
        {test::corpus(kTiny), test::source("samples/desk_lamp.ase")}) {
     if (!std::filesystem::exists(path)) ASEKIT_SKIP_UNLESS_CI("missing " + path);
-    const auto scene = load(path);
+    const auto scene = load_scene(path);
     ASSERT_TRUE(scene) << path;
     RenderOptions o;
     o.width = 320;

@@ -15,8 +15,8 @@
 #include "asekit/anim/pose.h"
 #include "asekit/core/file.h"
 #include "asekit/render/offline.h"
-#include "asekit/import/import_ase.h"
 #include "golden.h"
+#include "render_test_util.h"
 #include "test_paths.h"
 
 using namespace asekit;
@@ -24,28 +24,12 @@ using namespace asekit::render;
 using namespace asekit::image;
 using asekit::test::compare_golden;
 using asekit::test::expect_golden;
+using asekit::test::load_scene;
+using asekit::test::make_renderer;
 
 namespace {
 
 constexpr int kW = 256, kH = 192;
-
-std::shared_ptr<const Scene> load(const std::string& path) {
-  Scene s;
-  Diagnostics d(path);
-  ImportOptions o;
-  o.axes = Axes::kGL;
-  o.model_path = path;
-  if (!load_ase_file(path, o, s, d)) return nullptr;
-  return std::make_shared<const Scene>(std::move(s));
-}
-
-std::unique_ptr<HeadlessRenderer> make(std::shared_ptr<const Scene> scene, RenderOptions o, Diagnostics* diags = nullptr) {
-  Diagnostics local;
-  std::string err;
-  auto r = HeadlessRenderer::create(std::move(scene), o, diags ? *diags : local, &err);
-  EXPECT_TRUE(r) << err;
-  return r;
-}
 
 RenderOptions small() {
   RenderOptions o;
@@ -122,13 +106,13 @@ TEST_P(Golden, MatchesCommittedImage) {
   const GoldenCase& c = GetParam();
   const std::string f = c.file;
   const std::string path = f.rfind("sample:", 0) == 0 ? test::source(f.substr(7)) : test::corpus(f);
-  auto scene = load(path);
+  auto scene = load_scene(path);
   ASSERT_TRUE(scene) << path;
   RenderOptions o = small();
   o.overlays.wireframe = c.wireframe;
   o.overlays.skeleton = c.skeleton;
   o.overlays.grid = c.grid;
-  auto r = make(scene, o);
+  auto r = make_renderer(scene, o);
   ASSERT_TRUE(r);
   expect_golden(c.name, r->render(frame_s(*scene, c.frame)));
 }
@@ -179,22 +163,22 @@ TEST(Camera, FramePointsIsTightAndCentred) {
 }
 
 TEST(Render, SameFrameRendersIdenticallyTwice) {
-  auto scene = load(test::source("samples/desk_lamp.ase"));
+  auto scene = load_scene(test::source("samples/desk_lamp.ase"));
   ASSERT_TRUE(scene);
-  auto r = make(scene, small());
+  auto r = make_renderer(scene, small());
   const Image a = r->render(0.5);
   r->render(1.2);  // another frame in between must not leave state behind
   const Image b = r->render(0.5);
   EXPECT_EQ(compare_images(a, b, 0).differing, 0u);
-  auto r2 = make(scene, small());
+  auto r2 = make_renderer(scene, small());
   EXPECT_EQ(compare_images(a, r2->render(0.5), 0).differing, 0u);
 }
 
 TEST(Render, DifferentFramesOfAnimatedFileDiffer) {
   for (const std::string& path : {test::source("samples/desk_lamp.ase"), test::corpus("assimp/models/ASE/MotionCaptureROM.ase")}) {
-    auto scene = load(path);
+    auto scene = load_scene(path);
     ASSERT_TRUE(scene) << path;
-    auto r = make(scene, small());
+    auto r = make_renderer(scene, small());
     const Image a = r->render(r->start_s());
     const Image b = r->render((r->start_s() + r->end_s()) * 0.5);
     EXPECT_GT(compare_golden(a, b).differing, 50u) << path;
@@ -204,13 +188,13 @@ TEST(Render, DifferentFramesOfAnimatedFileDiffer) {
 TEST(Render, AutoCameraKeepsAnimatedModelInsideEveryFrame) {
   for (const std::string& path : {test::source("samples/desk_lamp.ase"), test::corpus("assimp/models/ASE/MotionCaptureROM.ase"),
                                   test::corpus("assimp/models/ASE/anim.ASE"), test::corpus("assimp/models/ASE/RotatingCube.ASE")}) {
-    auto scene = load(path);
+    auto scene = load_scene(path);
     ASSERT_TRUE(scene) << path;
     RenderOptions o = small();
     o.overlays.grid = false;
     o.overlays.gizmos = false;
     o.background = Vec3(0.f, 1.f, 0.f);  // pure green, a colour no model here uses
-    auto r = make(scene, o);
+    auto r = make_renderer(scene, o);
     const int frames = static_cast<int>(std::lround((r->end_s() - r->start_s()) * scene->time.frames_per_second));
     const int step = std::max(1, frames / 24);
     for (int f = 0; f <= frames; f += step) {
@@ -222,26 +206,26 @@ TEST(Render, AutoCameraKeepsAnimatedModelInsideEveryFrame) {
 }
 
 TEST(Render, WireframeDiffersFromShaded) {
-  auto scene = load(test::source("samples/desk_lamp.ase"));
+  auto scene = load_scene(test::source("samples/desk_lamp.ase"));
   ASSERT_TRUE(scene);
   RenderOptions o = small();
-  const Image shaded = make(scene, o)->render(0.0);
+  const Image shaded = make_renderer(scene, o)->render(0.0);
   o.overlays.wireframe = true;
-  const Image wire = make(scene, o)->render(0.0);
+  const Image wire = make_renderer(scene, o)->render(0.0);
   o.shaded = false;
-  const Image edges = make(scene, o)->render(0.0);
+  const Image edges = make_renderer(scene, o)->render(0.0);
   EXPECT_GT(compare_golden(shaded, wire).differing, 100u);
   EXPECT_GT(compare_golden(shaded, edges).differing, 100u);
 }
 
 TEST(Render, BackgroundFillsCorners) {
-  auto scene = load(test::source("samples/desk_lamp.ase"));
+  auto scene = load_scene(test::source("samples/desk_lamp.ase"));
   ASSERT_TRUE(scene);
   RenderOptions o = small();
   o.background = parse_hex_color("123456");
   ASSERT_TRUE(o.background);
   o.overlays.grid = false;
-  const Image img = make(scene, o)->render(0.0);
+  const Image img = make_renderer(scene, o)->render(0.0);
   for (auto [x, y] : {std::pair{0, 0}, {kW - 1, 0}, {0, kH - 1}, {kW - 1, kH - 1}}) {
     const auto* p = img.pixel(x, y);
     EXPECT_TRUE(near(p, 0x12, 0x34, 0x56)) << x << "," << y << ": " << int(p[0]) << " " << int(p[1]) << " " << int(p[2]);
@@ -249,10 +233,10 @@ TEST(Render, BackgroundFillsCorners) {
 }
 
 TEST(Render, TexturedModelShowsTextureNotChecker) {
-  auto scene = load(test::source("samples/desk_lamp.ase"));
+  auto scene = load_scene(test::source("samples/desk_lamp.ase"));
   ASSERT_TRUE(scene);
   Diagnostics d;
-  auto r = make(scene, small(), &d);
+  auto r = make_renderer(scene, small(), &d);
   EXPECT_TRUE(r->gpu().missing_textures().empty());
   EXPECT_EQ(d.warning_count(), 0u);
   EXPECT_EQ(checker_pixels(r->render(0.0)), 0);
@@ -262,13 +246,13 @@ TEST(Render, TexturedModelShowsTextureNotChecker) {
 // fixed-function Direct3D draws it (and as glTF's emissiveFactor, which the
 // exporter writes, does in other viewers).
 TEST(Render, EmissiveMaterialAddsItsColour) {
-  auto plain = load(test::corpus("assimp/models/ASE/ThreeCubesGreen.ASE"));
+  auto plain = load_scene(test::corpus("assimp/models/ASE/ThreeCubesGreen.ASE"));
   ASSERT_TRUE(plain);
   auto glowing = std::make_shared<Scene>(*plain);
   for (Material& m : glowing->materials) m.emissive = Vec3(1.f, 0.f, 0.f);
   RenderOptions o = small();
   o.overlays.grid = false;
-  const Image a = make(plain, o)->render(0.0), b = make(glowing, o)->render(0.0);
+  const Image a = make_renderer(plain, o)->render(0.0), b = make_renderer(glowing, o)->render(0.0);
   long red_gain = 0, green_change = 0;
   for (std::size_t p = 0; p < a.rgba.size(); p += 4) {
     red_gain += b.rgba[p] - a.rgba[p];
@@ -312,7 +296,7 @@ TEST(Render, MissingTextureShowsCheckerAndWarnsOnce) {
   RenderOptions o = small();
   o.yaw = 0.f;
   o.pitch = 0.f;
-  auto r = make(s, o, &d);
+  auto r = make_renderer(s, o, &d);
   ASSERT_TRUE(r);
   ASSERT_EQ(d.warning_count(), 1u);
   EXPECT_NE(d.entries()[0].message.find("missing_texture.png"), std::string::npos);
@@ -321,7 +305,7 @@ TEST(Render, MissingTextureShowsCheckerAndWarnsOnce) {
 }
 
 TEST(Render, FileCameraIsUsableAndUnknownNameFails) {
-  auto scene = load(test::corpus("assimp/models/ASE/TargetCameraAnim.ase"));
+  auto scene = load_scene(test::corpus("assimp/models/ASE/TargetCameraAnim.ase"));
   ASSERT_TRUE(scene);
   std::string cam;
   for (const Node& n : scene->nodes) {
@@ -330,7 +314,7 @@ TEST(Render, FileCameraIsUsableAndUnknownNameFails) {
   ASSERT_FALSE(cam.empty());
   RenderOptions o = small();
   o.camera = cam;
-  auto r = make(scene, o);
+  auto r = make_renderer(scene, o);
   ASSERT_TRUE(r);
   const Image a = r->render(r->start_s());
   const Image b = r->render(r->end_s());
@@ -343,17 +327,17 @@ TEST(Render, FileCameraIsUsableAndUnknownNameFails) {
 }
 
 TEST(Render, OverlaysDraw) {
-  auto scene = load(test::source("samples/desk_lamp.ase"));
+  auto scene = load_scene(test::source("samples/desk_lamp.ase"));
   ASSERT_TRUE(scene);
   RenderOptions o = small();
-  const Image plain = make(scene, o)->render(0.0);
+  const Image plain = make_renderer(scene, o)->render(0.0);
   o.overlays.axes = o.overlays.bounds = o.overlays.normals = true;
   o.overlays.selected = scene->find_node("Arm");
-  EXPECT_GT(compare_golden(plain, make(scene, o)->render(0.0)).differing, 100u);
+  EXPECT_GT(compare_golden(plain, make_renderer(scene, o)->render(0.0)).differing, 100u);
 }
 
 TEST(Render, ManyInstancesShareOneSceneGpu) {
-  auto scene = load(test::source("samples/desk_lamp.ase"));
+  auto scene = load_scene(test::source("samples/desk_lamp.ase"));
   ASSERT_TRUE(scene);
   std::string err;
   auto ctx = create_headless_context({kW, kH, 0}, &err);

@@ -19,8 +19,8 @@
 #include "asekit/anim/skinning.h"
 #include "asekit/render/offline.h"
 #include "asekit/render/testing.h"
-#include "asekit/import/import_x.h"
 #include "golden.h"
+#include "render_test_util.h"
 #include "test_paths.h"
 
 using namespace asekit;
@@ -28,6 +28,7 @@ using namespace asekit::render;
 using namespace asekit::image;
 using asekit::test::compare_golden;
 using asekit::test::expect_golden;
+using asekit::test::make_renderer;
 
 namespace {
 
@@ -36,25 +37,9 @@ const char* const kTiny4 = "directx-sdk/Direct3D/MultiAnimation/tiny_4anim.x";
 const char* const kCube = "assimp/models/X/test_cube_text.x";
 const char* const kPistol = "blitz3d/zenith/scare/models/pistol/pistol.x";
 
+// tiny_4anim.x names "tiny\\Tiny_skin.dds", which the SDK keeps under Media.
 std::shared_ptr<const Scene> load_x(const std::string& rel) {
-  const std::string path = test::corpus(rel);
-  Scene s;
-  Diagnostics d(path);
-  ImportOptions o;
-  o.axes = Axes::kGL;
-  o.model_path = path;
-  // tiny_4anim.x names "tiny\\Tiny_skin.dds", which the SDK keeps under Media.
-  o.search_paths = {test::corpus("directx-sdk/Media")};
-  if (!load_x_file(path, o, s, d)) return nullptr;
-  return std::make_shared<const Scene>(std::move(s));
-}
-
-std::unique_ptr<HeadlessRenderer> make(std::shared_ptr<const Scene> scene, RenderOptions o) {
-  Diagnostics diags;
-  std::string err;
-  auto r = HeadlessRenderer::create(std::move(scene), o, diags, &err);
-  EXPECT_TRUE(r) << err;
-  return r;
+  return test::load_scene(test::corpus(rel), {test::corpus("directx-sdk/Media")});
 }
 
 RenderOptions small(std::size_t clip = 0) {
@@ -116,7 +101,7 @@ void check_file(const char* rel, std::uint32_t palette, bool expect_split) {
   for (std::size_t c = 0; c < clips; ++c) {
     RenderOptions o = small(c);
     o.palette_size = palette;
-    auto r = make(scene, o);
+    auto r = make_renderer(scene, o);
     ASSERT_TRUE(r);
     if (expect_split) {
       bool split = false;
@@ -164,10 +149,10 @@ TEST(SkinningGpu, SplitPaletteMatchesCpu) {
 TEST(SkinningGpu, SplitDrawsTheSameImage) {
   auto scene = load_x(kTiny);
   ASSERT_TRUE(scene);
-  auto whole = make(scene, small());
+  auto whole = make_renderer(scene, small());
   RenderOptions o = small();
   o.palette_size = kMinPaletteSize;
-  auto split = make(scene, o);
+  auto split = make_renderer(scene, o);
   ASSERT_TRUE(whole && split);
   const double t = (whole->start_s() + whole->end_s()) * 0.5;
   const Image a = whole->render(t), b = split->render(t);
@@ -179,7 +164,7 @@ TEST(SkinningGpu, SplitDrawsTheSameImage) {
 TEST(SkinningGpu, GoldenTinyMidWalk) {
   auto scene = load_x(kTiny);
   ASSERT_TRUE(scene);
-  auto r = make(scene, small());
+  auto r = make_renderer(scene, small());
   ASSERT_TRUE(r);
   EXPECT_TRUE(r->gpu().missing_textures().empty()) << "Tiny_skin.dds not loaded";
   expect_golden("x_tiny_midwalk", r->render((r->start_s() + r->end_s()) * 0.5));
@@ -195,7 +180,7 @@ TEST(SkinningGpu, GoldenTiny4AnimEveryClip) {
   ASSERT_TRUE(scene);
   ASSERT_EQ(scene->animation.clips.size(), 4u);  // Loiter, Walk, Jog, Wave
   for (std::size_t c = 0; c < scene->animation.clips.size(); ++c) {
-    auto r = make(scene, small(c));
+    auto r = make_renderer(scene, small(c));
     ASSERT_TRUE(r);
     const Vec3 extent = r->bounds().max - r->bounds().min;  // animated bounds over the clip
     const float longest = std::max({extent.x, extent.y, extent.z});
@@ -212,7 +197,7 @@ TEST(SkinningGpu, GoldenTiny4AnimEveryClip) {
 TEST(SkinningGpu, GoldenPistol) {
   auto scene = load_x(kPistol);
   ASSERT_TRUE(scene);
-  auto r = make(scene, small());
+  auto r = make_renderer(scene, small());
   ASSERT_TRUE(r);
   expect_golden("x_pistol", r->render((r->start_s() + r->end_s()) * 0.5));
 }
@@ -233,9 +218,9 @@ TEST(SkinningGpu, BoneWeightColours) {
   for (std::uint32_t palette : {kPaletteCapacity, kMinPaletteSize}) {
     RenderOptions o = small();
     o.palette_size = palette;
-    auto plain = make(scene, o);
+    auto plain = make_renderer(scene, o);
     o.weight_joint = skin.joints[best];
-    auto weights = make(scene, o);
+    auto weights = make_renderer(scene, o);
     ASSERT_TRUE(plain && weights);
     const double t = (plain->start_s() + plain->end_s()) * 0.5;
     const Image a = plain->render(t), b = weights->render(t);
