@@ -25,23 +25,9 @@ const std::string kAnimDir = test::corpus("directx-sdk/Direct3D/MultiAnimation")
 const std::string kPistolDir = test::corpus("blitz3d/zenith/scare/models/pistol");
 const std::string kMocapDir = test::corpus("assimp/models/ASE");
 
-// A fresh folder for character files, removed at the end of the test.
-class CharacterFiles : public ::testing::Test {
+// A fresh folder for character files (dir_, write()), removed at the end of the test.
+class CharacterFiles : public test_util::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("asekit_char_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    const std::string p = (dir_ / name).string();
-    std::string err;
-    EXPECT_TRUE(write_file_atomic(p, text, &err)) << err;
-    return p;
-  }
-
   bool load(const std::string& path, LoadedCharacter& out, Diagnostics& d, ModelCache* cache = nullptr) {
     LoadOptions o;
     o.axes = Axes::kGL;
@@ -49,8 +35,6 @@ class CharacterFiles : public ::testing::Test {
     o.cache = cache;
     return load_character(path, o, out, d);
   }
-
-  fs::path dir_;
 };
 
 std::string all(const Diagnostics& d) {

@@ -13,7 +13,6 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -23,6 +22,7 @@
 #include "asekit/core/file.h"
 #include "asekit/gltf/export_character.h"
 #include "asekit/import/import_gltf.h"
+#include "character/character_test_util.h"
 #include "models.h"
 #include "test_paths.h"
 
@@ -39,25 +39,7 @@ const std::string kTinyDir = test::corpus("directx-sdk/Media/Tiny");
 const std::string kAnimDir = test::corpus("directx-sdk/Direct3D/MultiAnimation");
 const std::string kPistolDir = test::corpus("blitz3d/zenith/scare/models/pistol");
 
-class CharacterExport : public ::testing::Test {
- protected:
-  void SetUp() override {
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() / ("asekit_gltf_char_" + std::to_string(rd()) + std::to_string(rd()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string write(const std::string& name, const std::string& bytes) {
-    const std::string p = (dir_ / name).string();
-    std::string err;
-    EXPECT_TRUE(write_file_atomic(p, bytes, &err)) << err;
-    return p;
-  }
-  fs::path dir_;
-};
+class CharacterExport : public character::test_util::TempDirTest {};
 
 bool load(const std::string& path, const std::vector<std::string>& dirs, character::LoadedCharacter& c) {
   character::LoadOptions o;
