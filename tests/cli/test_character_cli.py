@@ -195,16 +195,21 @@ try:
     rc, out, err = run('character', 'check', os.path.join(tmp, 'lamp.ase'))
     check('check on a model (not a character) exits 1', rc == 1, err)
 
-    # init on every corpus model with clips gives a file check accepts.
+    # init on every corpus model with clips gives a file check accepts. The
+    # corpus holds 50 model files, 33 of them with clips; only its two empty
+    # files (assimp/models/invalid/empty.ase, empty.x) may be refused by info,
+    # so a model that stops loading, or loses its clips, fails here.
     models = []
     for root, _, files in os.walk(CORPUS):
         for fn in sorted(files):
             if fn.lower().endswith(('.ase', '.x', '.gltf', '.glb')):
                 models.append(os.path.join(root, fn))
     tried = 0
-    bad_init = []
+    bad_init, bad_info = [], []
     for i, m in enumerate(sorted(models)):
-        rc, out, _ = run('info', m, '--json')
+        rc, out, err = run('info', m, '--json')
+        if rc != 0 and os.path.getsize(m) > 0:
+            bad_info.append((m, rc, err[-300:]))
         if rc != 0 or not json.loads(out)['clips']:
             continue
         tried += 1
@@ -213,7 +218,9 @@ try:
         rc2, o2, e2 = run('character', 'check', cf, '--texture-dir', os.path.dirname(m))
         if rc1 != 0 or rc2 != 0:
             bad_init.append((m, rc1, rc2, e1[-300:], e2[-300:]))
-    check('character init on %d corpus models with clips: check accepts each' % tried, tried >= 10 and not bad_init,
+    check('info reads each of the %d corpus models but the empty ones' % len(models), len(models) >= 50 and not bad_info,
+          bad_info)
+    check('character init on %d corpus models with clips: check accepts each' % tried, tried >= 33 and not bad_init,
           bad_init)
 
     # tiny.x with tiny_4anim.x's clips and the pistol in its right hand.
