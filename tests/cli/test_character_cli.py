@@ -8,11 +8,10 @@ import os
 import random
 import re
 import shutil
-import struct
-import subprocess
 import sys
 import tempfile
-import zlib
+
+from cliutil import check, finish, have, runner
 
 BIN, SRC, CORPUS = sys.argv[1], sys.argv[2], sys.argv[3]
 SAMPLES = os.path.join(SRC, 'samples')
@@ -20,18 +19,7 @@ LAMP = os.path.join(SAMPLES, 'desk_lamp.character.json')
 TINY_DIR = os.path.join(CORPUS, 'directx-sdk', 'Media', 'Tiny')
 ANIM_DIR = os.path.join(CORPUS, 'directx-sdk', 'Direct3D', 'MultiAnimation')
 PISTOL_DIR = os.path.join(CORPUS, 'blitz3d', 'zenith', 'scare', 'models', 'pistol')
-failures = []
-
-
-def run(*args):
-    p = subprocess.run([BIN, *args], capture_output=True, text=True, errors='replace', timeout=300)
-    return p.returncode, p.stdout, p.stderr
-
-
-def check(name, cond, detail=''):
-    print(('ok   ' if cond else 'FAIL ') + name + ('' if cond else ': ' + str(detail)[:2000]))
-    if not cond:
-        failures.append(name)
+run = runner(BIN)
 
 
 def where(text, needle):
@@ -156,7 +144,7 @@ try:
             same = False
             detail = '%r: character %r, GLB %r' % (args, a, b)
     check('events on the GLB equal events on the character', same, detail)
-    if os.path.exists(os.path.join(TINY_DIR, 'tiny.x')) and os.path.exists(os.path.join(ANIM_DIR, 'tiny_4anim.x')):
+    if have([os.path.join(TINY_DIR, 'tiny.x'), os.path.join(ANIM_DIR, 'tiny_4anim.x')]):
         tiny = os.path.join(tmp, 'tiny.character.json')
         with open(tiny, 'w') as f:
             json.dump({'asekit_character': 1, 'model': 'tiny.x',
@@ -175,8 +163,6 @@ try:
             check('events with bone and data on the GLB equal the character\'s (%s)' % ' '.join(args),
                   rc == 0 and a[0] == 0 and a[:2] == b[:2] and 'Bip01_L_Foot' in a[1] and 'left' in a[1],
                   '%r / %r' % (a, b))
-    elif os.environ.get('CI') == 'true':
-        check('corpus for the Tiny read-back', False, TINY_DIR)
 
     # Bad input table: the diagnostic, its position into the JSON and the exit code.
     with open(os.path.join(tmp, 'notes.txt'), 'w') as f:
@@ -209,16 +195,21 @@ try:
     rc, out, err = run('character', 'check', os.path.join(tmp, 'lamp.ase'))
     check('check on a model (not a character) exits 1', rc == 1, err)
 
-    # init on every corpus model with clips gives a file check accepts.
+    # init on every corpus model with clips gives a file check accepts. The
+    # corpus holds 50 model files, 33 of them with clips; only its two empty
+    # files (assimp/models/invalid/empty.ase, empty.x) may be refused by info,
+    # so a model that stops loading, or loses its clips, fails here.
     models = []
     for root, _, files in os.walk(CORPUS):
         for fn in sorted(files):
             if fn.lower().endswith(('.ase', '.x', '.gltf', '.glb')):
                 models.append(os.path.join(root, fn))
     tried = 0
-    bad_init = []
+    bad_init, bad_info = [], []
     for i, m in enumerate(sorted(models)):
-        rc, out, _ = run('info', m, '--json')
+        rc, out, err = run('info', m, '--json')
+        if rc != 0 and os.path.getsize(m) > 0:
+            bad_info.append((m, rc, err[-300:]))
         if rc != 0 or not json.loads(out)['clips']:
             continue
         tried += 1
@@ -227,7 +218,9 @@ try:
         rc2, o2, e2 = run('character', 'check', cf, '--texture-dir', os.path.dirname(m))
         if rc1 != 0 or rc2 != 0:
             bad_init.append((m, rc1, rc2, e1[-300:], e2[-300:]))
-    check('character init on %d corpus models with clips: check accepts each' % tried, tried >= 10 and not bad_init,
+    check('info reads each of the %d corpus models but the empty ones' % len(models), len(models) >= 50 and not bad_info,
+          bad_info)
+    check('character init on %d corpus models with clips: check accepts each' % tried, tried >= 33 and not bad_init,
           bad_init)
 
     # tiny.x with tiny_4anim.x's clips and the pistol in its right hand.
@@ -258,5 +251,4 @@ try:
 finally:
     shutil.rmtree(tmp, ignore_errors=True)
 
-print('%d failed' % len(failures))
-sys.exit(1 if failures else 0)
+finish()

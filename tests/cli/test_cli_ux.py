@@ -18,32 +18,22 @@ import subprocess
 import sys
 import tempfile
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cliutil import check, finish, have, runner
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 import pngutil  # noqa: E402
 
 BIN, SRC, CORPUS, NODE_MODULES = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4]
-CI = os.environ.get('CI') == 'true'
 SAMPLES = os.path.join(SRC, 'samples')
 LAMP = os.path.join(SAMPLES, 'desk_lamp.ase')
 LAMP_CHAR = os.path.join(SAMPLES, 'desk_lamp.character.json')
 CUBE_X = os.path.join(CORPUS, 'assimp', 'models', 'X', 'test_cube_text.x')
 TINY_4ANIM = os.path.join(CORPUS, 'directx-sdk', 'Direct3D', 'MultiAnimation', 'tiny_4anim.x')
-failures = []
+run = runner(BIN)
 
 USAGE_LINE = re.compile(r'^asekit: error: \S')
 FILE_LINE = re.compile(r'^.+?(:\d+:\d+|:@\d+)?: (error|warning|note): .+')
 CODED = re.compile(r' \[[a-z0-9_]+(\.[a-z0-9_-]+)+\]( \(\d+ more like this\))?$')
-
-
-def run(*args):
-    p = subprocess.run([BIN, *args], capture_output=True, text=True, errors='replace', timeout=300)
-    return p.returncode, p.stdout, p.stderr
-
-
-def check(name, cond, detail=''):
-    print(('ok   ' if cond else 'FAIL ') + name + ('' if cond else ': ' + str(detail)[:2000]))
-    if not cond:
-        failures.append(name)
 
 
 def run_pty(*args):
@@ -71,22 +61,21 @@ def contact_sheet(what, model, tmp):
     sheet = os.path.join(tmp, 'sheet.png')
     rc, _, err = run('render', *model, '-o', sheet, '--contact-sheet', '6', '--columns', '3', '--size', '120x90',
                      '--no-grid', '--background', '00ff00', '--samples', '0')
-    img = pngutil.read_png(sheet) if rc == 0 else (0, 0, [])
+    img = pngutil.read_png(sheet) if rc == 0 else (0, 0, 3, [])
     gap = 4
     check(what + ' contact sheet: --size is the size of each cell', img[:2] == (3 * 120 + 4 * gap, 2 * 90 + 3 * gap), img[:2])
     if img[0]:
-        rows = img[2]
         labels, bands, union = [], set(), []
         for i in range(6):
             ox, oy = gap + (i % 3) * (120 + gap), gap + (i // 3) * (90 + gap)
             # The label: light text on a dark band in the cell's top-left corner.
-            band = [rows[oy + y][ox + x] for y in range(12) for x in range(60)]
+            band = [pngutil.pixel(img, ox + x, oy + y) for y in range(12) for x in range(60)]
             labels.append(sum(1 for p in band if min(p) > 200) >= 10 and sum(1 for p in band if max(p) < 40) >= 50)
             bands.add(tuple(band))
             # The figure: pixels that are not the green background, outside the label band.
             for y in range(90):
                 for x in range(120):
-                    r, g, b = rows[oy + y][ox + x]
+                    r, g, b = pngutil.pixel(img, ox + x, oy + y)
                     if not (g > 200 and r < 60 and b < 60) and not (x < 64 and y < 14):
                         union.append((x, y))
         check(what + ' contact sheet: every cell has a label (text on a band)', all(labels), labels)
@@ -129,7 +118,7 @@ check('sample --node unknown: usage error naming close names', rc == 2 and USAGE
 rc, _, err = run('sample', LAMP_CHAR, '--clip', 'wave', '--time', '0')
 check('--clip unknown on a character lists its clips', rc == 2 and USAGE_LINE.match(err) and
       'no clip named "wave"' in err and '"raise"' in err and '"spin"' in err, err)
-if os.path.exists(TINY_4ANIM) or CI:
+if have([TINY_4ANIM]):
     rc, _, err = run('render', TINY_4ANIM, '--clip', 'wave', '-o', os.devnull)
     check('render --clip unknown on an X file lists its AnimationSets', rc == 2 and
           re.search(r'^asekit: error: no clip named "wave"; the clips are: ', err, re.M) and
@@ -211,18 +200,15 @@ try:
         doc = json.loads(data[20:20 + n])
     check('convert FOLDER: the character .glb has one animation per character clip',
           [a['name'] for a in doc.get('animations', [])] == ['raise', 'spin'], doc.get('animations'))
-    validator = os.path.join(NODE_MODULES, 'gltf-validator')
-    node = shutil.which('node')
-    if node and os.path.isdir(validator):
+    if have([os.path.join(NODE_MODULES, 'gltf-validator')], ['node'],
+            'npm install --prefix build/node gltf-validator@2.0.0-dev.3.10'):
+        node = shutil.which('node')
         env = dict(os.environ, NODE_PATH=NODE_MODULES)
         p = subprocess.run([node, os.path.join(SRC, 'tests', 'gltf', 'validate.mjs'), char_glb], capture_output=True,
                            text=True, env=env, timeout=300)
         report = json.loads(p.stdout) if p.returncode == 0 else [{}]
         check('convert FOLDER: the character .glb is validator clean',
               report[0].get('numErrors') == 0 and report[0].get('numWarnings') == 0, (p.stderr, report))
-    else:
-        check('glTF validator installed (CI requires it)', not CI, validator)
-        print('skip the validator: not installed (npm install --prefix build/node gltf-validator@2.0.0-dev.3.10)')
 
     rc, out, err = run('convert', src, '-o', os.path.join(tmp, 'out_obj'), '--format', 'obj')
     check('convert FOLDER --format obj skips characters (noted, not failed)',
@@ -242,12 +228,11 @@ try:
 
     # ---- Contact sheets ----
     sheets = [('desk lamp', [LAMP])]
-    if os.path.exists(TINY_4ANIM) or CI:
+    if have([TINY_4ANIM]):
         sheets.append(('tiny_4anim Walk', [TINY_4ANIM, '--clip', 'Walk']))
     for what, model in sheets:
         contact_sheet(what, model, tmp)
 finally:
     shutil.rmtree(tmp, ignore_errors=True)
 
-print('%d failed' % len(failures))
-sys.exit(1 if failures else 0)
+finish()

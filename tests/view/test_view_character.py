@@ -29,7 +29,8 @@ import subprocess
 import sys
 import time
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from needs import require  # noqa: E402
 
 asekit, source, out = sys.argv[1], sys.argv[2], os.path.abspath(sys.argv[3])
 asekit = os.path.abspath(asekit) if os.path.exists(asekit) else asekit
@@ -38,20 +39,13 @@ failures = []
 SIZE = (1280, 800)
 
 if os.environ.get("ASEKIT_VIEW_INNER") != "1":
-    missing = [t for t in ("xvfb-run", "xdotool") if not shutil.which(t)]
-    if missing:
-        why = "%s not found (apt-get install xvfb xauth xdotool, or scripts/install-deps.sh)" % ", ".join(missing)
-        if os.environ.get("CI") == "true":
-            print("FAIL: " + why)
-            sys.exit(1)
-        print("SKIP: " + why)
-        sys.exit(77)
+    require(tools=["xvfb-run", "xdotool"], hint="apt-get install xvfb xauth xdotool, or scripts/install-deps.sh")
     # Everything below runs inside one virtual X server, so xdotool reaches the window.
     env = dict(os.environ, ASEKIT_VIEW_INNER="1")
     r = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1600x1200x24", sys.executable, *sys.argv], env=env)
     sys.exit(r.returncode)
 
-from view_png import read_png, crop, write_png, far_pixels, differing_pixels  # noqa: E402
+from pngutil import read_png, crop, write_png, far_pixels, differing_pixels  # noqa: E402
 
 
 def check(cond, what):
