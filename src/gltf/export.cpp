@@ -10,10 +10,7 @@ namespace asekit::gltf {
 namespace export_detail {
 
 ExportResult Builder::run() {
-  if (scene_.axes != Axes::kGL) {
-    result_.error = "the scene must be imported with axes = gl for glTF export";
-    return result_;
-  }
+  if (scene_.axes != Axes::kGL) return fail("gltf.axes", "the scene must be imported with axes = gl for glTF export");
   result_.files.push_back({});  // the main file, filled last
   morph_node_.assign(scene_.meshes.size(), -1);
   morph_targets_.assign(scene_.meshes.size(), 0);
@@ -80,17 +77,14 @@ ExportResult Builder::run() {
   try {
     json = doc.dump(-1, ' ', false, Json::error_handler_t::strict);
   } catch (const Json::type_error&) {
-    warn("a string is not valid UTF-8: its bad bytes are written as U+FFFD");
+    warn("gltf.utf8", "a string is not valid UTF-8: its bad bytes are written as U+FFFD");
     json = doc.dump(-1, ' ', false, Json::error_handler_t::replace);
   }
   if (opt_.binary) {
     const std::size_t total = glb_size(json.size(), bin.size());
-    if (total > std::min(kMaxGlbBytes, opt_.max_glb_bytes)) {
-      result_.error = "the GLB would be " + std::to_string(total) +
-                      " bytes, over the format's 4 GiB limit (its lengths are 32-bit); write .gltf instead";
-      result_.files.clear();
-      return std::move(result_);
-    }
+    if (total > std::min(kMaxGlbBytes, opt_.max_glb_bytes))
+      return fail("gltf.glb-size", "the GLB would be " + std::to_string(total) +
+                                       " bytes, over the format's 4 GiB limit (its lengths are 32-bit); write .gltf instead");
     result_.files[0] = {opt_.stem + ".glb", assemble_glb(std::move(json), std::move(bin))};
   } else {
     result_.files[0] = {opt_.stem + ".gltf", std::move(json)};
@@ -109,6 +103,7 @@ ExportResult export_gltf(const Scene& scene, const ExportOptions& opt) {
     // Only allocation failures can get here (invalid UTF-8 is handled at the dump).
     ExportResult r;
     r.error = std::string("glTF export failed: ") + e.what();
+    r.diagnostics.error("gltf.internal", {}, r.error);
     return r;
   }
 }

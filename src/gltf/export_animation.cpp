@@ -63,7 +63,7 @@ std::vector<double> Builder::clip_times(const Clip& clip, double t0, double t1, 
   const std::size_t affordable = budget / per_sample > times.size() ? budget / per_sample - times.size() : 0;
   double step = 1.0 / rate;
   if (grid > affordable) {
-    warn("clip \"" + printable(clip.name) + "\": resampling grid limited to " + std::to_string(affordable) +
+    warn("gltf.resample-budget", "clip \"" + printable(clip.name) + "\": resampling grid limited to " + std::to_string(affordable) +
          " samples (input-proportional budget); curves between keys are coarser");
     grid = affordable;
     step = grid > 0 ? span / static_cast<double>(grid) : span;

@@ -168,8 +168,18 @@ class Builder {
     return add_accessor(view, kFloat, v.size(), "VEC3", vec({lo.x, lo.y, lo.z}), vec({hi.x, hi.y, hi.z}));
   }
 
-  void warn(std::string w) {
-    if (warned_.insert(w).second) result_.warnings.push_back(std::move(w));
+  // A warning with its code (export.h), each distinct message once.
+  void warn(std::string_view code, std::string message) {
+    if (!warned_.insert(message).second) return;
+    result_.warnings.push_back(message);
+    result_.diagnostics.warning(code, {}, std::move(message));
+  }
+  // Refuses the export: the error with its code, no files.
+  ExportResult fail(std::string_view code, std::string message) {
+    result_.error = message;
+    result_.diagnostics.error(code, {}, std::move(message));
+    result_.files.clear();
+    return std::move(result_);
   }
 
   // ExportOptions' extra keys: the members of `text` (a JSON object) added to
@@ -178,7 +188,7 @@ class Builder {
     if (text.empty()) return;
     Json add = Json::parse(text, nullptr, false);
     if (!add.is_object()) {
-      warn("extras that are not a JSON object were dropped");
+      warn("gltf.extras", "extras that are not a JSON object were dropped");
       return;
     }
     Json& extras = target["extras"];

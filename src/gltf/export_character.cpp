@@ -227,11 +227,13 @@ ExportResult export_character(const character::LoadedCharacter& c, const ExportO
   ExportResult bad;
   if (!c.model || !c.clips) {
     bad.error = "the character has no model";
+    bad.diagnostics.error("gltf.character", {}, bad.error);
     return bad;
   }
   for (const character::LoadedAttachment& a : c.attachments)
     if (a.model && a.model->axes != c.model->axes) {
       bad.error = "attachment \"" + a.name + "\" is not in the model's axes";
+      bad.diagnostics.error("gltf.axes", {}, bad.error);
       return bad;
     }
   try {
@@ -258,6 +260,7 @@ ExportResult export_character(const character::LoadedCharacter& c, const ExportO
     return export_gltf(s, o);
   } catch (const std::exception& e) {
     bad.error = std::string("glTF export failed: ") + e.what();
+    bad.diagnostics.error("gltf.internal", {}, bad.error);
     return bad;
   }
 }

@@ -24,7 +24,7 @@ int Builder::material(std::int32_t index) {
       const int t = texture(map);
       if (t >= 0) pbr["baseColorTexture"] = texture_info(t, map, m.name);
     } else {
-      warn("material \"" + printable(m.name) + "\": " + to_string(map.kind) + " map not exported (no glTF core equivalent)");
+      warn("gltf.map-kind", "material \"" + printable(m.name) + "\": " + to_string(map.kind) + " map not exported (no glTF core equivalent)");
     }
   }
   out["pbrMetallicRoughness"] = std::move(pbr);
@@ -77,7 +77,7 @@ Json Builder::texture_info(int texture, const TextureMap& map, const std::string
     extensions_.insert("KHR_texture_transform");
   }
   if (std::isfinite(map.angle) && map.angle != 0.f)
-    warn("material \"" + printable(material_name) +
+    warn("gltf.uv-angle", "material \"" + printable(material_name) +
          "\": UVW angle not exported (asekit does not apply it when rendering either)");
   return info;
 }
@@ -91,13 +91,13 @@ int Builder::texture(const TextureMap& map) {
   std::string bytes, png, mime;
   if (!map.embedded.empty()) {
     if (!to_gltf_image(map.embedded, png, mime))
-      warn("texture \"" + printable(label) + "\": image data not decodable: not exported");
+      warn("gltf.texture-decode", "texture \"" + printable(label) + "\": image data not decodable: not exported");
   } else if (!opt_.read_file) {
-    warn("texture \"" + printable(map.resolved) + "\" not exported (no file reader)");
+    warn("gltf.texture-read", "texture \"" + printable(map.resolved) + "\" not exported (no file reader)");
   } else if (!opt_.read_file(map.resolved, bytes)) {
-    warn("texture \"" + printable(map.resolved) + "\" cannot be read: not exported");
+    warn("gltf.texture-read", "texture \"" + printable(map.resolved) + "\" cannot be read: not exported");
   } else if (!to_gltf_image(bytes, png, mime)) {
-    warn("texture \"" + printable(map.resolved) + "\": not an image asekit can decode: not exported");
+    warn("gltf.texture-decode", "texture \"" + printable(map.resolved) + "\": not an image asekit can decode: not exported");
   }
   if (!png.empty()) {
     Json image = Json::object();

@@ -46,7 +46,7 @@ Json Builder::vertex_attributes(const Mesh& m, bool skinned, const Mat4* bake, s
   bool bad = false;
   for (Vec3& p : pos)
     if (!is_finite(p)) p = Vec3(0.f), bad = true;
-  if (bad) warn("mesh of node with non-finite positions: those vertices written at the origin");
+  if (bad) warn("gltf.position", "mesh of node with non-finite positions: those vertices written at the origin");
   Json attrs = {{"POSITION", vec3_accessor(pos, kArrayBuffer, true)}};
   if (m.normals.size() == n) {
     const glm::mat3 bake_n = normal_matrix(bake);
@@ -110,7 +110,7 @@ Json Builder::morph_targets(const Mesh& m, bool skinned, const Mat4* bake, const
   Json targets = Json::array();
   if (m.snapshots.empty()) return targets;
   if (skinned || m.snapshots.size() > 1024) {
-    warn("vertex animation of a skinned or very long mesh animation not exported");
+    warn("gltf.vertex-animation", "vertex animation of a skinned or very long mesh animation not exported");
     return targets;
   }
   const std::size_t n = m.positions.size();
@@ -200,7 +200,7 @@ int Builder::mesh(std::int32_t mesh_index, bool flip, bool skinned, const Mat4* 
     std::uint32_t hi = 0;
     for (std::uint32_t i : src) hi = std::max(hi, i);
     if (hi >= n) {
-      warn("submesh with out-of-range indices skipped");
+      warn("gltf.submesh-index", "submesh with out-of-range indices skipped");
       continue;
     }
     Json p = {{"attributes", attrs}, {"indices", index_accessor(src, hi, flip)}, {"mode", 4}};

@@ -21,7 +21,7 @@ bool Builder::needs_chain(std::int32_t i) {
   const float scale_sum = glm::length(l3[0]) + glm::length(l3[1]) + glm::length(l3[2]);
   if (trs.residual > kTrsResidual * std::max(1.f, scale_sum)) {
     if (!singular) return true;
-    warn("node \"" + printable(n.name) + "\": sheared transform written as its nearest TRS");
+    warn("gltf.shear", "node \"" + printable(n.name) + "\": sheared transform written as its nearest TRS");
     return false;
   }
   if (singular) return false;
@@ -72,7 +72,7 @@ Json Builder::node_json(std::int32_t i) {
   }
   if (n.shape >= 0 && static_cast<std::size_t>(n.shape) < scene_.shapes.size()) {
     if (j.contains("mesh")) {
-      warn("node \"" + printable(n.name) + "\": has a mesh and a shape; the shape is not exported");
+      warn("gltf.shape", "node \"" + printable(n.name) + "\": has a mesh and a shape; the shape is not exported");
     } else {
       const int k = shape_mesh(n.shape, n);
       if (k >= 0) j["mesh"] = k;

@@ -55,6 +55,9 @@ TEST(GltfBudget, FarApartCurvedKeysStayProportionalToTheInput) {
   bool warned = false;
   for (const std::string& w : r.warnings) warned = warned || w.find("resampling grid limited") != std::string::npos;
   EXPECT_TRUE(warned);
+  ASSERT_EQ(r.diagnostics.entries().size(), 1u);
+  EXPECT_EQ(r.diagnostics.entries()[0].code, "gltf.resample-budget");
+  EXPECT_EQ(r.diagnostics.entries()[0].severity, Severity::kWarning);
 }
 
 TEST(GltfBudget, LinearKeysAreNotResampled) {
@@ -73,6 +76,9 @@ TEST(GltfBudget, GlbOverItsLimitIsRefused) {
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("4 GiB"), std::string::npos) << r.error;
   EXPECT_TRUE(r.files.empty());
+  ASSERT_EQ(r.diagnostics.entries().size(), 1u);
+  EXPECT_EQ(r.diagnostics.entries()[0].code, "gltf.glb-size");
+  EXPECT_EQ(r.diagnostics.entries()[0].severity, Severity::kError);
 }
 
 }  // namespace

@@ -298,6 +298,41 @@ void check_character(const character::LoadedCharacter& c, const std::string& glb
   EXPECT_EQ(report[0]["numWarnings"].get<int>(), 0) << report.dump(1);
 }
 
+// What export_character refuses (asekit/gltf/export_character.h "Errors"):
+// one error diagnostic with its code each, no files.
+TEST(CharacterExportErrors, NoModelAndAttachmentInOtherAxes) {
+  character::LoadedCharacter c;
+  gltf::ExportResult r = gltf::export_character(c, {});
+  EXPECT_FALSE(r.ok);
+  EXPECT_TRUE(r.files.empty());
+  ASSERT_EQ(r.diagnostics.entries().size(), 1u);
+  EXPECT_EQ(r.diagnostics.entries()[0].code, "gltf.character");
+  EXPECT_EQ(r.diagnostics.entries()[0].severity, Severity::kError);
+
+  auto model = std::make_shared<Scene>();
+  model->axes = Axes::kGL;
+  c.model = model;
+  c.clips = anim::ClipSet::from_scene(model);
+  auto other = std::make_shared<Scene>();
+  other->axes = Axes::kMax;
+  character::LoadedAttachment att;
+  att.name = "gun";
+  att.model = other;
+  c.attachments.push_back(att);
+  r = gltf::export_character(c, {});
+  EXPECT_FALSE(r.ok);
+  EXPECT_TRUE(r.files.empty());
+  ASSERT_EQ(r.diagnostics.entries().size(), 1u);
+  EXPECT_EQ(r.diagnostics.entries()[0].code, "gltf.axes");
+  EXPECT_EQ(r.diagnostics.entries()[0].severity, Severity::kError);
+  EXPECT_NE(r.diagnostics.entries()[0].message.find("gun"), std::string::npos);
+
+  c.attachments.clear();  // the model alone exports
+  r = gltf::export_character(c, {});
+  EXPECT_TRUE(r.ok);
+  EXPECT_EQ(r.diagnostics.error_count(), 0u);
+}
+
 TEST_F(CharacterExport, DeskLampSample) {
   character::LoadedCharacter c;
   ASSERT_TRUE(load(test::source("samples/desk_lamp.character.json"), {}, c));

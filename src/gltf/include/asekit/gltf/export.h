@@ -30,8 +30,34 @@
 //   - cameras (perspective, yfov), lights (KHR_lights_punctual);
 //   - every Clip → one animation, resampled from asekit's own PoseJob (times in
 //     seconds from the clip's start, so each animation starts at 0).
-// Errors: the export never throws; problems that lose data are listed in
-// `warnings` (one line each, no file prefix).
+// Errors: never throws. Problems are diagnostics with codes, as the importers
+// report them, in ExportResult::diagnostics (no file position: they are about
+// Scene data), each distinct message once:
+//   error   "gltf.axes"             Scene::axes is not kGL (ok = false, no files);
+//   error   "gltf.glb-size"         the .glb would be over max_glb_bytes or 4 GiB − 1
+//                                   (ok = false, no files: write .gltf instead);
+//   error   "gltf.internal"         an allocation failed (ok = false, no files);
+//   warning "gltf.map-kind"         a map other than the material's diffuse one
+//                                   (no glTF core equivalent): not exported;
+//   warning "gltf.uv-angle"         a map's UVW angle: not exported (the map is);
+//   warning "gltf.texture-read"     a resolved texture with no read_file, or one
+//                                   read_file cannot read: not exported;
+//   warning "gltf.texture-decode"   image bytes that cannot be decoded (DDS, ...),
+//                                   embedded or read: not exported;
+//   warning "gltf.position"         non-finite vertex positions: written at the origin;
+//   warning "gltf.vertex-animation" snapshots of a skinned mesh, or more than 1024:
+//                                   no morph targets (the rest mesh is written);
+//   warning "gltf.submesh-index"    a submesh with an index past its mesh's vertices:
+//                                   that primitive is not written;
+//   warning "gltf.shear"            a sheared local that is singular: its nearest TRS
+//                                   is written;
+//   warning "gltf.shape"            a node with both a mesh and a shape: the shape is
+//                                   not exported;
+//   warning "gltf.resample-budget"  a clip whose grid would exceed the sample budget
+//                                   (sample_rate): a coarser grid;
+//   warning "gltf.extras"           extras text that is not a JSON object: dropped;
+//   warning "gltf.utf8"             a string that is not UTF-8: its bad bytes are
+//                                   written as U+FFFD.
 // Thread safety: reentrant; `read_file` is called from the calling thread only.
 #pragma once
 
@@ -40,6 +66,7 @@
 #include <string_view>
 #include <vector>
 
+#include "asekit/core/diagnostics.h"
 #include "asekit/scene/scene.h"
 
 namespace asekit::gltf {
@@ -50,7 +77,7 @@ using ReadFileFn = std::function<bool(const std::string& path, std::string& byte
 struct ExportOptions {
   bool binary = true;             // .glb (everything embedded) or .gltf + .bin + images
   std::string stem = "model";     // .gltf: names "<stem>.bin" and "<stem>_<k>.<ext>" for images
-  ReadFileFn read_file;           // null: textures are not exported (warning per texture)
+  ReadFileFn read_file;           // null: textures are not exported ("gltf.texture-read" per texture)
   // Animation resampling: samples per second on top of every key time (0: the
   // scene's frames_per_second). Linear / sampled keys are reproduced exactly;
   // TCB / Bezier curves within the tolerance of docs/gltf.md at the default.
@@ -61,12 +88,12 @@ struct ExportOptions {
   double sample_rate = 0.0;
   std::string generator = "asekit";
   // .glb: a file larger than this (and always than 4 GiB − 1, GLB's 32-bit
-  // lengths) is refused with `error` rather than written with a wrapped header.
+  // lengths) is refused ("gltf.glb-size") rather than written with a wrapped header.
   std::size_t max_glb_bytes = 0xFFFFFFFFu;
   // Extra keys for the output, each a JSON object's text whose members are
   // added to that element's `extras` beside asekit's own "asekit" key (a
   // character's data, asekit/gltf/export_character.h). Empty texts and missing
-  // entries add nothing; text that is not a JSON object is dropped with a warning.
+  // entries add nothing; text that is not a JSON object is dropped ("gltf.extras").
   std::vector<std::string> node_extras;       // per Scene::nodes index
   std::vector<std::string> animation_extras;  // per Scene::animation.clips index (else Clip::extras_json)
   std::string scene_extras;                   // the glTF scene's extras
@@ -79,9 +106,12 @@ struct OutputFile {
 
 struct ExportResult {
   bool ok = false;
-  std::string error;                 // when !ok
   std::vector<OutputFile> files;     // main file first, then .bin and images
-  std::vector<std::string> warnings; // data that could not be exported as it is
+  Diagnostics diagnostics;           // codes "gltf.*" (above)
+  // The same messages as text, for callers that print them without a code:
+  // the error diagnostic's message (empty when ok) and each warning's.
+  std::string error;
+  std::vector<std::string> warnings;
 };
 
 ExportResult export_gltf(const Scene& scene, const ExportOptions& opt);

@@ -22,7 +22,9 @@
 // `opt`'s node_extras / animation_extras / scene_extras are replaced.
 // Precondition: the character's model (and attachments) in Axes::kGL; other
 // axes are refused (ok = false), as export_gltf does.
-// Errors: never throws; warnings as export_gltf's.
+// Errors: never throws; diagnostics as export_gltf's, and the errors (ok =
+// false, no files) "gltf.character" (no model or clips loaded) and "gltf.axes"
+// (an attachment in other axes than the model's).
 // Thread safety: reentrant; the character is only read.
 #pragma once
 
