@@ -120,8 +120,6 @@ Outcome convert_one(const ConvertArgs& a, const std::string& input, const fs::pa
   const Scene& scene = *m.scene;
 
   std::vector<std::pair<std::string, std::string>> files;  // name, bytes; [0] the main file
-  std::vector<std::string> warnings;
-  std::string error;
   const std::string stem = uri_stem(output.stem().string());
   if (format == "obj") {
     obj::ExportOptions opt;
@@ -146,13 +144,12 @@ Outcome convert_one(const ConvertArgs& a, const std::string& input, const fs::pa
     opt.read_file = [](const std::string& p, std::string& b) { return read_file(p, b); };
     opt.generator = std::string("asekit ") + ASEKIT_VERSION;
     gltf::ExportResult e = m.character ? gltf::export_character(*m.character, opt) : gltf::export_gltf(scene, opt);
-    if (!e.ok) error = e.error;
+    r.add(input, e.diagnostics);
+    if (!e.ok) return r;
     for (gltf::OutputFile& f : e.files) files.emplace_back(std::move(f.name), std::move(f.bytes));
-    warnings = std::move(e.warnings);
   }
-  for (const std::string& w : warnings) r.warning(input, "cli.export", w);
-  if (!error.empty() || files.empty()) {
-    r.error(input, "cli.export", error.empty() ? std::string("nothing to write") : error);
+  if (files.empty()) {
+    r.error(input, "cli.export", "nothing to write");
     return r;
   }
   // Nothing the model was read from may be replaced: the input itself, its

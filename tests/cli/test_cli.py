@@ -275,6 +275,18 @@ try:
     obj = os.path.join(tmp, 'lamp.obj')
     rc, _, err = run('convert', glb, '-o', obj, '--frame', '10')
     check('convert .glb -o .obj --frame', rc == 0 and os.path.exists(os.path.join(tmp, 'lamp.mtl')), err)
+    # The glTF exporter's diagnostics are printed with their gltf.* codes (docs/cli.md "Messages"):
+    # a texture file that is no image is left out with a warning, and the rest is written.
+    junk = os.path.join(tmp, 'junk')
+    os.makedirs(junk)
+    shutil.copy(SAMPLE, os.path.join(junk, 'lamp.ase'))
+    with open(os.path.join(junk, 'lamp_panel.png'), 'w') as f:
+        f.write('not an image')
+    rc, _, err = run('convert', os.path.join(junk, 'lamp.ase'), '-o', os.path.join(junk, 'lamp.glb'))
+    lines = [l for l in err.splitlines() if l.startswith(os.path.join(junk, 'lamp.ase') + ': warning: ')]
+    check('convert prints an export warning as PATH: warning: MESSAGE [gltf.code]',
+          rc == 0 and len(lines) == 1 and 'not exported' in lines[0] and lines[0].endswith(' [gltf.texture-decode]')
+          and os.path.exists(os.path.join(junk, 'lamp.glb')), err)
 
     # A folder: two good models (one in a subfolder), one that fails; structure kept.
     src = os.path.join(tmp, 'in')
