@@ -102,8 +102,7 @@ ExportResult export_gltf(const Scene& scene, const ExportOptions& opt) {
   } catch (const std::exception& e) {
     // Only allocation failures can get here (invalid UTF-8 is handled at the dump).
     ExportResult r;
-    r.error = std::string("glTF export failed: ") + e.what();
-    r.diagnostics.error("gltf.internal", {}, r.error);
+    r.diagnostics.error("gltf.internal", {}, std::string("glTF export failed: ") + e.what());
     return r;
   }
 }

@@ -171,12 +171,10 @@ class Builder {
   // A warning with its code (export.h), each distinct message once.
   void warn(std::string_view code, std::string message) {
     if (!warned_.insert(message).second) return;
-    result_.warnings.push_back(message);
     result_.diagnostics.warning(code, {}, std::move(message));
   }
   // Refuses the export: the error with its code, no files.
   ExportResult fail(std::string_view code, std::string message) {
-    result_.error = message;
     result_.diagnostics.error(code, {}, std::move(message));
     result_.files.clear();
     return std::move(result_);

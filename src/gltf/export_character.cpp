@@ -226,14 +226,12 @@ Scene character_scene(const character::LoadedCharacter& c) {
 ExportResult export_character(const character::LoadedCharacter& c, const ExportOptions& opt) {
   ExportResult bad;
   if (!c.model || !c.clips) {
-    bad.error = "the character has no model";
-    bad.diagnostics.error("gltf.character", {}, bad.error);
+    bad.diagnostics.error("gltf.character", {}, "the character has no model");
     return bad;
   }
   for (const character::LoadedAttachment& a : c.attachments)
     if (a.model && a.model->axes != c.model->axes) {
-      bad.error = "attachment \"" + a.name + "\" is not in the model's axes";
-      bad.diagnostics.error("gltf.axes", {}, bad.error);
+      bad.diagnostics.error("gltf.axes", {}, "attachment \"" + a.name + "\" is not in the model's axes");
       return bad;
     }
   try {
@@ -259,8 +257,7 @@ ExportResult export_character(const character::LoadedCharacter& c, const ExportO
     o.scene_extras = dump(scene_json(c.doc));
     return export_gltf(s, o);
   } catch (const std::exception& e) {
-    bad.error = std::string("glTF export failed: ") + e.what();
-    bad.diagnostics.error("gltf.internal", {}, bad.error);
+    bad.diagnostics.error("gltf.internal", {}, std::string("glTF export failed: ") + e.what());
     return bad;
   }
 }

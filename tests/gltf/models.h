@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "asekit/core/diagnostics.h"
 #include "asekit/core/file.h"
 #include "test_paths.h"
 
@@ -30,6 +31,13 @@ inline std::vector<std::string> gltf_test_models() {
   out.push_back(fixture("anim/settings_anim.ase"));  // camera / light settings, a shape
   out.push_back(fixture("anim/stretch_axis.ase"));   // stretch axes: rotation tracks, mirrored, animated axis
   return out;
+}
+
+// An export's diagnostics as "severity: message [code]" lines, for failure messages.
+inline std::string diagnostics_text(const Diagnostics& d) {
+  std::string s;
+  for (const Diagnostic& x : d.entries()) s += std::string(to_string(x.severity)) + ": " + x.message + " [" + x.code + "]\n";
+  return s;
 }
 
 inline bool read_whole(const std::string& path, std::string& bytes) { return read_file(path, bytes); }

@@ -416,8 +416,9 @@ TEST(GltfCorpus, EveryModelConvertsValidatesAndRoundTrips) {
       opt.stem = asekit::test::model_stem(path);
       opt.read_file = asekit::test::read_whole;
       const asekit::gltf::ExportResult r = asekit::gltf::export_gltf(scene, opt);
-      ASSERT_TRUE(r.ok) << r.error;
-      for (const std::string& w : r.warnings) std::printf("  %s: %s\n", opt.stem.c_str(), w.c_str());
+      ASSERT_TRUE(r.ok) << asekit::test::diagnostics_text(r.diagnostics);
+      for (const asekit::Diagnostic& d : r.diagnostics.entries())
+        std::printf("  %s: %s [%s]\n", opt.stem.c_str(), d.message.c_str(), d.code.c_str());
       const std::string out = write_all(r, dir);
       outputs.push_back(out);
       Stats stats;
@@ -544,8 +545,8 @@ TEST(GltfExport, StaticStretchAxisIsAnExactChain) {
   m.submeshes = {{asekit::kNone, 0, 3}};
   s.meshes.push_back(m);
   const auto r = asekit::gltf::export_gltf(s, {});
-  ASSERT_TRUE(r.ok) << r.error;
-  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+  ASSERT_TRUE(r.ok) << asekit::test::diagnostics_text(r.diagnostics);
+  EXPECT_TRUE(r.diagnostics.entries().empty()) << asekit::test::diagnostics_text(r.diagnostics);
   const fs::path f = out_dir() / "static_stretch.glb";
   ASSERT_TRUE(asekit::write_file_atomic(f.string(), r.files[0].bytes, nullptr));
   Gltf g;
@@ -624,8 +625,8 @@ TEST(GltfExport, EmbeddedImageUvTransformShapeAndExtras) {
   asekit::gltf::ExportOptions opt;
   opt.stem = "hand";
   const auto r = asekit::gltf::export_gltf(s, opt);  // no read_file: the image needs none
-  ASSERT_TRUE(r.ok) << r.error;
-  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+  ASSERT_TRUE(r.ok) << asekit::test::diagnostics_text(r.diagnostics);
+  EXPECT_TRUE(r.diagnostics.entries().empty()) << asekit::test::diagnostics_text(r.diagnostics);
   const std::string out = write_all(r, out_dir());
   Gltf g;
   ASSERT_TRUE(Gltf::parse(out, g));
@@ -667,7 +668,7 @@ TEST(GltfExport, CameraAndLightSettingsAnimateThroughPointers) {
   ASSERT_EQ(s.animation.clips.size(), 1u);
   ASSERT_EQ(s.animation.clips[0].settings.size(), 2u);
   const auto r = asekit::gltf::export_gltf(s, {});
-  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_TRUE(r.ok) << asekit::test::diagnostics_text(r.diagnostics);
   const std::string out = write_all(r, out_dir());
   Gltf g;
   ASSERT_TRUE(Gltf::parse(out, g));
@@ -751,7 +752,7 @@ TEST(GltfExport, RestJointStaysPutWhileTheSkeletonMoves) {
   s.animation.clips.push_back(clip);
 
   const auto r = asekit::gltf::export_gltf(s, {});
-  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_TRUE(r.ok) << asekit::test::diagnostics_text(r.diagnostics);
   const std::string out = write_all(r, out_dir());
   Gltf g;
   ASSERT_TRUE(Gltf::parse(out, g));
@@ -810,7 +811,7 @@ TEST(GltfExport, ShearedJointSkinsExactly) {
   sk.max_influences = 1;
   s.skins.push_back(sk);
   const auto r = asekit::gltf::export_gltf(s, {});
-  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_TRUE(r.ok) << asekit::test::diagnostics_text(r.diagnostics);
   const std::string out = write_all(r, out_dir());
   Gltf g;
   ASSERT_TRUE(Gltf::parse(out, g));

@@ -10,6 +10,7 @@
 #include "asekit/ase/parser.h"
 #include "asekit/gltf/export.h"
 #include "asekit/import/import_ase.h"
+#include "models.h"
 
 namespace {
 
@@ -49,23 +50,21 @@ TEST(GltfBudget, FarApartCurvedKeysStayProportionalToTheInput) {
   const std::string text = far_keys(true);
   const Scene s = import_text(text);
   const gltf::ExportResult r = gltf::export_gltf(s, {});
-  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_TRUE(r.ok) << test::diagnostics_text(r.diagnostics);
   // 80 keys → the 2^20 node-sample floor: about 2^20 / 40 times, 4 + 12 bytes each per node.
   EXPECT_LT(r.files[0].bytes.size(), std::size_t{24} << 20);
-  bool warned = false;
-  for (const std::string& w : r.warnings) warned = warned || w.find("resampling grid limited") != std::string::npos;
-  EXPECT_TRUE(warned);
-  ASSERT_EQ(r.diagnostics.entries().size(), 1u);
+  ASSERT_EQ(r.diagnostics.entries().size(), 1u) << test::diagnostics_text(r.diagnostics);
   EXPECT_EQ(r.diagnostics.entries()[0].code, "gltf.resample-budget");
   EXPECT_EQ(r.diagnostics.entries()[0].severity, Severity::kWarning);
+  EXPECT_NE(r.diagnostics.entries()[0].message.find("resampling grid limited"), std::string::npos);
 }
 
 TEST(GltfBudget, LinearKeysAreNotResampled) {
   const Scene s = import_text(far_keys(false));
   const gltf::ExportResult r = gltf::export_gltf(s, {});
-  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_TRUE(r.ok) << test::diagnostics_text(r.diagnostics);
   EXPECT_LT(r.files[0].bytes.size(), std::size_t{64} << 10);  // two samples per channel
-  EXPECT_TRUE(r.warnings.empty());
+  EXPECT_TRUE(r.diagnostics.entries().empty()) << test::diagnostics_text(r.diagnostics);
 }
 
 TEST(GltfBudget, GlbOverItsLimitIsRefused) {
@@ -74,11 +73,11 @@ TEST(GltfBudget, GlbOverItsLimitIsRefused) {
   o.max_glb_bytes = 1000;  // stands in for GLB's 4 GiB − 1, which a test cannot write
   const gltf::ExportResult r = gltf::export_gltf(s, o);
   EXPECT_FALSE(r.ok);
-  EXPECT_NE(r.error.find("4 GiB"), std::string::npos) << r.error;
   EXPECT_TRUE(r.files.empty());
-  ASSERT_EQ(r.diagnostics.entries().size(), 1u);
+  ASSERT_EQ(r.diagnostics.entries().size(), 1u) << test::diagnostics_text(r.diagnostics);
   EXPECT_EQ(r.diagnostics.entries()[0].code, "gltf.glb-size");
   EXPECT_EQ(r.diagnostics.entries()[0].severity, Severity::kError);
+  EXPECT_NE(r.diagnostics.entries()[0].message.find("4 GiB"), std::string::npos);
 }
 
 }  // namespace

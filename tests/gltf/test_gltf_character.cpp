@@ -164,8 +164,8 @@ void check_character(const character::LoadedCharacter& c, const std::string& glb
   gltf::ExportOptions opt;
   opt.read_file = test::read_whole;
   const gltf::ExportResult r = gltf::export_character(c, opt);
-  ASSERT_TRUE(r.ok) << r.error;
-  for (const std::string& w : r.warnings) ADD_FAILURE() << "export warning: " << w;
+  ASSERT_TRUE(r.ok) << test::diagnostics_text(r.diagnostics);
+  EXPECT_TRUE(r.diagnostics.entries().empty()) << "export diagnostics: " << test::diagnostics_text(r.diagnostics);
   std::string err;
   ASSERT_TRUE(write_file_atomic(glb_path, r.files[0].bytes, &err)) << err;
   const Json doc = glb_json(r.files[0].bytes);

@@ -10,6 +10,7 @@
 #include "asekit/core/file.h"
 #include "asekit/gltf/export.h"
 #include "asekit/import/load.h"
+#include "models.h"
 
 namespace {
 
@@ -32,8 +33,8 @@ TEST(GltfEncoding, NamesSurviveAseToGltfAndBack) {
     eo.stem = "받침대";  // a UTF-8 stem: its URIs must be percent-encoded
     eo.read_file = [](const std::string& p, std::string& bytes) { return asekit::read_file(p, bytes); };
     const asekit::gltf::ExportResult r = asekit::gltf::export_gltf(src, eo);
-    ASSERT_TRUE(r.ok) << r.error << (r.warnings.empty() ? "" : r.warnings[0]);
-    for (const std::string& w : r.warnings) EXPECT_EQ(w.find("UTF-8"), std::string::npos) << w;
+    ASSERT_TRUE(r.ok) << asekit::test::diagnostics_text(r.diagnostics);
+    for (const asekit::Diagnostic& d : r.diagnostics.entries()) EXPECT_NE(d.code, "gltf.utf8") << d.message;
     const fs::path sub = dir / fs::path(model).stem();
     fs::create_directories(sub);
     for (const auto& f : r.files) {

@@ -237,7 +237,7 @@ TEST(GltfRoundTrip, CorpusThroughGlbAndGltf) {
       eo.stem = asekit::test::model_stem(path);
       eo.read_file = asekit::test::read_whole;
       const auto r = asekit::gltf::export_gltf(src, eo);
-      ASSERT_TRUE(r.ok) << r.error;
+      ASSERT_TRUE(r.ok) << asekit::test::diagnostics_text(r.diagnostics);
       Scene back;
       asekit::Diagnostics d2(eo.stem);
       if (binary) {

@@ -58,7 +58,7 @@ TEST_P(GltfRender, ExportRendersLikeTheSource) {
   gltf::ExportOptions eo;
   eo.read_file = [](const std::string& p, std::string& b) { return read_file(p, b); };
   const gltf::ExportResult r = gltf::export_gltf(src, eo);
-  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_TRUE(r.ok) << (r.diagnostics.entries().empty() ? std::string() : r.diagnostics.entries()[0].message);
   Diagnostics gd("export.glb");
   ImportOptions gi;
   gi.axes = Axes::kGL;

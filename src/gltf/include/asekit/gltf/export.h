@@ -108,10 +108,6 @@ struct ExportResult {
   bool ok = false;
   std::vector<OutputFile> files;     // main file first, then .bin and images
   Diagnostics diagnostics;           // codes "gltf.*" (above)
-  // The same messages as text, for callers that print them without a code:
-  // the error diagnostic's message (empty when ok) and each warning's.
-  std::string error;
-  std::vector<std::string> warnings;
 };
 
 ExportResult export_gltf(const Scene& scene, const ExportOptions& opt);
