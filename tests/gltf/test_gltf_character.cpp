@@ -282,8 +282,8 @@ void check_character(const character::LoadedCharacter& c, const std::string& glb
   gltf::ExportOptions opt;
   opt.read_file = test::read_whole;
   const gltf::ExportResult r = gltf::export_character(c, opt);
-  ASSERT_TRUE(r.ok) << r.error;
-  for (const std::string& w : r.warnings) ADD_FAILURE() << "export warning: " << w;
+  ASSERT_TRUE(r.ok) << test::diagnostics_text(r.diagnostics);
+  EXPECT_TRUE(r.diagnostics.entries().empty()) << "export diagnostics: " << test::diagnostics_text(r.diagnostics);
   std::string err;
   ASSERT_TRUE(write_file_atomic(glb_path, r.files[0].bytes, &err)) << err;
   const Json doc = glb_json(r.files[0].bytes);
@@ -304,6 +304,41 @@ void check_character(const character::LoadedCharacter& c, const std::string& glb
             doc["scenes"][0]["extras"]["asekit_character"]);
   check_read_back_clip_set(c, back);
   check_validator_clean(glb_path);
+}
+
+// What export_character refuses (asekit/gltf/export_character.h "Errors"):
+// one error diagnostic with its code each, no files.
+TEST(CharacterExportErrors, NoModelAndAttachmentInOtherAxes) {
+  character::LoadedCharacter c;
+  gltf::ExportResult r = gltf::export_character(c, {});
+  EXPECT_FALSE(r.ok);
+  EXPECT_TRUE(r.files.empty());
+  ASSERT_EQ(r.diagnostics.entries().size(), 1u);
+  EXPECT_EQ(r.diagnostics.entries()[0].code, "gltf.character");
+  EXPECT_EQ(r.diagnostics.entries()[0].severity, Severity::kError);
+
+  auto model = std::make_shared<Scene>();
+  model->axes = Axes::kGL;
+  c.model = model;
+  c.clips = anim::ClipSet::from_scene(model);
+  auto other = std::make_shared<Scene>();
+  other->axes = Axes::kMax;
+  character::LoadedAttachment att;
+  att.name = "gun";
+  att.model = other;
+  c.attachments.push_back(att);
+  r = gltf::export_character(c, {});
+  EXPECT_FALSE(r.ok);
+  EXPECT_TRUE(r.files.empty());
+  ASSERT_EQ(r.diagnostics.entries().size(), 1u);
+  EXPECT_EQ(r.diagnostics.entries()[0].code, "gltf.axes");
+  EXPECT_EQ(r.diagnostics.entries()[0].severity, Severity::kError);
+  EXPECT_NE(r.diagnostics.entries()[0].message.find("gun"), std::string::npos);
+
+  c.attachments.clear();  // the model alone exports
+  r = gltf::export_character(c, {});
+  EXPECT_TRUE(r.ok);
+  EXPECT_EQ(r.diagnostics.error_count(), 0u);
 }
 
 TEST_F(CharacterExport, DeskLampSample) {
