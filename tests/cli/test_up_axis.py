@@ -9,6 +9,9 @@ usage: test_up_axis.py ASEKIT SOURCE_DIR CORPUS_DIR NODE_MODULES OUT_DIR
   no errors (skipped without node / the validator, a failure under CI=true);
 - render --up z: the silhouette is taller than wide and matches the render of
   that standing .glb (same framing rule), while the plain render lies flat;
+- a character file on tiny_4anim.x: converted with --up z its model and clips
+  stand, as for the model file, without it they lie, and no warning says --up
+  was ignored;
 - --up x is a usage error (exit 2).
 """
 import json
@@ -40,8 +43,8 @@ def run(*args):
 require(paths=[tiny])
 
 
-def head_and_foot_y(model):
-    r = run("sample", model, "--axes", "gl", "--time", "0", "--json")
+def head_and_foot_y(model, *extra):
+    r = run("sample", model, "--axes", "gl", "--time", "0", "--json", *extra)
     check(r.returncode == 0, "sample %s: exit 0 (%s)" % (os.path.basename(model), r.stderr.strip()[-200:]))
     nodes = {n["name"]: n for n in json.loads(r.stdout)["nodes"]} if r.returncode == 0 else {}
     head, foot = nodes.get("Bip01_Head"), nodes.get("Bip01_L_Foot")
@@ -105,7 +108,25 @@ a, b = shots["up"], shots["glb"]
 iou = len(a & b) / max(1, len(a | b))
 check(iou > 0.9, "render --up z matches the standing glTF's render (IoU %.3f)" % iou)
 
-# 3. Bad value.
+# 3. A character file: --up turns its model and its clips.
+char = os.path.join(out, "tiny_up.character.json")
+with open(char, "w") as f:
+    json.dump({"asekit_character": 1, "model": "tiny_4anim.x",
+               "clips": [{"name": "walk", "source": "Walk", "start_frame": 0, "end_frame": 20}]}, f)
+where = ["--texture-dir", os.path.dirname(tiny)]
+for up, name in ((["--up", "z"], "up"), ([], "plain")):
+    char_glb = os.path.join(out, "tiny_%s.character.glb" % name)
+    r = run("convert", char, *up, "-o", char_glb, *where)
+    check(r.returncode == 0 and os.path.exists(char_glb),
+          "convert character %s: exit 0 (%s)" % (" ".join(up), r.stderr.strip()[-200:]))
+    check("cli.up" not in r.stderr, "convert character %s: no warning that --up is ignored" % " ".join(up))
+    hy, fy, length = head_and_foot_y(char_glb)
+    if up:
+        check(hy - fy > 0.8 * length, "character --up z: head %.1f above foot %.1f (length %.1f)" % (hy, fy, length))
+    else:
+        check(abs(hy - fy) < 0.3 * length, "character without --up lies flat (head %.1f, foot %.1f)" % (hy, fy))
+
+# 4. Bad value.
 r = run("render", tiny, "--up", "x", "-o", os.path.join(out, "bad.png"))
 check(r.returncode == 2, "--up x: usage error (exit 2)")
 
