@@ -29,7 +29,10 @@ rc=0; "$asekit" render "$src/samples/desk_lamp.ase" -o "$out/x.png" --crowd 0 2>
 "$asekit" render "$src/samples/desk_lamp.ase" -o "$out/crowd9s.png" --crowd 9 --crowd-draw separate --time 0.4 \
   --size 96x64 >/dev/null
 png "$out/crowd9s.png" || fail "--crowd-draw separate"
-"$asekit" render --help | grep -q -- '--crowd-draw' || fail "--help names --crowd-draw"
+# Through a file: `grep -q` quits at the first match and, under pipefail, the
+# help writer's SIGPIPE failed the pipe now and then.
+"$asekit" render --help >"$out/help"
+grep -q -- '--crowd-draw' "$out/help" || fail "--help names --crowd-draw"
 rc=0; "$asekit" render "$src/samples/desk_lamp.ase" -o "$out/x.png" --crowd 4 --crowd-draw both 2>/dev/null || rc=$?
 [[ $rc == 2 ]] || fail "--crowd-draw both must be usage error 2 (got $rc)"
 rc=0; "$asekit" render "$src/samples/desk_lamp.ase" -o "$out/x.png" --crowd-draw separate 2>/dev/null || rc=$?
