@@ -136,75 +136,75 @@ void print_character(const character::LoadedCharacter& c) {
                character::to_string(c.doc.hit_volumes[h.index].shape));
 }
 
-int run_info(const InfoArgs& a) {
-  LoadedInput m = load_input(a.in);
-  if (!m.ok) return exit_code(m, a.in);
-  const Scene& s = *m.scene;
-  const auto animated = animated_nodes(s);
-
-  if (a.json) {
-    nlohmann::json j;
-    j["file"] = printable(a.in.path);
-    j["format"] = to_string(s.format);
-    j["encoding"] = s.text.encoding;
-    j["encoding_guessed"] = s.text.guessed;
-    j["encoding_source"] = s.text.decided_by;
-    j["time"] = {{"first_frame", s.time.first_frame}, {"last_frame", s.time.last_frame},
-                 {"frames_per_second", s.time.frames_per_second},
-                 {"ticks_per_frame", s.time.ticks_per_frame}};
-    nlohmann::json nodes = nlohmann::json::array();
-    for (std::size_t i = 0; i < s.nodes.size(); ++i) {
-      const Node& n = s.nodes[i];
-      nodes.push_back({{"name", n.name},
-                       {"parent", n.parent == kNone ? nlohmann::json(nullptr)
-                                                    : nlohmann::json(s.nodes[static_cast<std::size_t>(n.parent)].name)},
-                       {"kind", to_string(n.kind)},
-                       {"source_vertices", n.source_vertices},
-                       {"source_faces", n.source_faces},
-                       {"mirrored", n.mirrored},
-                       {"animated", animated.count(static_cast<std::int32_t>(i)) != 0}});
-    }
-    j["nodes"] = nodes;
-    nlohmann::json meshes = nlohmann::json::array();
-    for (const Node& n : s.nodes) {
-      if (n.mesh == kNone) continue;
-      const Mesh& mesh = s.meshes[static_cast<std::size_t>(n.mesh)];
-      nlohmann::json subs = nlohmann::json::array();
-      for (const Submesh& sm : mesh.submeshes) {
-        subs.push_back({{"material", material_name(s, sm.material)}, {"triangles", sm.index_count / 3}});
-      }
-      meshes.push_back({{"node", n.name},
-                        {"material", material_name(s, n.material)},
-                        {"vertices", mesh.positions.size()},
-                        {"triangles", mesh.indices.size() / 3},
-                        {"uv_channels", mesh.uvs.size()},
-                        {"has_colors", !mesh.colors.empty()},
-                        {"vertex_animation_snapshots", mesh.snapshots.size()},
-                        {"submeshes", subs}});
-    }
-    j["meshes"] = meshes;
-    nlohmann::json mats = nlohmann::json::array();
-    for (std::size_t i = 0; i < s.top_level_materials; ++i) mats.push_back(material_json(s, static_cast<std::int32_t>(i)));
-    j["materials"] = mats;
-    nlohmann::json clips = nlohmann::json::array();
-    for (const Clip& c : s.animation.clips) {
-      clips.push_back({{"name", c.name}, {"start_s", c.start_s}, {"end_s", c.end_s},
-                       {"animated_nodes", c.tracks.size()}});
-    }
-    j["clips"] = clips;
-    if (m.character) character_json(*m.character, j);
-    j["diagnostics"] = diagnostics_json(m.diags);
-    print_json(j);
-    return exit_code(m, a.in);
+nlohmann::json nodes_json(const Scene& s, const std::set<std::int32_t>& animated) {
+  nlohmann::json nodes = nlohmann::json::array();
+  for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+    const Node& n = s.nodes[i];
+    nodes.push_back({{"name", n.name},
+                     {"parent", n.parent == kNone ? nlohmann::json(nullptr)
+                                                  : nlohmann::json(s.nodes[static_cast<std::size_t>(n.parent)].name)},
+                     {"kind", to_string(n.kind)},
+                     {"source_vertices", n.source_vertices},
+                     {"source_faces", n.source_faces},
+                     {"mirrored", n.mirrored},
+                     {"animated", animated.count(static_cast<std::int32_t>(i)) != 0}});
   }
+  return nodes;
+}
 
-  fmt::print("{} ({})\n", printable(a.in.path), to_string(s.format));
-  fmt::print("encoding: {} ({}{}{})\n", s.text.encoding, s.text.guessed ? "guessed: " : "", s.text.decided_by,
-             s.text.detector.empty() ? "" : ", detector said " + printable(s.text.detector));
-  fmt::print("time: frames {}..{} at {} fps, {} ticks per frame\n", s.time.first_frame,
-             s.time.last_frame, s.time.frames_per_second, s.time.ticks_per_frame);
-  fmt::print("nodes: {}\n", s.nodes.size());
-  // The tree, parents before children, depth-first without recursion.
+nlohmann::json meshes_json(const Scene& s) {
+  nlohmann::json meshes = nlohmann::json::array();
+  for (const Node& n : s.nodes) {
+    if (n.mesh == kNone) continue;
+    const Mesh& mesh = s.meshes[static_cast<std::size_t>(n.mesh)];
+    nlohmann::json subs = nlohmann::json::array();
+    for (const Submesh& sm : mesh.submeshes) {
+      subs.push_back({{"material", material_name(s, sm.material)}, {"triangles", sm.index_count / 3}});
+    }
+    meshes.push_back({{"node", n.name},
+                      {"material", material_name(s, n.material)},
+                      {"vertices", mesh.positions.size()},
+                      {"triangles", mesh.indices.size() / 3},
+                      {"uv_channels", mesh.uvs.size()},
+                      {"has_colors", !mesh.colors.empty()},
+                      {"vertex_animation_snapshots", mesh.snapshots.size()},
+                      {"submeshes", subs}});
+  }
+  return meshes;
+}
+
+// The --json form: one object with the file, its encoding and time, nodes,
+// meshes, materials, clips, the character if there is one, and diagnostics.
+void print_info_json(const InfoArgs& a, const LoadedInput& m) {
+  const Scene& s = *m.scene;
+  nlohmann::json j;
+  j["file"] = printable(a.in.path);
+  j["format"] = to_string(s.format);
+  j["encoding"] = s.text.encoding;
+  j["encoding_guessed"] = s.text.guessed;
+  j["encoding_source"] = s.text.decided_by;
+  j["time"] = {{"first_frame", s.time.first_frame}, {"last_frame", s.time.last_frame},
+               {"frames_per_second", s.time.frames_per_second},
+               {"ticks_per_frame", s.time.ticks_per_frame}};
+  j["nodes"] = nodes_json(s, animated_nodes(s));
+  j["meshes"] = meshes_json(s);
+  nlohmann::json mats = nlohmann::json::array();
+  for (std::size_t i = 0; i < s.top_level_materials; ++i) mats.push_back(material_json(s, static_cast<std::int32_t>(i)));
+  j["materials"] = mats;
+  nlohmann::json clips = nlohmann::json::array();
+  for (const Clip& c : s.animation.clips) {
+    clips.push_back({{"name", c.name}, {"start_s", c.start_s}, {"end_s", c.end_s},
+                     {"animated_nodes", c.tracks.size()}});
+  }
+  j["clips"] = clips;
+  if (m.character) character_json(*m.character, j);
+  j["diagnostics"] = diagnostics_json(m.diags);
+  print_json(j);
+}
+
+// The tree, parents before children, depth-first without recursion.
+void print_node_tree(const Scene& s) {
+  const auto animated = animated_nodes(s);
   std::vector<std::vector<std::int32_t>> children(s.nodes.size());
   for (std::size_t i = 0; i < s.nodes.size(); ++i) {
     if (s.nodes[i].parent != kNone) children[static_cast<std::size_t>(s.nodes[i].parent)].push_back(static_cast<std::int32_t>(i));
@@ -227,8 +227,10 @@ int run_info(const InfoArgs& a) {
     const auto& ch = children[static_cast<std::size_t>(i)];
     for (auto it = ch.rbegin(); it != ch.rend(); ++it) stack.emplace_back(*it, depth + 1);
   }
-  fmt::print("materials: {}\n", s.top_level_materials);
-  // Top-level materials in file order, each followed by its sub-materials.
+}
+
+// Top-level materials in file order, each followed by its sub-materials.
+void print_material_tree(const Scene& s) {
   std::vector<std::pair<std::int32_t, int>> mstack;
   for (std::size_t i = s.top_level_materials; i-- > 0;) mstack.emplace_back(static_cast<std::int32_t>(i), 1);
   while (!mstack.empty()) {
@@ -245,6 +247,21 @@ int run_info(const InfoArgs& a) {
     }
     for (auto it = mat.submaterials.rbegin(); it != mat.submaterials.rend(); ++it) mstack.emplace_back(*it, depth + 1);
   }
+}
+
+// The text form: a header with encoding and time, then the node tree,
+// materials, clips, the character if there is one, and diagnostic counts.
+void print_info_text(const InfoArgs& a, const LoadedInput& m) {
+  const Scene& s = *m.scene;
+  fmt::print("{} ({})\n", printable(a.in.path), to_string(s.format));
+  fmt::print("encoding: {} ({}{}{})\n", s.text.encoding, s.text.guessed ? "guessed: " : "", s.text.decided_by,
+             s.text.detector.empty() ? "" : ", detector said " + printable(s.text.detector));
+  fmt::print("time: frames {}..{} at {} fps, {} ticks per frame\n", s.time.first_frame,
+             s.time.last_frame, s.time.frames_per_second, s.time.ticks_per_frame);
+  fmt::print("nodes: {}\n", s.nodes.size());
+  print_node_tree(s);
+  fmt::print("materials: {}\n", s.top_level_materials);
+  print_material_tree(s);
   fmt::print("clips: {}\n", s.animation.clips.size());
   for (const Clip& c : s.animation.clips) {
     fmt::print("  \"{}\" {:.3f}s..{:.3f}s, {} animated nodes\n", printable(c.name), c.start_s, c.end_s,
@@ -252,6 +269,16 @@ int run_info(const InfoArgs& a) {
   }
   if (m.character) print_character(*m.character);
   fmt::print("diagnostics: {} errors, {} warnings\n", m.diags.error_count(), m.diags.warning_count());
+}
+
+int run_info(const InfoArgs& a) {
+  LoadedInput m = load_input(a.in);
+  if (!m.ok) return exit_code(m, a.in);
+  if (a.json) {
+    print_info_json(a, m);
+  } else {
+    print_info_text(a, m);
+  }
   return exit_code(m, a.in);
 }
 
