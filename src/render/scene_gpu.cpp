@@ -173,104 +173,144 @@ struct SkinSplit {
   bool split = false;
 };
 
+// A skin's influences as the GPU path reads them: joint numbers clamped as
+// SkinningJob clamps them, and a zero weight not counted as a use.
+struct SkinInfluences {
+  const Skin& skin;
+  std::uint32_t joint_count;
+  std::uint32_t joint(std::size_t v, int k) const {
+    const std::uint32_t j = skin.joint_indices[v][static_cast<std::size_t>(k)];
+    return j < joint_count ? j : 0u;
+  }
+  bool used(std::size_t v, int k) const { return skin.joint_weights[v][k] != 0.f; }
+};
+
+// The whole skin fits the palette: one batch per submesh over the mesh's own
+// vertices, with every joint.
+void whole_palette_batches(const Mesh& m, const SkinInfluences& in, SkinSplit& out) {
+  const std::size_t n = m.positions.size();
+  out.joints.resize(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    for (int k = 0; k < 4; ++k) out.joints[v][static_cast<std::size_t>(k)] = static_cast<std::uint16_t>(in.joint(v, k));
+  }
+  SkinBatch all;
+  for (std::uint32_t j = 0; j < in.joint_count; ++j) all.joints.push_back(j);
+  all.vertex_count = static_cast<std::uint32_t>(n);
+  for (const Submesh& sub : m.submeshes) {
+    SkinBatch b = all;
+    b.first_index = sub.first_index;
+    b.index_count = sub.index_count;
+    out.batches.push_back(std::move(b));
+    out.sub_batches.push_back(static_cast<std::uint32_t>(out.batches.size()));
+  }
+}
+
+// Cuts a submesh's triangles into batches of at most `palette` joints, giving
+// each batch its own copies of the vertices it uses.
+class BatchSplitter {
+ public:
+  BatchSplitter(const Mesh& m, const SkinInfluences& in, std::uint32_t palette, SkinSplit& out)
+      : m_(m), in_(in), palette_(palette), out_(out), local_(in.joint_count, -1),
+        copy_(m.positions.size(), 0), stamp_(m.positions.size(), 0) {}
+
+  void add_submesh(const Submesh& sub) {
+    open();
+    const std::size_t end = std::min<std::size_t>(m_.indices.size(), std::size_t{sub.first_index} + sub.index_count);
+    for (std::size_t t = sub.first_index; t + 3 <= end; t += 3) add_triangle(t);
+    close();
+    out_.sub_batches.push_back(static_cast<std::uint32_t>(out_.batches.size()));
+  }
+
+ private:
+  void open() {
+    for (std::uint32_t j : cur_.joints) local_[j] = -1;
+    cur_ = SkinBatch{};
+    cur_.first_index = static_cast<std::uint32_t>(out_.indices.size());
+    cur_.first_vertex = static_cast<std::uint32_t>(out_.src.size());
+    ++batch_id_;
+  }
+
+  void close() {
+    cur_.index_count = static_cast<std::uint32_t>(out_.indices.size()) - cur_.first_index;
+    cur_.vertex_count = static_cast<std::uint32_t>(out_.src.size()) - cur_.first_vertex;
+    if (cur_.index_count > 0) out_.batches.push_back(cur_);
+  }
+
+  // The triangle's joints not yet in the batch (≤ 12), into need_.
+  void collect_fresh_joints(std::size_t t) {
+    fresh_ = 0;
+    for (std::size_t c = 0; c < 3; ++c) {
+      const std::size_t v = m_.indices[t + c];
+      if (v >= copy_.size()) continue;
+      for (int k = 0; k < 4; ++k) {
+        if (!in_.used(v, k)) continue;
+        const std::uint32_t j = in_.joint(v, k);
+        if (local_[j] >= 0 || std::find(need_, need_ + fresh_, j) != need_ + fresh_) continue;
+        need_[fresh_++] = j;
+      }
+    }
+  }
+
+  // A new batch when the triangle's joints do not fit the current one.
+  void add_triangle(std::size_t t) {
+    collect_fresh_joints(t);
+    if (cur_.joints.size() + fresh_ > palette_) {
+      close();
+      open();
+      collect_fresh_joints(t);
+    }
+    for (std::uint32_t i = 0; i < fresh_; ++i) {
+      if (local_[need_[i]] >= 0) continue;
+      local_[need_[i]] = static_cast<std::int32_t>(cur_.joints.size());
+      cur_.joints.push_back(need_[i]);
+    }
+    if (cur_.joints.empty()) {
+      local_[0] = 0;
+      cur_.joints.push_back(0);
+    }
+    for (std::size_t c = 0; c < 3; ++c) add_corner(m_.indices[t + c]);
+  }
+
+  // The batch's copy of vertex v (made on first use, with batch-local joints)
+  // appended to the index buffer.
+  void add_corner(std::size_t v) {
+    if (v >= copy_.size()) v = 0;  // out-of-range index: draw vertex 0 as the static path would read garbage
+    if (stamp_[v] != batch_id_) {
+      stamp_[v] = batch_id_;
+      copy_[v] = static_cast<std::uint32_t>(out_.src.size());
+      out_.src.push_back(static_cast<std::uint32_t>(v));
+      JointQuad q{0, 0, 0, 0};
+      for (int k = 0; k < 4; ++k) {
+        if (in_.used(v, k)) q[static_cast<std::size_t>(k)] = static_cast<std::uint16_t>(local_[in_.joint(v, k)]);
+      }
+      out_.joints.push_back(q);
+    }
+    out_.indices.push_back(copy_[v]);
+  }
+
+  const Mesh& m_;
+  const SkinInfluences& in_;
+  const std::uint32_t palette_;
+  SkinSplit& out_;
+  std::vector<std::int32_t> local_;           // batch-local number of a skin joint
+  std::vector<std::uint32_t> copy_, stamp_;   // uploaded copy of a vertex in the current batch
+  std::uint32_t batch_id_ = 0;
+  SkinBatch cur_;
+  std::uint32_t need_[12] = {};
+  std::uint32_t fresh_ = 0;
+};
+
 SkinSplit split_skin(const Mesh& m, const Skin& skin, std::uint32_t palette) {
   SkinSplit out;
-  const std::size_t n = m.positions.size();
-  const auto nj = static_cast<std::uint32_t>(skin.joints.size());
-  auto joint_of = [&](std::size_t v, int k) -> std::uint32_t {
-    const std::uint32_t j = skin.joint_indices[v][static_cast<std::size_t>(k)];
-    return j < nj ? j : 0u;  // as SkinningJob clamps
-  };
-  auto used = [&](std::size_t v, int k) { return skin.joint_weights[v][k] != 0.f; };
+  const SkinInfluences in{skin, static_cast<std::uint32_t>(skin.joints.size())};
   out.sub_batches.push_back(0);
-  if (nj <= palette) {
-    out.joints.resize(n);
-    for (std::size_t v = 0; v < n; ++v) {
-      for (int k = 0; k < 4; ++k) out.joints[v][static_cast<std::size_t>(k)] = static_cast<std::uint16_t>(joint_of(v, k));
-    }
-    SkinBatch all;
-    for (std::uint32_t j = 0; j < nj; ++j) all.joints.push_back(j);
-    all.vertex_count = static_cast<std::uint32_t>(n);
-    for (const Submesh& sub : m.submeshes) {
-      SkinBatch b = all;
-      b.first_index = sub.first_index;
-      b.index_count = sub.index_count;
-      out.batches.push_back(std::move(b));
-      out.sub_batches.push_back(static_cast<std::uint32_t>(out.batches.size()));
-    }
+  if (in.joint_count <= palette) {
+    whole_palette_batches(m, in, out);
     return out;
   }
   out.split = true;
-  std::vector<std::int32_t> local(nj, -1);          // batch-local number of a skin joint
-  std::vector<std::uint32_t> copy(n, 0), stamp(n, 0);  // uploaded copy of a vertex in the current batch
-  std::uint32_t batch_id = 0;
-  SkinBatch cur;
-  auto open = [&] {
-    for (std::uint32_t j : cur.joints) local[j] = -1;
-    cur = SkinBatch{};
-    cur.first_index = static_cast<std::uint32_t>(out.indices.size());
-    cur.first_vertex = static_cast<std::uint32_t>(out.src.size());
-    ++batch_id;
-  };
-  auto close = [&] {
-    cur.index_count = static_cast<std::uint32_t>(out.indices.size()) - cur.first_index;
-    cur.vertex_count = static_cast<std::uint32_t>(out.src.size()) - cur.first_vertex;
-    if (cur.index_count > 0) out.batches.push_back(cur);
-  };
-  for (const Submesh& sub : m.submeshes) {
-    open();
-    const std::size_t end = std::min<std::size_t>(m.indices.size(), std::size_t{sub.first_index} + sub.index_count);
-    for (std::size_t t = sub.first_index; t + 3 <= end; t += 3) {
-      // The triangle's joints not yet in the batch (≤ 12); a new batch when they do not fit.
-      std::uint32_t need[12];
-      std::uint32_t fresh = 0;
-      auto collect = [&] {
-        fresh = 0;
-        for (std::size_t c = 0; c < 3; ++c) {
-          const std::size_t v = m.indices[t + c];
-          if (v >= n) continue;
-          for (int k = 0; k < 4; ++k) {
-            if (!used(v, k)) continue;
-            const std::uint32_t j = joint_of(v, k);
-            if (local[j] >= 0 || std::find(need, need + fresh, j) != need + fresh) continue;
-            need[fresh++] = j;
-          }
-        }
-      };
-      collect();
-      if (cur.joints.size() + fresh > palette) {
-        close();
-        open();
-        collect();
-      }
-      for (std::uint32_t i = 0; i < fresh; ++i) {
-        if (local[need[i]] >= 0) continue;
-        local[need[i]] = static_cast<std::int32_t>(cur.joints.size());
-        cur.joints.push_back(need[i]);
-      }
-      if (cur.joints.empty()) {
-        local[0] = 0;
-        cur.joints.push_back(0);
-      }
-      for (std::size_t c = 0; c < 3; ++c) {
-        std::size_t v = m.indices[t + c];
-        if (v >= n) v = 0;  // out-of-range index: draw vertex 0 as the static path would read garbage
-        if (stamp[v] != batch_id) {
-          stamp[v] = batch_id;
-          copy[v] = static_cast<std::uint32_t>(out.src.size());
-          out.src.push_back(static_cast<std::uint32_t>(v));
-          JointQuad q{0, 0, 0, 0};
-          for (int k = 0; k < 4; ++k) {
-            if (used(v, k)) q[static_cast<std::size_t>(k)] = static_cast<std::uint16_t>(local[joint_of(v, k)]);
-          }
-          out.joints.push_back(q);
-        }
-        out.indices.push_back(copy[v]);
-      }
-    }
-    close();
-    out.sub_batches.push_back(static_cast<std::uint32_t>(out.batches.size()));
-  }
+  BatchSplitter splitter(m, in, palette, out);
+  for (const Submesh& sub : m.submeshes) splitter.add_submesh(sub);
   return out;
 }
 
