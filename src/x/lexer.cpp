@@ -300,10 +300,10 @@ Location Lexer::next_loc_from(const Mark& mk) const {
   return l;
 }
 
-Token Lexer::next_text() {
+// Blanks, newlines (counted) and comments ("//" and "#" to the end of the line).
+[[gnu::always_inline]] inline void Lexer::skip_blanks_and_comments() {
   const char* d = data_.data();
   const std::size_t n = data_.size();
-  // Blanks and comments ("//" and "#" to the end of the line).
   for (;;) {
     while (pos_ < n) {
       const std::uint8_t c = kClass[static_cast<unsigned char>(d[pos_])];
@@ -323,101 +323,126 @@ Token Lexer::next_text() {
     }
     break;
   }
+}
+
+// A number starts at pos_ (< size): a digit, or '-' '+' '.' before a digit
+// or before '.' and a digit.
+[[gnu::always_inline]] inline bool Lexer::number_starts_here() const {
+  const char* d = data_.data();
+  const std::size_t n = data_.size();
+  const char ch = d[pos_];
+  return (kClass[static_cast<unsigned char>(ch)] & kCDigit) ||
+         ((ch == '-' || ch == '+' || ch == '.') && pos_ + 1 < n &&
+          ((kClass[static_cast<unsigned char>(d[pos_ + 1])] & kCDigit) ||
+           (d[pos_ + 1] == '.' && pos_ + 2 < n && (kClass[static_cast<unsigned char>(d[pos_ + 2])] & kCDigit))));
+}
+
+// GUID: '<' text '>' within 64 bytes, handed out without the brackets; false
+// (nothing consumed) for a lone '<'.
+bool Lexer::text_guid(Token& t) {
+  const std::size_t close = data_.find('>', pos_);
+  if (close == std::string_view::npos || close - pos_ > 64) return false;
+  t.kind = Tok::kGuid;
+  t.text = data_.substr(pos_ + 1, close - pos_ - 1);
+  pos_ = close + 1;
+  return true;
+}
+
+// STRING: '"' chars '"'. Strings may escape '\\' and '"'; only then is a copy made.
+void Lexer::text_string(Token& t) {
+  const char* d = data_.data();
+  const std::size_t n = data_.size();
+  std::size_t p = pos_ + 1;
+  bool escaped = false;
+  while (p < n && d[p] != '"') {
+    if (d[p] == '\\' && p + 1 < n && (d[p + 1] == '\\' || d[p + 1] == '"')) {
+      escaped = true;
+      ++p;
+    } else if (d[p] == '\n') {
+      ++line_;
+      line_start_ = p + 1;
+    }
+    ++p;
+  }
+  t.kind = Tok::kString;
+  if (p >= n) lex_error(t.loc, "unterminated string");
+  const std::string_view raw = data_.substr(pos_ + 1, (p < n ? p : n) - pos_ - 1);
+  pos_ = p < n ? p + 1 : n;
+  if (!escaped) {
+    t.text = raw;
+    return;
+  }
+  scratch_.clear();
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    if (raw[i] == '\\' && i + 1 < raw.size() && (raw[i + 1] == '\\' || raw[i + 1] == '"')) ++i;
+    scratch_.push_back(raw[i]);
+  }
+  t.text = scratch_;
+}
+
+// NUMBER: the run of number characters, read with from_chars (out of range
+// saturates to ±HUGE_VAL, malformed is a kError). False (nothing consumed)
+// when the run is glued to letters ("01_Bone"): a name, not a number.
+[[gnu::always_inline]] inline bool Lexer::text_number(Token& t) {
+  const char* d = data_.data();
+  const std::size_t n = data_.size();
+  std::size_t e = pos_;
+  bool is_int = true;
+  while (e < n && (kClass[static_cast<unsigned char>(d[e])] & kCNumber)) {
+    const char x = d[e];
+    if (x == '.' || x == 'e' || x == 'E') is_int = false;
+    ++e;
+  }
+  if (e < n && (kClass[static_cast<unsigned char>(d[e])] & kCName)) return false;
+  const char* b = d + pos_;
+  if (*b == '+') ++b;
+  double v = 0.0;
+  const auto [p, ec] = std::from_chars(b, d + e, v);
+  if (ec == std::errc() && p == d + e) {
+    t.kind = Tok::kNumber;
+    t.is_int = is_int;
+    t.num = v;
+  } else if (ec == std::errc::result_out_of_range) {
+    t.kind = Tok::kNumber;
+    t.num = (*b == '-') ? -HUGE_VAL : HUGE_VAL;
+  } else {
+    t.kind = Tok::kError;
+    lex_error(t.loc, fmt::format("malformed number '{}'", printable(data_.substr(pos_, e - pos_))));
+  }
+  pos_ = e;
+  return true;
+}
+
+// NAME: a run of name characters; "template" in any case is the keyword.
+[[gnu::always_inline]] inline void Lexer::text_name(Token& t) {
+  const char* d = data_.data();
+  const std::size_t n = data_.size();
+  std::size_t e = pos_;
+  while (e < n && (kClass[static_cast<unsigned char>(d[e])] & kCName)) ++e;
+  t.text = data_.substr(pos_, e - pos_);
+  t.kind = iequals_ascii(t.text, "template") ? Tok::kTemplate : Tok::kName;
+  pos_ = e;
+}
+
+Token Lexer::next_text() {
+  skip_blanks_and_comments();
   Token t;
   t.loc = text_loc(pos_);
-  if (pos_ >= n) return t;
-  const char ch = d[pos_];
+  if (pos_ >= data_.size()) return t;
+  const char ch = data_[pos_];
   switch (ch) {
     case '{': ++pos_; t.kind = Tok::kOBrace; return t;
     case '}': ++pos_; t.kind = Tok::kCBrace; return t;
     case ',': case ';': ++pos_; t.kind = Tok::kSep; return t;
-    case '<': {
-      const std::size_t close = data_.find('>', pos_);
-      if (close != std::string_view::npos && close - pos_ <= 64) {
-        t.kind = Tok::kGuid;
-        t.text = data_.substr(pos_ + 1, close - pos_ - 1);
-        pos_ = close + 1;
-        return t;
-      }
+    case '<':
+      if (text_guid(t)) return t;
       break;  // a lone '<': kOther below
-    }
-    case '"': {
-      // Strings may escape '\\' and '"'; only then is a copy made.
-      std::size_t p = pos_ + 1;
-      bool escaped = false;
-      while (p < n && d[p] != '"') {
-        if (d[p] == '\\' && p + 1 < n && (d[p + 1] == '\\' || d[p + 1] == '"')) {
-          escaped = true;
-          ++p;
-        } else if (d[p] == '\n') {
-          ++line_;
-          line_start_ = p + 1;
-        }
-        ++p;
-      }
-      t.kind = Tok::kString;
-      if (p >= n) lex_error(t.loc, "unterminated string");
-      const std::string_view raw = data_.substr(pos_ + 1, (p < n ? p : n) - pos_ - 1);
-      pos_ = p < n ? p + 1 : n;
-      if (!escaped) {
-        t.text = raw;
-      } else {
-        scratch_.clear();
-        for (std::size_t i = 0; i < raw.size(); ++i) {
-          if (raw[i] == '\\' && i + 1 < raw.size() && (raw[i + 1] == '\\' || raw[i + 1] == '"')) ++i;
-          scratch_.push_back(raw[i]);
-        }
-        t.text = scratch_;
-      }
-      return t;
-    }
+    case '"': text_string(t); return t;
     default: break;
   }
-  const std::uint8_t c0 = kClass[static_cast<unsigned char>(ch)];
-  const bool number_start =
-      (c0 & kCDigit) || ((ch == '-' || ch == '+' || ch == '.') && pos_ + 1 < n &&
-                         ((kClass[static_cast<unsigned char>(d[pos_ + 1])] & kCDigit) ||
-                          (d[pos_ + 1] == '.' && pos_ + 2 < n &&
-                           (kClass[static_cast<unsigned char>(d[pos_ + 2])] & kCDigit))));
-  if (number_start) {
-    std::size_t e = pos_;
-    bool is_int = true;
-    while (e < n && (kClass[static_cast<unsigned char>(d[e])] & kCNumber)) {
-      const char x = d[e];
-      if (x == '.' || x == 'e' || x == 'E') is_int = false;
-      ++e;
-    }
-    // A run of digits glued to letters ("01_Bone") is a name, not a number.
-    if (e >= n || !(kClass[static_cast<unsigned char>(d[e])] & kCName)) {
-      const char* b = d + pos_;
-      if (*b == '+') ++b;
-      double v = 0.0;
-      const auto [p, ec] = std::from_chars(b, d + e, v);
-      if (ec == std::errc() && p == d + e) {
-        t.kind = Tok::kNumber;
-        t.is_int = is_int;
-        t.num = v;
-        pos_ = e;
-        return t;
-      }
-      if (ec == std::errc::result_out_of_range) {
-        t.kind = Tok::kNumber;
-        t.num = (*b == '-') ? -HUGE_VAL : HUGE_VAL;
-        pos_ = e;
-        return t;
-      }
-      t.kind = Tok::kError;
-      lex_error(t.loc, fmt::format("malformed number '{}'", printable(data_.substr(pos_, e - pos_))));
-      pos_ = e;
-      return t;
-    }
-  }
-  if (c0 & kCName) {
-    std::size_t e = pos_;
-    while (e < n && (kClass[static_cast<unsigned char>(d[e])] & kCName)) ++e;
-    t.text = data_.substr(pos_, e - pos_);
-    t.kind = iequals_ascii(t.text, "template") ? Tok::kTemplate : Tok::kName;
-    pos_ = e;
+  if (number_starts_here() && text_number(t)) return t;
+  if (kClass[static_cast<unsigned char>(ch)] & kCName) {
+    text_name(t);
     return t;
   }
   t.kind = Tok::kOther;
@@ -426,12 +451,90 @@ Token Lexer::next_text() {
   return t;
 }
 
+// Whether `bytes` of token `id` are left; if not, the stream ends with a kError.
+[[gnu::always_inline]] inline bool Lexer::binary_need(Token& t, std::uint16_t id, std::size_t bytes) {
+  const std::size_t n = data_.size();
+  if (n - pos_ >= bytes) return true;
+  lex_error(t.loc, fmt::format("truncated binary token {} ({} bytes needed, {} left)", id, bytes, n - pos_));
+  dead_ = true;
+  pos_ = n;
+  t.kind = Tok::kError;
+  return false;
+}
+
+// TOKEN_NAME (1), TOKEN_STRING (2): DWORD count, chars (a string's terminator
+// follows as its own token).
+void Lexer::binary_name_or_string(Token& t, std::uint16_t id) {
+  if (!binary_need(t, id, 4)) return;
+  const std::uint32_t len = rd32(data_.data() + pos_);
+  pos_ += 4;
+  if (!binary_need(t, id, len)) return;
+  t.text = data_.substr(pos_, len);
+  pos_ += len;
+  t.kind = id == 1 ? Tok::kName : Tok::kString;
+  if (t.kind == Tok::kName && iequals_ascii(t.text, "template")) t.kind = Tok::kTemplate;
+}
+
+// TOKEN_INTEGER (3): DWORD.
+void Lexer::binary_integer(Token& t, std::uint16_t id) {
+  if (!binary_need(t, id, 4)) return;
+  t.kind = Tok::kNumber;
+  t.is_int = true;
+  t.num = rd32(data_.data() + pos_);
+  pos_ += 4;
+}
+
+// TOKEN_GUID (5): DWORD, WORD, WORD, BYTE[8], handed out in text form.
+void Lexer::binary_guid(Token& t, std::uint16_t id) {
+  if (!binary_need(t, id, 16)) return;
+  const char* d = data_.data();
+  const auto* b = reinterpret_cast<const unsigned char*>(d + pos_);
+  scratch_ = fmt::format("{:08x}-{:04x}-{:04x}-{:02x}{:02x}-{:02x}{:02x}{:02x}{:02x}{:02x}{:02x}", rd32(d + pos_),
+                         rd16(d + pos_ + 4), rd16(d + pos_ + 6), b[8], b[9], b[10], b[11], b[12], b[13], b[14], b[15]);
+  pos_ += 16;
+  t.kind = Tok::kGuid;
+  t.text = scratch_;
+}
+
+// TOKEN_INTEGER_LIST (6): DWORD count, DWORD[count]; TOKEN_FLOAT_LIST (7):
+// DWORD count, float or double [count]. Starts the list; its values follow
+// one per call to next_binary().
+void Lexer::binary_list_header(Token& t, std::uint16_t id) {
+  if (!binary_need(t, id, 4)) return;
+  const std::size_t n = data_.size();
+  const std::uint32_t count = rd32(data_.data() + pos_);
+  pos_ += 4;
+  const std::size_t elem = id == 6 ? 4 : float_bytes_;
+  if (static_cast<std::uint64_t>(count) * elem > n - pos_) {
+    lex_error(t.loc, fmt::format("binary list of {} values runs past the end ({} bytes left)", count, n - pos_));
+    dead_ = true;
+    pos_ = n;
+    t.kind = Tok::kError;
+    return;
+  }
+  list_left_ = count;
+  list_float_ = id == 7;
+  t.kind = Tok::kSep;  // an empty list is just a separator; otherwise the next call yields its first value
+}
+
+// The primitive type keywords (WORD, DWORD, FLOAT, ..., ARRAY: 0x28..0x34);
+// any other id ends the stream with a kError.
+void Lexer::binary_keyword(Token& t, std::uint16_t id) {
+  if (id >= 0x28 && id <= 0x34) {
+    t.kind = Tok::kOther;
+    t.text = "type";
+    return;
+  }
+  lex_error(t.loc, fmt::format("unknown binary token id {}", id));
+  dead_ = true;
+  t.kind = Tok::kError;
+}
+
 Token Lexer::next_binary() {
   Token t;
   t.loc.byte = base_ + static_cast<std::int64_t>(pos_);
-  const char* d = data_.data();
-  const std::size_t n = data_.size();
-  if (list_left_ != 0) {
+  if (list_left_ != 0) {  // the next value of the integer or float list in progress
+    const char* d = data_.data();
     --list_left_;
     t.kind = Tok::kNumber;
     if (list_float_) {
@@ -452,6 +555,7 @@ Token Lexer::next_binary() {
     }
     return t;
   }
+  const std::size_t n = data_.size();
   if (dead_ || pos_ >= n) return t;
   if (n - pos_ < 2) {
     lex_error(t.loc, "truncated binary token");
@@ -459,65 +563,13 @@ Token Lexer::next_binary() {
     t.kind = Tok::kError;
     return t;
   }
-  const std::uint16_t id = rd16(d + pos_);
+  const std::uint16_t id = rd16(data_.data() + pos_);
   pos_ += 2;
-  auto need = [&](std::size_t bytes) {
-    if (n - pos_ >= bytes) return true;
-    lex_error(t.loc, fmt::format("truncated binary token {} ({} bytes needed, {} left)", id, bytes, n - pos_));
-    dead_ = true;
-    pos_ = n;
-    t.kind = Tok::kError;
-    return false;
-  };
   switch (id) {
-    case 1:    // TOKEN_NAME: DWORD count, chars
-    case 2: {  // TOKEN_STRING: DWORD count, chars (the terminator follows as its own token)
-      if (!need(4)) return t;
-      const std::uint32_t len = rd32(d + pos_);
-      pos_ += 4;
-      if (!need(len)) return t;
-      t.text = data_.substr(pos_, len);
-      pos_ += len;
-      t.kind = id == 1 ? Tok::kName : Tok::kString;
-      if (t.kind == Tok::kName && iequals_ascii(t.text, "template")) t.kind = Tok::kTemplate;
-      return t;
-    }
-    case 3:  // TOKEN_INTEGER: DWORD
-      if (!need(4)) return t;
-      t.kind = Tok::kNumber;
-      t.is_int = true;
-      t.num = rd32(d + pos_);
-      pos_ += 4;
-      return t;
-    case 5: {  // TOKEN_GUID: DWORD, WORD, WORD, BYTE[8]
-      if (!need(16)) return t;
-      const auto* b = reinterpret_cast<const unsigned char*>(d + pos_);
-      scratch_ = fmt::format("{:08x}-{:04x}-{:04x}-{:02x}{:02x}-{:02x}{:02x}{:02x}{:02x}{:02x}{:02x}", rd32(d + pos_),
-                             rd16(d + pos_ + 4), rd16(d + pos_ + 6), b[8], b[9], b[10], b[11], b[12], b[13], b[14],
-                             b[15]);
-      pos_ += 16;
-      t.kind = Tok::kGuid;
-      t.text = scratch_;
-      return t;
-    }
-    case 6:    // TOKEN_INTEGER_LIST: DWORD count, DWORD[count]
-    case 7: {  // TOKEN_FLOAT_LIST: DWORD count, float or double [count]
-      if (!need(4)) return t;
-      const std::uint32_t count = rd32(d + pos_);
-      pos_ += 4;
-      const std::size_t elem = id == 6 ? 4 : float_bytes_;
-      if (static_cast<std::uint64_t>(count) * elem > n - pos_) {
-        lex_error(t.loc, fmt::format("binary list of {} values runs past the end ({} bytes left)", count, n - pos_));
-        dead_ = true;
-        pos_ = n;
-        t.kind = Tok::kError;
-        return t;
-      }
-      list_left_ = count;
-      list_float_ = id == 7;
-      t.kind = Tok::kSep;  // an empty list is just a separator; otherwise the next call yields its first value
-      return t;
-    }
+    case 1: case 2: binary_name_or_string(t, id); return t;
+    case 3: binary_integer(t, id); return t;
+    case 5: binary_guid(t, id); return t;
+    case 6: case 7: binary_list_header(t, id); return t;
     case 0x0a: t.kind = Tok::kOBrace; return t;
     case 0x0b: t.kind = Tok::kCBrace; return t;
     case 0x13: case 0x14: t.kind = Tok::kSep; return t;
@@ -529,16 +581,7 @@ Token Lexer::next_binary() {
     case 0x11: t.kind = Tok::kOther; t.text = ">"; return t;
     case 0x12: t.kind = Tok::kOther; t.text = "."; return t;
     case 0x1f: t.kind = Tok::kTemplate; return t;
-    default:
-      if (id >= 0x28 && id <= 0x34) {  // primitive type keywords (WORD, DWORD, FLOAT, ..., ARRAY)
-        t.kind = Tok::kOther;
-        t.text = "type";
-        return t;
-      }
-      lex_error(t.loc, fmt::format("unknown binary token id {}", id));
-      dead_ = true;
-      t.kind = Tok::kError;
-      return t;
+    default: binary_keyword(t, id); return t;
   }
 }
 

@@ -99,8 +99,22 @@ class Lexer {
     else diags_.error("x.syntax", at.loc, std::move(msg));
   }
 
+  // next_text() and next_binary() hand each token kind to its own step
+  // (lexer.cpp); the hot ones are inlined there.
   Token next_text();
+  void skip_blanks_and_comments();
+  bool number_starts_here() const;
+  bool text_guid(Token& t);
+  void text_string(Token& t);
+  bool text_number(Token& t);
+  void text_name(Token& t);
   Token next_binary();
+  bool binary_need(Token& t, std::uint16_t id, std::size_t bytes);
+  void binary_name_or_string(Token& t, std::uint16_t id);
+  void binary_integer(Token& t, std::uint16_t id);
+  void binary_guid(Token& t, std::uint16_t id);
+  void binary_list_header(Token& t, std::uint16_t id);
+  void binary_keyword(Token& t, std::uint16_t id);
   template <bool kDword, class T>
   std::size_t binary_values(T* out, std::size_t count);
 
