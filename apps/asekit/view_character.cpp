@@ -370,6 +370,7 @@ nlohmann::json CharacterTool::state_json() const {
   j["mark_in"] = mark_in_ ? nlohmann::json(*mark_in_) : nlohmann::json();
   j["mark_out"] = mark_out_ ? nlohmann::json(*mark_out_) : nlohmann::json();
   j["model_field"] = std::string(model_field_);
+  j["save_as_field"] = std::string(save_as_field_);
   j["attachments_drawn"] = loaded_->attachments.size();
   j["hit_volumes_drawn"] = loaded_->hit_volumes.size();
   nlohmann::json fired = nlohmann::json::array();

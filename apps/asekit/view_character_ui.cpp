@@ -99,10 +99,12 @@ void CharacterTool::ui_file() {
   if (ImGui::BeginPopupModal("Save character as", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::SetNextItemWidth(420.f);
     ImGui::InputText("##saveas", save_as_field_, sizeof save_as_field_);
+    remember("saveas.field");
     if (ImGui::Button("Save")) {
       save_noting(save_as_field_);
       ImGui::CloseCurrentPopup();
     }
+    remember("saveas.save");
     ImGui::SameLine();
     if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
     ImGui::EndPopup();

@@ -20,6 +20,9 @@ usage: test_view_character.py ASEKIT SOURCE_DIR OUT_DIR
    the hit volumes' wireframe colour.
 4. Playback of the sample character: a looping clip wraps, a one-shot clip at half
    speed holds its end, and the events that fire, against the numbers in the file.
+5. Live windows, one edit each (an event): Save as (Ctrl+Shift+S, type a new name in
+   the popup, click Save) writes the new file, the tool's path names it, the old
+   file is left alone.
 Exits 77 (CTest: skipped) only when xvfb-run or xdotool is missing, 1 then under CI=true.
 """
 import json
@@ -323,6 +326,83 @@ for clip, frames in (("raise", 80), ("spin", 180)):  # away from event and end t
         want_fired = [e["name"] for e in c["events"] for k in range(3)
                       if (e["frame"] - c["start_frame"]) / fps + k * duration <= played]
         check(names == want_fired, "playback raise: events fired %s (expected %s)" % (names, want_fired))
+
+# 5. Save as in a live window. It starts from the file `start` above, makes one edit
+# (an event 3 frames into "all", source frame first + 3) and saves it elsewhere.
+def live(name):
+    """A live window on NAME.character.json (written from `start`); (process, window, bytes on disk)."""
+    global state
+    file = os.path.join(work, name + ".character.json")
+    with open(file, "w") as f:
+        json.dump(start, f, indent=2)
+    state = os.path.join(out, name + ".live.json")
+    if os.path.exists(state):
+        os.remove(state)
+    p = subprocess.Popen([asekit, "view", name + ".character.json", "--frame", "0", "--size", "%dx%d" % SIZE,
+                          "--state-json", state], cwd=work, env=env, stdout=subprocess.PIPE,
+                         stderr=subprocess.STDOUT, text=True)
+    w = subprocess.run(["xdotool", "search", "--sync", "--name", "asekit view"], capture_output=True, text=True,
+                       timeout=60).stdout.split()
+    check(bool(w), "%s: the window appeared" % name)
+    if w:
+        xdo("mousemove", "--window", w[0], "640", "300")
+        wait_state(lambda s: s.get("character") is not None, "%s: the character is loaded" % name)
+        keys("Right", "Right", "Right", "e")
+        wait_state(lambda s: s["character"]["dirty"] and s["character"]["history"] == 1, "%s: one edit" % name)
+    with open(file, "rb") as f:
+        return p, (w[0] if w else None), f.read()
+
+
+def click_widget(win, name, what):
+    """Clicks the middle of widget NAME once --state-json has its rectangle (after the popup settles)."""
+    if not wait_state(lambda s: name in s["character"]["widgets"], what):
+        return False
+    time.sleep(0.5)
+    x, y, w, h = load(state)["character"]["widgets"][name]
+    xdo("mousemove", "--window", win, str(int(x + w / 2)), str(int(y + h / 2)))
+    time.sleep(0.3)
+    xdo("click", "1")
+    return True
+
+
+def finish(p, what):
+    try:
+        p.wait(timeout=30)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        p.wait()
+    check(p.returncode == 0, "%s: exit 0 (%s)" % (what, p.stdout.read()[-400:] if p.stdout else ""))
+
+
+edited = json.loads(json.dumps(start))
+edited["clips"][0]["events"] = [{"frame": first + 3, "name": "event"}]
+
+# Save as (Ctrl+Shift+S): a popup with the path; a new name in the same folder.
+proc, win, before = live("saveas")
+if win:
+    keys("ctrl+shift+s")
+    if click_widget(win, "saveas.field", "save as: Ctrl+Shift+S opens the popup with its path field"):
+        # The field holds the current path (the click put the cursor after it): clear it. Each
+        # BackSpace is held over a frame (a press and release between two frames is lost).
+        for _ in range(60):
+            if load(state)["character"]["save_as_field"] == "":
+                break
+            xdo("keydown", "BackSpace")
+            time.sleep(0.3)
+            xdo("keyup", "BackSpace")
+        xdo("type", "--delay", "60", "renamed.character.json")
+        wait_state(lambda s: s["character"]["save_as_field"] == "renamed.character.json", "save as: typed the path")
+        click_widget(win, "saveas.save", "save as: the Save button")
+        wait_state(lambda s: s["character"]["path"] == "renamed.character.json" and not s["character"]["dirty"] and
+                   not s["title"].endswith("*"), "save as: the tool's path names the new file, no unsaved edits")
+    xdo("mousemove", "--window", win, "640", "300")
+    keys("ctrl+q")
+finish(proc, "save as")
+renamed = os.path.join(work, "renamed.character.json")
+check(os.path.exists(renamed) and load(renamed) == edited,
+      "save as: the new file holds the document with the edit (%s)"
+      % (load(renamed) if os.path.exists(renamed) else "missing"))
+check(open(os.path.join(work, "saveas.character.json"), "rb").read() == before, "save as: the old file is unchanged")
 
 if failures:
     print("%d check(s) failed; images in %s" % (len(failures), out))
