@@ -22,7 +22,8 @@ usage: test_view_character.py ASEKIT SOURCE_DIR OUT_DIR
    speed holds its end, and the events that fire, against the numbers in the file.
 5. Live windows, one edit each (an event): Save as (Ctrl+Shift+S, type a new name in
    the popup, click Save) writes the new file, the tool's path names it, the old
-   file is left alone.
+   file is left alone; Ctrl+Q then Discard exits with the file unchanged; Ctrl+Q then Save
+   exits with the edit in the file.
 Exits 77 (CTest: skipped) only when xvfb-run or xdotool is missing, 1 then under CI=true.
 """
 import json
@@ -327,8 +328,9 @@ for clip, frames in (("raise", 80), ("spin", 180)):  # away from event and end t
                       if (e["frame"] - c["start_frame"]) / fps + k * duration <= played]
         check(names == want_fired, "playback raise: events fired %s (expected %s)" % (names, want_fired))
 
-# 5. Save as in a live window. It starts from the file `start` above, makes one edit
-# (an event 3 frames into "all", source frame first + 3) and saves it elsewhere.
+# 5. Save as and the unsaved-changes prompt's Save and Discard, in live windows. Each
+# starts from the file `start` above, makes one edit (an event 3 frames into "all",
+# source frame first + 3) and then saves it elsewhere, discards it or saves it.
 def live(name):
     """A live window on NAME.character.json (written from `start`); (process, window, bytes on disk)."""
     global state
@@ -403,6 +405,20 @@ check(os.path.exists(renamed) and load(renamed) == edited,
       "save as: the new file holds the document with the edit (%s)"
       % (load(renamed) if os.path.exists(renamed) else "missing"))
 check(open(os.path.join(work, "saveas.character.json"), "rb").read() == before, "save as: the old file is unchanged")
+
+# Ctrl+Q with an unsaved edit, then Discard (the file stays) or Save (the file holds the edit).
+for choice, want in (("discard", None), ("save", edited)):
+    name = "close_" + choice
+    proc, win, before = live(name)
+    if win:
+        keys("ctrl+q")
+        click_widget(win, "prompt." + choice, "%s: Ctrl+Q with an unsaved edit opens the prompt" % name)
+    finish(proc, "%s: the window closed" % name)
+    file = os.path.join(work, name + ".character.json")
+    if want is None:
+        check(open(file, "rb").read() == before, "%s: the file on disk is unchanged" % name)
+    else:
+        check(load(file) == want, "%s: the file holds the edit (%s)" % (name, load(file)))
 
 if failures:
     print("%d check(s) failed; images in %s" % (len(failures), out))
