@@ -376,6 +376,9 @@ nlohmann::json CharacterTool::state_json() const {
   nlohmann::json fired = nlohmann::json::array();
   for (const Fired& f : fired_) fired.push_back({{"clip", f.clip}, {"name", f.name}, {"clip_time_s", f.clip_time_s}});
   j["fired"] = fired;
+  j["preview"] = {{"transition", preview_.transition},      {"started", preview_.started},
+                  {"in_transition", animator_->in_transition()}, {"weight", animator_->transition_weight()},
+                  {"layer_clip", preview_.layer_clip},         {"layer_weight", preview_.layer_weight}};
   nlohmann::json widgets = nlohmann::json::object();
   for (const auto& [name, r] : widgets_) widgets[name] = {r[0], r[1], r[2], r[3]};
   j["widgets"] = widgets;

@@ -121,7 +121,8 @@ class CharacterTool {
   // the same content (e.g. our own save) keeps the history. Returns a message or empty.
   StatusNote poll_file();
 
-  // The state for --state-json (tests): clip, time, dirty, history, marks, widget rectangles.
+  // The state for --state-json (tests): clip, time, dirty, history, marks, the transition
+  // preview (its crossfade weight), widget rectangles.
   nlohmann::json state_json() const;
 
  private:

@@ -64,7 +64,9 @@ void CharacterTool::ui_panel(const ToolFrame& f) {
   if (ImGui::CollapsingHeader("Events", ImGuiTreeNodeFlags_DefaultOpen)) ui_events(f);
   if (ImGui::CollapsingHeader("Hit volumes")) ui_hit_volumes(f);
   if (ImGui::CollapsingHeader("Masks")) ui_masks(f);
-  if (ImGui::CollapsingHeader("Transitions and layers")) {
+  const bool transitions = ImGui::CollapsingHeader("Transitions and layers");
+  remember("transitions.header");
+  if (transitions) {
     ui_transitions();
     ImGui::Separator();
     ui_layer();
@@ -386,6 +388,7 @@ void CharacterTool::ui_transitions() {
       p.to = doc_.find_clip(t.to);
       p.duration_s = t.duration_s;
     }
+    if (i == 0) remember("transitions.first");
   }
   clip_combo(doc_, "from (A)", p.from, false);
   clip_combo(doc_, "to (B)", p.to, false);
@@ -395,6 +398,7 @@ void CharacterTool::ui_transitions() {
   ImGui::SetNextItemWidth(150.f);
   if (ImGui::DragFloat("over d (s)", &d, 0.01f, 0.f, 100.f)) p.duration_s = d;
   if (ImGui::Button("Preview transition")) start_transition_preview();
+  remember("transition.preview");
   const bool valid = p.from >= 0 && p.to >= 0 && static_cast<std::size_t>(std::max(p.from, p.to)) < doc_.clips.size();
   character::Transition t;
   if (valid) {

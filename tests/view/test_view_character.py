@@ -24,6 +24,8 @@ usage: test_view_character.py ASEKIT SOURCE_DIR OUT_DIR
    the popup, click Save) writes the new file, the tool's path names it, the old
    file is left alone; Ctrl+Q then Discard exits with the file unchanged; Ctrl+Q then Save
    exits with the edit in the file.
+6. The transition preview clicked in the panel: the crossfade's weight rises over time,
+   then the target is the clip.
 Exits 77 (CTest: skipped) only when xvfb-run or xdotool is missing, 1 then under CI=true.
 """
 import json
@@ -331,12 +333,12 @@ for clip, frames in (("raise", 80), ("spin", 180)):  # away from event and end t
 # 5. Save as and the unsaved-changes prompt's Save and Discard, in live windows. Each
 # starts from the file `start` above, makes one edit (an event 3 frames into "all",
 # source frame first + 3) and then saves it elsewhere, discards it or saves it.
-def live(name):
-    """A live window on NAME.character.json (written from `start`); (process, window, bytes on disk)."""
+def live(name, doc=start, one_edit=True):
+    """A live window on NAME.character.json (written from `doc`); (process, window, bytes on disk)."""
     global state
     file = os.path.join(work, name + ".character.json")
     with open(file, "w") as f:
-        json.dump(start, f, indent=2)
+        json.dump(doc, f, indent=2)
     state = os.path.join(out, name + ".live.json")
     if os.path.exists(state):
         os.remove(state)
@@ -349,6 +351,7 @@ def live(name):
     if w:
         xdo("mousemove", "--window", w[0], "640", "300")
         wait_state(lambda s: s.get("character") is not None, "%s: the character is loaded" % name)
+    if w and one_edit:
         keys("Right", "Right", "Right", "e")
         wait_state(lambda s: s["character"]["dirty"] and s["character"]["history"] == 1, "%s: one edit" % name)
     with open(file, "rb") as f:
@@ -419,6 +422,40 @@ for choice, want in (("discard", None), ("save", edited)):
         check(open(file, "rb").read() == before, "%s: the file on disk is unchanged" % name)
     else:
         check(load(file) == want, "%s: the file holds the edit (%s)" % (name, load(file)))
+
+# 6. The transition preview, from the file's transition (raise -> spin over 2 s): open
+# "Transitions and layers", click the transition, click "Preview transition". The tool
+# plays raise, starts the crossfade at t = 0.5 s, whose weight rises from 0 to 1 over the
+# 2 s (smoothstep, anim/animator.h), and then spin is the clip.
+crossfade = {"asekit_character": 1, "name": "Lamp", "model": "desk_lamp.ase",
+             "clips": [{"name": "raise", "start_frame": 0, "end_frame": 30, "loop": True},
+                       {"name": "spin", "start_frame": 30, "end_frame": 60, "loop": True}],
+             "transitions": [{"from": "raise", "to": "spin", "duration_s": 2.0}]}
+proc, win, _ = live("preview", crossfade, one_edit=False)
+weights = []
+if win:
+    wait_state(lambda s: not s["character"]["preview"]["transition"], "preview: none before the click")
+    if (click_widget(win, "transitions.header", "preview: the Transitions header") and
+            click_widget(win, "transitions.first", "preview: the transition in the list") and
+            click_widget(win, "transition.preview", "preview: the Preview button")):
+        t0 = time.time()
+        while time.time() - t0 < 20.0:
+            s = wait_state(lambda s: True, "preview: state", limit=2.0)
+            p = s["character"]["preview"] if s else {}
+            if p.get("in_transition"):
+                weights.append(p["weight"])
+            elif weights and s["character"]["clip"] == "spin":
+                break
+            time.sleep(0.2)
+        check(len(weights) >= 2 and all(0.0 <= w <= 1.0 for w in weights) and weights[-1] > weights[0] and
+              all(b >= a for a, b in zip(weights, weights[1:])),
+              "preview: the crossfade's weight rises over time (%s)" % weights)
+        s = load(state)["character"]
+        check(s["clip"] == "spin" and not s["preview"]["in_transition"],
+              "preview: after the crossfade spin is the clip (%s, %s)" % (s["clip"], s["preview"]))
+    xdo("mousemove", "--window", win, "640", "300")
+    keys("ctrl+q")
+finish(proc, "preview: the window closed")
 
 if failures:
     print("%d check(s) failed; images in %s" % (len(failures), out))
