@@ -370,11 +370,15 @@ nlohmann::json CharacterTool::state_json() const {
   j["mark_in"] = mark_in_ ? nlohmann::json(*mark_in_) : nlohmann::json();
   j["mark_out"] = mark_out_ ? nlohmann::json(*mark_out_) : nlohmann::json();
   j["model_field"] = std::string(model_field_);
+  j["save_as_field"] = std::string(save_as_field_);
   j["attachments_drawn"] = loaded_->attachments.size();
   j["hit_volumes_drawn"] = loaded_->hit_volumes.size();
   nlohmann::json fired = nlohmann::json::array();
   for (const Fired& f : fired_) fired.push_back({{"clip", f.clip}, {"name", f.name}, {"clip_time_s", f.clip_time_s}});
   j["fired"] = fired;
+  j["preview"] = {{"transition", preview_.transition},      {"started", preview_.started},
+                  {"in_transition", animator_->in_transition()}, {"weight", animator_->transition_weight()},
+                  {"layer_clip", preview_.layer_clip},         {"layer_weight", preview_.layer_weight}};
   nlohmann::json widgets = nlohmann::json::object();
   for (const auto& [name, r] : widgets_) widgets[name] = {r[0], r[1], r[2], r[3]};
   j["widgets"] = widgets;

@@ -64,7 +64,9 @@ void CharacterTool::ui_panel(const ToolFrame& f) {
   if (ImGui::CollapsingHeader("Events", ImGuiTreeNodeFlags_DefaultOpen)) ui_events(f);
   if (ImGui::CollapsingHeader("Hit volumes")) ui_hit_volumes(f);
   if (ImGui::CollapsingHeader("Masks")) ui_masks(f);
-  if (ImGui::CollapsingHeader("Transitions and layers")) {
+  const bool transitions = ImGui::CollapsingHeader("Transitions and layers");
+  remember("transitions.header");
+  if (transitions) {
     ui_transitions();
     ImGui::Separator();
     ui_layer();
@@ -99,10 +101,12 @@ void CharacterTool::ui_file() {
   if (ImGui::BeginPopupModal("Save character as", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::SetNextItemWidth(420.f);
     ImGui::InputText("##saveas", save_as_field_, sizeof save_as_field_);
+    remember("saveas.field");
     if (ImGui::Button("Save")) {
       save_noting(save_as_field_);
       ImGui::CloseCurrentPopup();
     }
+    remember("saveas.save");
     ImGui::SameLine();
     if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
     ImGui::EndPopup();
@@ -384,6 +388,7 @@ void CharacterTool::ui_transitions() {
       p.to = doc_.find_clip(t.to);
       p.duration_s = t.duration_s;
     }
+    if (i == 0) remember("transitions.first");
   }
   clip_combo(doc_, "from (A)", p.from, false);
   clip_combo(doc_, "to (B)", p.to, false);
@@ -393,6 +398,7 @@ void CharacterTool::ui_transitions() {
   ImGui::SetNextItemWidth(150.f);
   if (ImGui::DragFloat("over d (s)", &d, 0.01f, 0.f, 100.f)) p.duration_s = d;
   if (ImGui::Button("Preview transition")) start_transition_preview();
+  remember("transition.preview");
   const bool valid = p.from >= 0 && p.to >= 0 && static_cast<std::size_t>(std::max(p.from, p.to)) < doc_.clips.size();
   character::Transition t;
   if (valid) {
