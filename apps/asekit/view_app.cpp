@@ -394,7 +394,7 @@ void Viewer::write_state_json(const std::string& path) const {
     j["speed"] = c.speed();
     j["mode"] = c.mode() == anim::PlayMode::kLoop ? "loop" : c.mode() == anim::PlayMode::kOnce ? "once" : "ping-pong";
   }
-  if (character_) j["character"] = character_->state_json();
+  if (character_) j["character"] = character_->state_json(tool_frame());
   j["title"] = title_;
   inspect_state_json(j);
   const std::string tmp = path + ".tmp";

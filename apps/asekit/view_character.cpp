@@ -355,7 +355,7 @@ void CharacterTool::take_external() {
   rebind();
 }
 
-nlohmann::json CharacterTool::state_json() const {
+nlohmann::json CharacterTool::state_json(const ToolFrame& frame) const {
   nlohmann::json j;
   j["path"] = path_;
   j["name"] = doc_.name;
@@ -372,6 +372,23 @@ nlohmann::json CharacterTool::state_json() const {
   j["model_field"] = std::string(model_field_);
   j["attachments_drawn"] = loaded_->attachments.size();
   j["hit_volumes_drawn"] = loaded_->hit_volumes.size();
+  // The handles as last drawn: origin, then the X, Y, Z axis ends (window pixels).
+  nlohmann::json gizmo = nlohmann::json::array();
+  for (const Vec2& p : gizmo_points(frame)) gizmo.push_back({p.x, p.y});
+  j["gizmo"] = {{"target", gizmo_target() == Target::kAttachment ? "attachment"
+                           : gizmo_target() == Target::kVolume   ? "hit_volume"
+                                                                 : "none"},
+                {"points", gizmo}};
+  // Where the drawn attachment's origin lands (the pose the renderer draws it with).
+  if (gizmo_target() == Target::kAttachment) {
+    const std::string& name = doc_.attachments[static_cast<std::size_t>(attachment_)].name;
+    for (const character::LoadedAttachment& la : loaded_->attachments) {
+      if (la.name != name) continue;
+      const Vec3 p = render::project_to_image(frame.camera, frame.width, frame.height,
+                                              Vec3(character::attachment_world(la, animator_->worlds())[3]));
+      j["gizmo"]["attachment_px"] = {p.x, p.y};
+    }
+  }
   nlohmann::json fired = nlohmann::json::array();
   for (const Fired& f : fired_) fired.push_back({{"clip", f.clip}, {"name", f.name}, {"clip_time_s", f.clip_time_s}});
   j["fired"] = fired;
@@ -460,7 +477,9 @@ bool CharacterTool::on_cursor(double x, double y, const ToolFrame& f) {
   return true;
 }
 
-// The bone world of the gizmo's target and its origin in world space.
+// The gizmo target's frame: the bone world times the change of basis from the
+// model file's own axes, in which the document's offsets are written
+// (character::native_basis), and the target's origin in world space.
 std::optional<std::pair<Mat4, Vec3>> CharacterTool::gizmo_frame() const {
   const Scene& sc = *loaded_->model;
   const std::string& bone = gizmo_target() == Target::kAttachment
@@ -468,7 +487,7 @@ std::optional<std::pair<Mat4, Vec3>> CharacterTool::gizmo_frame() const {
                                 : doc_.hit_volumes[static_cast<std::size_t>(volume_)].bone;
   const std::int32_t b = sc.find_node(bone);
   if (b < 0 || static_cast<std::size_t>(b) >= animator_->worlds().size()) return std::nullopt;
-  const Mat4& w = animator_->worlds()[static_cast<std::size_t>(b)];
+  const Mat4 w = animator_->worlds()[static_cast<std::size_t>(b)] * character::native_basis(sc);
   Vec3 local(0.f);
   if (gizmo_target() == Target::kAttachment) {
     local = doc_.attachments[static_cast<std::size_t>(attachment_)].translation;
@@ -491,7 +510,8 @@ void CharacterTool::gizmo_drag(double dx, double dy, const ToolFrame& f) {
     edit(character::set_attachment_offset(doc_, static_cast<std::size_t>(attachment_), a.translation, r, a.scale));
     return;
   }
-  // Move in the view plane: the mouse's motion at the target's depth, into the bone's space.
+  // Move in the view plane: the mouse's motion at the target's depth, into the
+  // bone's space in the file's axes (gizmo_frame).
   const Mat4& v = f.camera.view;
   const Vec3 right(v[0][0], v[1][0], v[2][0]), up(v[0][1], v[1][1], v[2][1]);
   const float depth = std::max(1e-4f, -(v * Vec4(origin, 1.f)).z);

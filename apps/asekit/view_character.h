@@ -37,6 +37,7 @@ namespace asekit::view {
 struct KeyEvent;
 
 inline constexpr float kCharacterPanelWidth = 360.f;  // the Character window, at the right edge
+inline constexpr float kGizmoAxisPx = 56.f;            // an axis handle seen side-on, in pixels
 
 // Recently opened files (most recent first, at most kRecentMax): a JSON array of
 // paths in $XDG_CONFIG_HOME/asekit/recent.json (default ~/.config/asekit/recent.json).
@@ -122,7 +123,7 @@ class CharacterTool {
   StatusNote poll_file();
 
   // The state for --state-json (tests): clip, time, dirty, history, marks, widget rectangles.
-  nlohmann::json state_json() const;
+  nlohmann::json state_json(const ToolFrame& f) const;
 
  private:
   struct Gpu;  // GPU scenes of the attachments, by Scene
@@ -168,11 +169,18 @@ class CharacterTool {
   void ui_track();
   void track_input(ImVec2 p0, float w, double lo, double hi);
   void draw_mask_overlay(const ToolFrame& f) const;
+  // The Ctrl-drag handles on screen (see gizmo_lines).
+  void draw_gizmo(const ToolFrame& f) const;
+  // The handles of the selected attachment or hit volume in window pixels: its
+  // origin, then the ends of the bone's X, Y and Z axes drawn from it (their
+  // world length is kGizmoAxisPx at the origin's depth, so they foreshorten);
+  // empty when nothing is selected or the origin is behind the eye.
+  std::vector<Vec2> gizmo_points(const ToolFrame& f) const;
   void remember(const char* name);
   void coalesce_item();
 
   Target gizmo_target() const;
-  std::optional<std::pair<Mat4, Vec3>> gizmo_frame() const;
+  std::optional<std::pair<Mat4, Vec3>> gizmo_frame() const;  // gizmo_target() must not be kNone
   void gizmo_drag(double dx, double dy, const ToolFrame& f);
 
   std::shared_ptr<const character::LoadedCharacter> loaded_;

@@ -16,6 +16,10 @@ namespace character = asekit::character;
 namespace {
 
 constexpr ImU32 kMaskColour = IM_COL32(80, 220, 255, 255);
+constexpr ImU32 kGizmoAxisColours[3] = {IM_COL32(235, 64, 52, 255), IM_COL32(70, 210, 70, 255),
+                                        IM_COL32(60, 120, 255, 255)};
+constexpr ImU32 kGizmoRingColour = IM_COL32(255, 255, 255, 200);
+constexpr float kGizmoRingPx = 1.25f * kGizmoAxisPx;  // Ctrl + right drag turns an attachment
 
 void copy_to(char* field, std::size_t size, const std::string& s) {
   std::snprintf(field, size, "%s", s.c_str());
@@ -76,6 +80,7 @@ void CharacterTool::ui_panel(const ToolFrame& f) {
   ui_external();
   ImGui::End();
   if (show_mask_) draw_mask_overlay(f);
+  draw_gizmo(f);
 }
 
 void CharacterTool::ui_file() {
@@ -457,11 +462,10 @@ void CharacterTool::draw_mask_overlay(const ToolFrame& f) const {
   if (mask_ < 0 || static_cast<std::size_t>(mask_) >= loaded_->masks.size()) return;
   const Scene& sc = *loaded_->model;
   const auto worlds = animator_->worlds();
-  const Mat4 vp = f.camera.projection(f.width / std::max(1.f, f.height)) * f.camera.view;
   auto screen = [&](const Mat4& w, ImVec2& out) {
-    const Vec4 c = vp * Vec4(Vec3(w[3]), 1.f);
-    if (c.w <= 1e-6f) return false;
-    out = ImVec2((c.x / c.w * 0.5f + 0.5f) * f.width, (0.5f - c.y / c.w * 0.5f) * f.height);
+    const Vec3 p = render::project_to_image(f.camera, f.width, f.height, Vec3(w[3]));
+    if (p.z <= 1e-6f) return false;
+    out = ImVec2(p.x, p.y);
     return true;
   };
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
@@ -473,6 +477,34 @@ void CharacterTool::draw_mask_overlay(const ToolFrame& f) const {
     const std::int32_t parent = sc.nodes[i].parent;
     if (parent >= 0 && screen(worlds[static_cast<std::size_t>(parent)], b)) dl->AddLine(a, b, kMaskColour, 2.f);
   }
+}
+
+std::vector<Vec2> CharacterTool::gizmo_points(const ToolFrame& f) const {
+  if (gizmo_target() == Target::kNone) return {};
+  const auto frame = gizmo_frame();
+  if (!frame) return {};
+  const auto& [bone, origin] = *frame;
+  const Vec3 o = render::project_to_image(f.camera, f.width, f.height, origin);
+  if (o.z <= 1e-6f) return {};
+  // The world length of kGizmoAxisPx pixels at the origin's depth (as gizmo_drag moves).
+  const float per_px = 2.f * o.z * std::tan(f.camera.fov_y * 0.5f) / std::max(1.f, f.height);
+  std::vector<Vec2> out{Vec2(o.x, o.y)};
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 axis = normalize_or(Vec3(bone[i]), Vec3(0.f));
+    const Vec3 p = render::project_to_image(f.camera, f.width, f.height, origin + axis * (kGizmoAxisPx * per_px));
+    out.push_back(p.z > 1e-6f ? Vec2(p.x, p.y) : out[0]);
+  }
+  return out;
+}
+
+void CharacterTool::draw_gizmo(const ToolFrame& f) const {
+  const std::vector<Vec2> pts = gizmo_points(f);
+  if (pts.empty()) return;
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  const ImVec2 c(pts[0].x, pts[0].y);
+  for (std::size_t i = 1; i < pts.size(); ++i) dl->AddLine(c, ImVec2(pts[i].x, pts[i].y), kGizmoAxisColours[i - 1], 2.5f);
+  if (gizmo_target() == Target::kAttachment) dl->AddCircle(c, kGizmoRingPx, kGizmoRingColour, 48, 1.5f);
+  dl->AddCircleFilled(c, 4.f, kGizmoRingColour);
 }
 
 void CharacterTool::ui_timeline(const ToolFrame& f, const std::string& status) {

@@ -9,7 +9,8 @@ usage: test_view_character.py ASEKIT SOURCE_DIR OUT_DIR
 2. Real input with xdotool into a live window: step frames, mark a range (I / P),
    Ctrl+N (a clip from the range), E (an event), click the attachment field, type a
    model file and click "Attach", Ctrl + drag the gizmo and undo that drag (one
-   step), add a second event, Ctrl+Z (undo that one step),
+   step; the handles are drawn in their axis colours where --state-json says, and
+   follow the pointer), add a second event, Ctrl+Z (undo that one step),
    Ctrl+Q (the unsaved-changes prompt opens; click Cancel), Ctrl+S (save), Ctrl+Q.
    The saved JSON must equal the expected one written below from those actions; our
    own save keeps the history, a change by another program reloads the file; the
@@ -150,6 +151,43 @@ def wait_state(pred, what, limit=20.0, required=True):
     return None
 
 
+GIZMO_COLOURS = ((235, 64, 52), (70, 210, 70), (60, 120, 255))  # X, Y, Z (view_character_ui.cpp)
+
+
+def gizmo_handles_drawn(s):
+    """F12, then: along each handle the state names, its axis colour in the screenshot."""
+    if not s:
+        return
+    shots_before = set(f for f in os.listdir(work) if f.endswith(".png"))
+    keys("F12")
+    deadline = time.time() + 10
+    new = []
+    while time.time() < deadline and not new:
+        time.sleep(0.3)
+        new = [f for f in os.listdir(work) if f.endswith(".png") and f not in shots_before]
+    check(bool(new), "live: F12 wrote a screenshot")
+    if not new:
+        return
+    time.sleep(0.5)  # written atomically, but give it a moment
+    w, h, ch, rows = read_png(os.path.join(work, new[0]))
+    (ox, oy), ends = s["character"]["gizmo"]["points"][0], s["character"]["gizmo"]["points"][1:]
+    seen = 0
+    for (ex, ey), want in zip(ends, GIZMO_COLOURS):
+        if ((ex - ox) ** 2 + (ey - oy) ** 2) ** 0.5 < 12:
+            continue  # seen end-on: too short to sample
+        hit = False
+        for t in (0.45, 0.6, 0.75):
+            px, py = ox + (ex - ox) * t, oy + (ey - oy) * t
+            for dy in (-1, 0, 1):
+                for dx in (-1, 0, 1):
+                    x, y = int(round(px)) + dx, int(round(py)) + dy
+                    if 0 <= x < w and 0 <= y < h:
+                        p = rows[y][x * ch:x * ch + 3]
+                        hit = hit or all(abs(p[k] - want[k]) < 40 for k in range(3))
+        seen += hit
+    check(seen >= 2, "live: the gizmo's axis handles are drawn in their colours (%d of 3 axes)" % seen)
+
+
 wid = subprocess.run(["xdotool", "search", "--sync", "--name", "asekit view"], capture_output=True, text=True,
                      timeout=60).stdout.split()
 check(bool(wid), "live: the window appeared")
@@ -192,7 +230,11 @@ if wid:
     # Back over the 3D view, so the keys are the viewer's again.
     xdo("mousemove", "--window", win, "640", "300")
     time.sleep(0.3)
-    # The gizmo: Ctrl + left drag moves the new attachment; the whole drag is one undo step.
+    # The gizmo's handles are drawn on the new attachment (F12: a screenshot into the folder).
+    before = wait_state(lambda s: s["character"]["gizmo"]["target"] == "attachment" and
+                        len(s["character"]["gizmo"]["points"]) == 4, "the gizmo is on the new attachment")
+    gizmo_handles_drawn(before)
+    # Ctrl + left drag moves the new attachment; the whole drag is one undo step.
     xdo("keydown", "ctrl")
     xdo("mousedown", "1")
     for _ in range(6):
@@ -201,6 +243,17 @@ if wid:
     xdo("keyup", "ctrl")
     wait_state(lambda s: s["character"]["history"] == 4 and s["character"]["undo_label"] == "move attachment",
                "a gizmo drag is one edit (\"move attachment\")")
+    settled = (load(state) or {}).get("frames_drawn", 0) + 5  # frames drawn after the whole drag
+    after = wait_state(lambda s: s["frames_drawn"] > settled, "frames after the drag")
+    if before and after:
+        # Moved in the view plane at its depth: the handles follow the pointer, 6 x (8, -5) pixels.
+        (x0, y0), (x1, y1) = before["character"]["gizmo"]["points"][0], after["character"]["gizmo"]["points"][0]
+        check(abs(x1 - x0 - 48) < 4 and abs(y1 - y0 + 30) < 4,
+              "live: the gizmo followed the drag (%.1f, %.1f) px, the pointer moved (48, -30)" % (x1 - x0, y1 - y0))
+        # ... and the attachment as drawn is where its handles are.
+        ax, ay = after["character"]["gizmo"].get("attachment_px", (-1e9, -1e9))
+        check(abs(ax - x1) < 1.5 and abs(ay - y1) < 1.5,
+              "live: the moved attachment is drawn at its gizmo (%.1f, %.1f) vs (%.1f, %.1f)" % (ax, ay, x1, y1))
     keys("ctrl+z")
     wait_state(lambda s: s["character"]["undo_label"] == "attach bulb", "the drag undone in one step")
     keys("Right", "Right", "e")
