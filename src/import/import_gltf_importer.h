@@ -232,6 +232,12 @@ class Importer {
   void build_skin(MeshBuild& b, std::int32_t mi);
   std::int32_t finish_mesh(MeshBuild& b);
   void import_cameras_lights();
+  Camera read_camera(const Json& c, std::size_t index);  // /cameras/index
+  Light read_light(const Json& l, std::size_t index);    // KHR_lights_punctual's lights[index]
+  // The scene node that carries node g's camera or light (kNone: none): a camera /
+  // light node of asekit's own export folds into its parent; any other node gets
+  // a ".view" child turned by `view_fix`.
+  std::int32_t view_node(std::size_t g, const Mat4& view_fix);
   void import_animations();
   void import_animation(const Json& an, std::size_t ai);
   bool channel_target(const Json& ch, const Json& samplers, Channel& c, std::uint64_t& si);

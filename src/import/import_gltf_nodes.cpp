@@ -332,6 +332,65 @@ void Importer::attach_content() {
 
 // ---- cameras and lights ----------------------------------------------------------
 
+Camera Importer::read_camera(const Json& c, std::size_t index) {
+  Camera cam;
+  const std::string type = str(member(c, "type"));
+  if (const Json* pj = member(c, "perspective"); pj && type != "orthographic") {
+    const double yfov = as_num(member(*pj, "yfov"), 0.7854);
+    cam.fov_y = static_cast<float>(yfov > 1e-4 && yfov < 3.14 ? yfov : 0.7854);
+    const double aspect = as_num(member(*pj, "aspectRatio"), 0.0);
+    camera_aspect_[index] = aspect > 0.0 ? aspect : 0.0;
+    cam.fov_x = aspect > 0.0 ? static_cast<float>(2.0 * std::atan(std::tan(cam.fov_y * 0.5) * aspect)) : cam.fov_y;
+    const double znear = as_num(member(*pj, "znear"), 0.1);
+    cam.near_clip = static_cast<float>(znear > 0.0 && znear < 1e30 ? znear : 0.1);
+    // No zfar is an infinite projection: a far plane well beyond the near one.
+    const double zfar = as_num(member(*pj, "zfar"), std::max(1000.0, cam.near_clip * 1e6));
+    cam.far_clip = static_cast<float>(zfar > cam.near_clip && zfar < 1e30 ? zfar : std::max(1000.0, cam.near_clip * 1e6));
+  } else if (const Json* oj = member(c, "orthographic")) {
+    warning("gltf.orthographic", "/cameras/" + std::to_string(index),
+            "orthographic camera read as a perspective one (asekit cameras are perspective)");
+    cam.near_clip = static_cast<float>(as_num(member(*oj, "znear"), 0.1));
+    cam.far_clip = static_cast<float>(as_num(member(*oj, "zfar"), 1000.0));
+  } else {
+    error("gltf.camera", "/cameras/" + std::to_string(index), "neither perspective nor orthographic; defaults used");
+  }
+  return cam;
+}
+
+Light Importer::read_light(const Json& l, std::size_t index) {
+  Light out;
+  const std::string type = str(member(l, "type"));
+  if (type == "directional") out.type = LightType::kDirectional;
+  else if (type == "spot") out.type = LightType::kSpot;
+  else if (type != "point")
+    warning("gltf.light", "/extensions/KHR_lights_punctual/lights/" + std::to_string(index), "unknown type; point used");
+  float v[3];
+  if (num_array(member(l, "color"), 3, v)) out.color = Vec3(v[0], v[1], v[2]);
+  out.intensity = static_cast<float>(as_num(member(l, "intensity"), 1.0));
+  if (const Json* sp = member(l, "spot")) {
+    out.hotspot = static_cast<float>(2.0 * as_num(member(*sp, "innerConeAngle"), 0.0));
+    out.falloff = static_cast<float>(2.0 * as_num(member(*sp, "outerConeAngle"), glm::quarter_pi<double>()));
+  } else if (out.type == LightType::kSpot) {
+    out.hotspot = 0.f;
+    out.falloff = glm::half_pi<float>();
+  }
+  if (const Json* ex = member(l, "extras"))
+    if (const Json* en = member(*ex, "enabled"); en && en->is_boolean()) out.enabled = en->get<bool>();
+  return out;
+}
+
+std::int32_t Importer::view_node(std::size_t g, const Mat4& view_fix) {
+  if (role_[g] == Kind::kCamera || role_[g] == Kind::kLight) return scene_of_[static_cast<std::size_t>(gparent_[g])];
+  if (scene_of_[g] == kNone) return kNone;
+  Node child;
+  child.name = scene_.nodes[static_cast<std::size_t>(scene_of_[g])].name + ".view";
+  child.parent = scene_of_[g];
+  child.local = view_fix;
+  scene_.nodes.push_back(std::move(child));
+  explicit_kind_.push_back(false);
+  return static_cast<std::int32_t>(scene_.nodes.size()) - 1;
+}
+
 void Importer::import_cameras_lights() {
   const Json& nodes = array("nodes");
   const Json& cams = array("cameras");
@@ -355,30 +414,8 @@ void Importer::import_cameras_lights() {
       if (!as_uint(cj, ci) || ci >= cams.size()) {
         error("gltf.index", path + "/camera", "not a camera index; ignored");
       } else {
-        const Json& c = cams[static_cast<std::size_t>(ci)];
-        Camera cam;
-        const std::string type = str(member(c, "type"));
-        if (const Json* pj = member(c, "perspective"); pj && type != "orthographic") {
-          const double yfov = as_num(member(*pj, "yfov"), 0.7854);
-          cam.fov_y = static_cast<float>(yfov > 1e-4 && yfov < 3.14 ? yfov : 0.7854);
-          const double aspect = as_num(member(*pj, "aspectRatio"), 0.0);
-          camera_aspect_[static_cast<std::size_t>(ci)] = aspect > 0.0 ? aspect : 0.0;
-          cam.fov_x = aspect > 0.0 ? static_cast<float>(2.0 * std::atan(std::tan(cam.fov_y * 0.5) * aspect)) : cam.fov_y;
-          const double znear = as_num(member(*pj, "znear"), 0.1);
-          cam.near_clip = static_cast<float>(znear > 0.0 && znear < 1e30 ? znear : 0.1);
-          // No zfar is an infinite projection: a far plane well beyond the near one.
-          const double zfar = as_num(member(*pj, "zfar"), std::max(1000.0, cam.near_clip * 1e6));
-          cam.far_clip = static_cast<float>(zfar > cam.near_clip && zfar < 1e30 ? zfar : std::max(1000.0, cam.near_clip * 1e6));
-        } else if (const Json* oj = member(c, "orthographic")) {
-          warning("gltf.orthographic", "/cameras/" + std::to_string(ci),
-                  "orthographic camera read as a perspective one (asekit cameras are perspective)");
-          cam.near_clip = static_cast<float>(as_num(member(*oj, "znear"), 0.1));
-          cam.far_clip = static_cast<float>(as_num(member(*oj, "zfar"), 1000.0));
-        } else {
-          error("gltf.camera", "/cameras/" + std::to_string(ci), "neither perspective nor orthographic; defaults used");
-        }
         camera = static_cast<std::int32_t>(scene_.cameras.size());
-        scene_.cameras.push_back(cam);
+        scene_.cameras.push_back(read_camera(cams[static_cast<std::size_t>(ci)], static_cast<std::size_t>(ci)));
       }
     }
     if (const Json* ext = member(n, "extensions"))
@@ -386,44 +423,13 @@ void Importer::import_cameras_lights() {
         if (!lights || !as_uint(member(*lp, "light"), li) || li >= lights->size()) {
           error("gltf.index", path + "/extensions/KHR_lights_punctual/light", "not a light index; ignored");
         } else {
-          const Json& l = (*lights)[static_cast<std::size_t>(li)];
-          Light out;
-          const std::string type = str(member(l, "type"));
-          if (type == "directional") out.type = LightType::kDirectional;
-          else if (type == "spot") out.type = LightType::kSpot;
-          else if (type != "point")
-            warning("gltf.light", "/extensions/KHR_lights_punctual/lights/" + std::to_string(li), "unknown type; point used");
-          float v[3];
-          if (num_array(member(l, "color"), 3, v)) out.color = Vec3(v[0], v[1], v[2]);
-          out.intensity = static_cast<float>(as_num(member(l, "intensity"), 1.0));
-          if (const Json* sp = member(l, "spot")) {
-            out.hotspot = static_cast<float>(2.0 * as_num(member(*sp, "innerConeAngle"), 0.0));
-            out.falloff = static_cast<float>(2.0 * as_num(member(*sp, "outerConeAngle"), glm::quarter_pi<double>()));
-          } else if (out.type == LightType::kSpot) {
-            out.hotspot = 0.f;
-            out.falloff = glm::half_pi<float>();
-          }
-          if (const Json* ex = member(l, "extras"))
-            if (const Json* en = member(*ex, "enabled"); en && en->is_boolean()) out.enabled = en->get<bool>();
           light = static_cast<std::int32_t>(scene_.lights.size());
-          scene_.lights.push_back(out);
+          scene_.lights.push_back(read_light((*lights)[static_cast<std::size_t>(li)], static_cast<std::size_t>(li)));
         }
       }
     if (camera == kNone && light == kNone) continue;
-    std::int32_t target;
-    if (role_[g] == Kind::kCamera || role_[g] == Kind::kLight) {
-      target = scene_of_[static_cast<std::size_t>(gparent_[g])];
-    } else if (scene_of_[g] == kNone) {
-      continue;
-    } else {
-      Node child;
-      child.name = scene_.nodes[static_cast<std::size_t>(scene_of_[g])].name + ".view";
-      child.parent = scene_of_[g];
-      child.local = view_fix;
-      target = static_cast<std::int32_t>(scene_.nodes.size());
-      scene_.nodes.push_back(std::move(child));
-      explicit_kind_.push_back(false);
-    }
+    const std::int32_t target = view_node(g, view_fix);
+    if (target == kNone) continue;
     Node& node = scene_.nodes[static_cast<std::size_t>(target)];
     if (camera != kNone) node.camera = camera, camera_nodes_[static_cast<std::size_t>(ci)].push_back(target);
     if (light != kNone) node.light = light, light_nodes_[static_cast<std::size_t>(li)].push_back(target);
