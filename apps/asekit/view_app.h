@@ -111,6 +111,9 @@ class Viewer {
   void free_thumbnails();
   // Information (opened, picked, saved): the status bar, and stdout as "asekit view: ...".
   void status(std::string message);
+  // After "Save as" the character's new file is the viewer's file: the title,
+  // reload (R) and the recent-files list follow it.
+  void follow_character_path();
   // A problem: the status bar, the Diagnostics panel, and stderr in the form of
   // every command (docs/cli.md "Messages"): `PATH: error: MESSAGE [CODE]`, or
   // `asekit: warning: MESSAGE` when no file is at fault (a missing font).

@@ -124,6 +124,13 @@ void Viewer::new_character() {
   open(out.string());
 }
 
+void Viewer::follow_character_path() {
+  if (!character_ || character_->path() == path_) return;
+  path_ = character_->path();
+  file_watch_.take(path_);
+  remember_recent(path_);
+}
+
 void Viewer::update_title() {
   if (!ctx_) return;
   std::string t = "asekit view";

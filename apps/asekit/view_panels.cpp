@@ -114,6 +114,7 @@ void Viewer::draw_ui() {
   if (character_) {
     note(character_->take_message());
   }
+  follow_character_path();
   update_title();
   ui_curves();
   ui_loop_match();

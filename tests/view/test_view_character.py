@@ -452,7 +452,8 @@ if win:
         wait_state(lambda s: s["character"]["save_as_field"] == "renamed.character.json", "save as: typed the path")
         click_widget(win, "saveas.save", "save as: the Save button")
         wait_state(lambda s: s["character"]["path"] == "renamed.character.json" and not s["character"]["dirty"] and
-                   not s["title"].endswith("*"), "save as: the tool's path names the new file, no unsaved edits")
+                   s["title"] == "asekit view - renamed.character.json",
+                   "save as: the tool's path and the window title name the new file, no unsaved edits")
     xdo("mousemove", "--window", win, "640", "300")
     keys("ctrl+q")
 finish(proc, "save as")
