@@ -189,6 +189,16 @@ TEST(GltfReader, BadContainersAndJson) {
     EXPECT_EQ(d.entries()[0].line, 2u);  // positioned at the bad byte
   }
   {
+    // A number too large for a double (found by fuzz_gltf: out_of_range escaped
+    // and terminated the process): an error at the number, not a crash.
+    Diagnostics d;
+    Reader r(d);
+    EXPECT_FALSE(r.read_json("{\n  \"asset\": 25552555E5425552555E54}"));
+    ASSERT_TRUE(has_code(d, "gltf.json"));
+    EXPECT_EQ(d.entries()[0].line, 2u);
+    EXPECT_EQ(d.entries()[0].column, 12u);
+  }
+  {
     Diagnostics d;
     Reader r(d);
     std::string glb = assemble_glb("{}", "");
