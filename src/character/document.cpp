@@ -6,6 +6,7 @@
 #include <set>
 
 #include "asekit/character/character.h"
+#include "asekit/core/text.h"
 #include "json_positions.h"
 
 namespace asekit::character {
@@ -324,9 +325,7 @@ bool parse_character(std::string_view bytes, Character& out, Diagnostics& diags)
   } catch (const Json::exception& e) {
     // Number overflow: nlohmann gives no position, but names the token.
     const std::string msg = e.what();
-    const std::size_t q = msg.find('\'');
-    const std::size_t q2 = q == std::string::npos ? q : msg.find('\'', q + 1);
-    const std::size_t at = q2 == std::string::npos ? std::string::npos : bytes.find(msg.substr(q + 1, q2 - q - 1));
+    const std::size_t at = quoted_token_offset(msg, bytes);
     diags.error("character.json", at == std::string::npos ? SourceLoc{1, 1} : lines.at(at), "not valid JSON: " + msg);
     return false;
   }

@@ -188,4 +188,11 @@ std::string percent_encode_uri(std::string_view name) {
   return out;
 }
 
+std::size_t quoted_token_offset(std::string_view message, std::string_view text) {
+  const std::size_t q = message.find('\'');
+  const std::size_t q2 = q == std::string_view::npos ? q : message.find('\'', q + 1);
+  if (q2 == std::string_view::npos || q2 == q + 1) return std::string_view::npos;
+  return text.find(message.substr(q + 1, q2 - q - 1));
+}
+
 }  // namespace asekit

@@ -247,9 +247,7 @@ bool Reader::parse_json(std::string_view text, std::int64_t base) {
     // A number too large for a double (out_of_range 406): no position from
     // nlohmann, but it names the token, which is looked up in the text.
     const std::string what = e.what();
-    const std::size_t q = what.find('\'');
-    const std::size_t q2 = q == std::string::npos ? q : what.find('\'', q + 1);
-    std::size_t pos = q2 == std::string::npos ? std::string_view::npos : text.find(what.substr(q + 1, q2 - q - 1));
+    std::size_t pos = quoted_token_offset(what, text);
     if (pos == std::string_view::npos) pos = 0;
     if (doc_.glb) diags_.report_at_byte(Severity::kError, "gltf.json", base + static_cast<std::int64_t>(pos), what);
     else diags_.error("gltf.json", line_column(text, pos), what);

@@ -56,6 +56,15 @@ TEST(Text, OddByteAndLoneSurrogateAreFlagged) {
 
 // The one ASCII case-insensitive comparison (format keywords, X template names,
 // URI schemes, "none" texture paths): only 'A'..'Z' fold, whatever the locale.
+TEST(Text, QuotedTokenIsFoundInTheText) {
+  const std::string_view text = "{\"a\": 1, \"b\": 9E999}";
+  EXPECT_EQ(quoted_token_offset("number overflow parsing '9E999'", text), 14u);  // counted by hand: after '{"a": 1, "b": '
+  EXPECT_EQ(quoted_token_offset("no quotes here", text), std::string_view::npos);
+  EXPECT_EQ(quoted_token_offset("empty '' token", text), std::string_view::npos);
+  EXPECT_EQ(quoted_token_offset("only 'one quote", text), std::string_view::npos);
+  EXPECT_EQ(quoted_token_offset("'7E7' is not there", text), std::string_view::npos);
+}
+
 TEST(Text, AsciiCaseFoldsLettersOnly) {
   static_assert(iequals_ascii("Template", "tEMPLATE"));
   static_assert(!iequals_ascii("template", "templates"));

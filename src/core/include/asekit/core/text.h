@@ -51,6 +51,11 @@ std::size_t utf8_sequence_length(std::string_view s, std::size_t i);
 bool is_valid_utf8(std::string_view s);
 bool is_ascii(std::string_view s);
 
+// Where the first 'quoted' token of `message` occurs in `text` (npos: no quotes,
+// or not found). For parser messages that name a token but give no position,
+// e.g. nlohmann's "number overflow parsing '1E999'".
+std::size_t quoted_token_offset(std::string_view message, std::string_view text);
+
 // Appends code point `c` as UTF-8.
 void append_utf8(std::string& out, char32_t c);
 
