@@ -263,10 +263,44 @@ void ClipSet::apply_root_motion(std::size_t clip, std::span<NodeTransform> pose)
   Quat r = x.rotation, sa = x.scale_axis;
   if (convert) tr = convert->point(tr), r = convert->rotation(r), s = convert->scale(s), sa = convert->rotation(sa);
   if (detail::has_scale_axis(sa)) {
-    const detail::SrRows rows = detail::stretched_rows(r, stretch ? *stretch : detail::stretch_matrix(s, sa));
-    detail::compose_rows_world(rows, tr, parent, local, world);
+    detail::compose_cols_world(detail::stretched_cols(r, stretch ? *stretch : detail::stretch_matrix(s, sa)), tr, parent,
+                               local, world);
   } else {
     detail::compose_srt_world(tr, r, s, parent, local, world);
+  }
+}
+
+// sample_pose's composing pass over `out` as sample_plans left it: ComposeJob's
+// arithmetic, with the stretch and scale the bindings made once for the fixed
+// components (the worlds of untracked nodes without a tracked ancestor too).
+static void compose_sampled(const Scene& model, const PoseBindings& pb, std::span<const TransformParts> rest,
+                            std::span<NodeTransform> out, std::span<Mat4> locals, std::span<Mat4> worlds) {
+  const detail::AxesMap* convert = detail::axes_map(model.axes);
+  const PoseBindings::TrackPlan* plans = pb.plans().data();
+  for (const PoseBindings::Step& step : pb.steps()) {
+    const std::int32_t i = step.node;
+    const Mat4* parent = step.parent >= 0 && step.parent != i ? &worlds[step.parent] : nullptr;
+    if (step.plan < 0) {
+      const TransformParts& r = rest[i];
+      out[i] = NodeTransform{r.position, r.rotation, r.scale, r.scale_axis, false};
+      locals[i] = model.nodes[i].local;
+      if (step.fixed_world >= 0) {
+        worlds[i] = pb.fixed_worlds()[step.fixed_world];
+      } else {
+        detail::set_world(parent, locals[i], step.affine_local, worlds[i]);
+      }
+      continue;
+    }
+    const PoseBindings::TrackPlan& plan = plans[step.plan];
+    const NodeTransform& x = out[i];
+    if (!plan.simple) {
+      compose_node(x, plan.fixed_stretch ? &plan.stretch : nullptr, convert, parent, locals[i], worlds[i]);
+      continue;
+    }
+    const Vec3 p = convert ? convert->point(x.translation) : x.translation;
+    const Quat r = convert ? convert->rotation(x.rotation) : x.rotation;
+    detail::compose_cols_world(plan.fixed_stretch ? detail::stretched_cols(r, plan.stretch) : detail::sr_cols(r, plan.scene_scale),
+                               p, parent, locals[i], worlds[i]);
   }
 }
 
@@ -300,6 +334,14 @@ bool ClipSet::sample_compose(std::size_t clip, double clip_time_s, const NodeTra
   const PoseBindings& pb = b.bindings;
   // BlendJob's weights for {under, 1 − weight}, {this clip, weight}.
   const float w_under = detail::usable(1.f - weight), w_clip = detail::usable(weight);
+  if (!under) {
+    if (b.clip)
+      detail::sample_plans(pb, *b.clip, t, hints, out.data(), in_place_root, [&](const Vec3& p) {
+        return in_place_translation(*model_, root_bind_, p, b.root_start_max);
+      });
+    compose_sampled(*model_, pb, model_rest_, out, locals, worlds);
+    return true;
+  }
   // The bindings' steps follow order() (both come from the model's Scene::order).
   for (const PoseBindings::Step& step : pb.steps_) {
     const std::int32_t i = step.node;

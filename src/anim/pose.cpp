@@ -12,7 +12,7 @@ namespace {
 using Source = PoseBindings::Source;
 using detail::axes_map;
 using detail::AxesMap;
-using detail::compose_rows_world;
+using detail::compose_cols_world;
 using detail::compose_srt_world;
 using detail::compose_world;
 using detail::is_affine;
@@ -141,6 +141,8 @@ PoseBindings PoseBindings::build_impl(const Scene& scene, const Clip* clip, std:
         const Quat sa = convert ? convert->rotation(plan.fixed_scale_axis) : plan.fixed_scale_axis;
         plan.fixed_stretch = detail::has_scale_axis(sa);
         if (plan.fixed_stretch) plan.stretch = detail::stretch_matrix(s, sa);
+        plan.scene_scale = s;
+        plan.simple = plan.position != Source::kGeneral && plan.rotation != Source::kGeneral;
       }
       step.plan = static_cast<std::int32_t>(b.plans_.size());
       step.affine_local = !self_parent;  // S·R·T; axis conversion keeps the last column
@@ -204,8 +206,8 @@ bool PoseJob::Run() const {
       locals[i] = compose_local(p, r, s, sa);
       set_world(parent, locals[i], false, worlds[i]);
     } else if (detail::has_scale_axis(sa)) {
-      const detail::SrRows a = detail::stretched_rows(r, plan.fixed_stretch ? plan.stretch : detail::stretch_matrix(s, sa));
-      compose_rows_world(a, p, parent, locals[i], worlds[i]);
+      const detail::Cols a = detail::stretched_cols(r, plan.fixed_stretch ? plan.stretch : detail::stretch_matrix(s, sa));
+      compose_cols_world(a, p, parent, locals[i], worlds[i]);
     } else if (!step.affine_local) {  // its own parent (bad input): the product needs a temporary
       locals[i] = detail::compose_srt(p, r, s);
       set_world(parent, locals[i], false, worlds[i]);
@@ -227,21 +229,14 @@ bool LocalPoseJob::Validate() const {
 
 bool LocalPoseJob::Run() const {
   if (!Validate()) return false;
-  const auto t = static_cast<float>(time_s);
-  std::uint32_t* hints = cache.empty() ? nullptr : cache.data();
-  const PoseBindings::TrackPlan* plans = bindings->plans_.data();
   for (const PoseBindings::Step& step : bindings->steps_) {
-    NodeTransform& out = output[step.node];
-    if (step.plan < 0) {
-      const TransformParts& r = rest[step.node];
-      out = NodeTransform{r.position, r.rotation, r.scale, r.scale_axis, false};
-      continue;
-    }
-    const PoseBindings::TrackPlan& plan = plans[step.plan];
-    const NodeTracks& nt = clip->tracks[plan.track];
-    std::uint32_t* h = hints ? hints + 4 * static_cast<std::size_t>(plan.track) : nullptr;
-    out = detail::sample_parts(plan, nt, t, h);
+    if (step.plan >= 0) continue;
+    const TransformParts& r = rest[step.node];
+    output[step.node] = NodeTransform{r.position, r.rotation, r.scale, r.scale_axis, false};
   }
+  if (!bindings->plans_.empty())
+    detail::sample_plans(*bindings, *clip, static_cast<float>(time_s), cache.empty() ? nullptr : cache.data(),
+                         output.data(), -1, [](const Vec3& p) { return p; });
   return true;
 }
 
@@ -272,7 +267,7 @@ bool ComposeJob::Run() const {
     Quat r = x.rotation, sa = x.scale_axis;
     if (convert) tr = convert->point(tr), r = convert->rotation(r), s = convert->scale(s), sa = convert->rotation(sa);
     if (detail::has_scale_axis(sa)) {
-      compose_rows_world(detail::stretched_rows(r, detail::stretch_matrix(s, sa)), tr, parent, locals[i], worlds[i]);
+      compose_cols_world(detail::stretched_cols(r, detail::stretch_matrix(s, sa)), tr, parent, locals[i], worlds[i]);
     } else {
       compose_srt_world(tr, r, s, parent, locals[i], worlds[i]);
     }

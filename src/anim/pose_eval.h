@@ -7,14 +7,11 @@
 #include <cstdint>
 #include <type_traits>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include "asekit/anim/pose.h"
 #include "asekit/anim/sampling.h"
 #include "asekit/core/axes.h"
 #include "asekit/core/math.h"
+#include "lanes.h"
 #include "track_eval.h"
 
 namespace asekit::anim::detail {
@@ -23,11 +20,13 @@ using Source = PoseBindings::Source;
 
 // world = parent * local when local's last row-vector column is (0,0,0,1): the
 // same sums in the same order as glm's 4x4 product, without the terms that
-// multiply those zeros.
+// multiply those zeros, a column at a time.
 // `out` must not alias `parent` or `local`.
 [[gnu::always_inline]] inline void mul_affine(const Mat4& parent, const Mat4& local, Mat4& out) {
-  for (int j = 0; j < 3; ++j) out[j] = parent[0] * local[j][0] + parent[1] * local[j][1] + parent[2] * local[j][2];
-  out[3] = parent[0] * local[3][0] + parent[1] * local[3][1] + parent[2] * local[3][2] + parent[3];
+  const F4 q0 = column(parent, 0), q1 = column(parent, 1), q2 = column(parent, 2);
+  for (int j = 0; j < 3; ++j)
+    set_column(out, j, q0 * splat(local[j][0]) + q1 * splat(local[j][1]) + q2 * splat(local[j][2]));
+  set_column(out, 3, q0 * splat(local[3][0]) + q1 * splat(local[3][1]) + q2 * splat(local[3][2]) + column(parent, 3));
 }
 
 [[gnu::always_inline]] inline void compose_world(const Mat4& parent, const Mat4& local, bool affine_local,
@@ -50,53 +49,60 @@ using Source = PoseBindings::Source;
   }
 }
 
-// locals[i] = the affine local with upper 3x3 `a` (a.m[j] = glm column j =
-// Max row j) and translation p, and worlds[i] = parent * locals[i] (the same
-// sums as mul_affine), from the entries while they are in registers: storing
-// a matrix and reading it back as vectors stalls on store forwarding. A null
-// parent makes the world the local.
-[[gnu::always_inline]] inline void compose_rows_world(const SrRows& a, const Vec3& p, const Mat4* parent,
+// The upper 3x3 of an affine local: glm column j (= Max row j) in lanes 0–2 of
+// c[j], lane 3 zero.
+struct Cols {
+  F4 c[3];
+};
+
+[[gnu::always_inline]] inline Cols sr_cols(const Quat& r, const Vec3& s) {
+  const SrRows a = sr_rows(r, s);
+  Cols out;
+  for (int j = 0; j < 3; ++j) out.c[j] = F4{a.m[j][0], a.m[j][1], a.m[j][2], 0.f};
+  return out;
+}
+
+// locals[i] = the affine local with upper 3x3 `a` and translation p, and
+// worlds[i] = parent * locals[i] (the same sums as mul_affine), from the
+// columns while they are in registers: storing a matrix and reading it back as
+// vectors stalls on store forwarding. A null parent makes the world the local.
+[[gnu::always_inline]] inline void compose_cols_world(const Cols& a, const Vec3& p, const Mat4* parent,
                                                       Mat4& local, Mat4& world) {
-  for (int j = 0; j < 3; ++j) {
-    for (int k = 0; k < 3; ++k) local[j][k] = a.m[j][k];
-    local[j][3] = 0.f;
-  }
-  local[3] = Vec4(p, 1.f);
+  const F4 t{p.x, p.y, p.z, 1.f};
+  for (int j = 0; j < 3; ++j) set_column(local, j, xyz0(a.c[j]));
+  set_column(local, 3, t);
   if (!parent) {
-    world = local;
+    for (int j = 0; j < 3; ++j) set_column(world, j, xyz0(a.c[j]));
+    set_column(world, 3, t);
     return;
   }
-  const Mat4& q = *parent;
-  for (int j = 0; j < 3; ++j) world[j] = q[0] * a.m[j][0] + q[1] * a.m[j][1] + q[2] * a.m[j][2];
-  world[3] = q[0] * p.x + q[1] * p.y + q[2] * p.z + q[3];
+  const F4 q0 = column(*parent, 0), q1 = column(*parent, 1), q2 = column(*parent, 2);
+  for (int j = 0; j < 3; ++j)
+    set_column(world, j, q0 * splat(a.c[j][0]) + q1 * splat(a.c[j][1]) + q2 * splat(a.c[j][2]));
+  set_column(world, 3, q0 * splat(p.x) + q1 * splat(p.y) + q2 * splat(p.z) + column(*parent, 3));
 }
 
-// compose_srt(p, r, s) as compose_rows_world.
+// compose_srt(p, r, s) as compose_cols_world.
 [[gnu::always_inline]] inline void compose_srt_world(const Vec3& p, const Quat& r, const Vec3& s, const Mat4* parent,
                                                      Mat4& local, Mat4& world) {
-  compose_rows_world(sr_rows(r, s), p, parent, local, world);
+  compose_cols_world(sr_cols(r, s), p, parent, local, world);
 }
 
-// glm's mat3 * mat3 with the same products and sums per entry, in the same order
-// (column j = a[0]·b[j][0] + a[1]·b[j][1] + a[2]·b[j][2]), so the same bits; with
-// SSE2 (the x86-64 baseline) a column at a time.
-[[gnu::always_inline]] inline glm::mat3 mul3(const glm::mat3& a, const glm::mat3& b) {
-#if defined(__SSE2__)
-  const __m128 a0 = _mm_setr_ps(a[0][0], a[0][1], a[0][2], 0.f);
-  const __m128 a1 = _mm_setr_ps(a[1][0], a[1][1], a[1][2], 0.f);
-  const __m128 a2 = _mm_setr_ps(a[2][0], a[2][1], a[2][2], 0.f);
-  glm::mat3 r;
-  for (int j = 0; j < 3; ++j) {
-    const __m128 c = _mm_add_ps(_mm_add_ps(_mm_mul_ps(a0, _mm_set1_ps(b[j][0])), _mm_mul_ps(a1, _mm_set1_ps(b[j][1]))),
-                                _mm_mul_ps(a2, _mm_set1_ps(b[j][2])));
-    alignas(16) float f[4];
-    _mm_store_ps(f, c);
-    r[j] = glm::vec3(f[0], f[1], f[2]);
-  }
+// The columns of glm's mat3 * mat3 with the same products and sums per entry,
+// in the same order (column j = a[0]·b[j][0] + a[1]·b[j][1] + a[2]·b[j][2]), so
+// the same bits.
+[[gnu::always_inline]] inline Cols mul3_cols(const glm::mat3& a, const glm::mat3& b) {
+  const F4 a0{a[0][0], a[0][1], a[0][2], 0.f}, a1{a[1][0], a[1][1], a[1][2], 0.f}, a2{a[2][0], a[2][1], a[2][2], 0.f};
+  Cols r;
+  for (int j = 0; j < 3; ++j) r.c[j] = a0 * splat(b[j][0]) + a1 * splat(b[j][1]) + a2 * splat(b[j][2]);
   return r;
-#else
-  return a * b;
-#endif
+}
+
+inline glm::mat3 mul3(const glm::mat3& a, const glm::mat3& b) {
+  const Cols c = mul3_cols(a, b);
+  glm::mat3 r;
+  for (int j = 0; j < 3; ++j) r[j] = glm::vec3(c.c[j][0], c.c[j][1], c.c[j][2]);
+  return r;
 }
 
 // compose_local's stretch S = Rs⁻¹·diag(s)·Rs (asekit/scene/animation.h) with the
@@ -109,12 +115,8 @@ inline glm::mat3 stretch_matrix(const Vec3& scale, const Quat& scale_axis) {
 }
 
 // The upper 3x3 of compose_local(p, r, s, sa) from stretch_matrix(s, sa).
-[[gnu::always_inline]] inline SrRows stretched_rows(const Quat& r, const glm::mat3& stretch) {
-  const glm::mat3 m = mul3(glm::mat3_cast(glm::conjugate(r)), stretch);
-  SrRows a;
-  for (int j = 0; j < 3; ++j)
-    for (int k = 0; k < 3; ++k) a.m[j][k] = m[j][k];
-  return a;
+[[gnu::always_inline]] inline Cols stretched_cols(const Quat& r, const glm::mat3& stretch) {
+  return mul3_cols(glm::mat3_cast(glm::conjugate(r)), stretch);
 }
 
 inline bool is_affine(const Mat4& m) { return m[0][3] == 0.f && m[1][3] == 0.f && m[2][3] == 0.f && m[3][3] == 1.f; }
@@ -205,6 +207,38 @@ template <class Track>
                                                    : evaluate(plan.scale_axis, nt.scale_axis, t, h ? h + 3 : nullptr);
   x.animated = true;
   return x;
+}
+
+// LocalPoseJob's sampling of each tracked node (a step with a plan) into
+// out[node], the rotations' slerps four at a time (SlerpBatch); the node `root`
+// (−1: none) has its translation replaced by adjust(translation) (the in-place
+// root). Untracked nodes are left as they are.
+template <class Adjust>
+inline void sample_plans(const PoseBindings& pb, const Clip& clip, float t, std::uint32_t* hints, NodeTransform* out,
+                         std::int32_t root, const Adjust& adjust) {
+  SlerpBatch batch;
+  const PoseBindings::TrackPlan* plans = pb.plans().data();
+  for (const PoseBindings::Step& step : pb.steps()) {
+    if (step.plan < 0) continue;
+    const PoseBindings::TrackPlan& plan = plans[step.plan];
+    const NodeTracks& nt = clip.tracks[plan.track];
+    std::uint32_t* h = hints ? hints + 4 * static_cast<std::size_t>(plan.track) : nullptr;
+    NodeTransform& o = out[step.node];
+    if (plan.simple) {
+      o.translation = plan.position == Source::kFixed ? plan.fixed_position : interpolate(nt.position, t, h);
+      if (plan.rotation == Source::kFixed) {
+        o.rotation = plan.fixed_rotation;
+      } else {
+        interpolate_into(nt.rotation, t, h ? h + 1 : nullptr, &o.rotation, batch);
+      }
+      o.scale = plan.fixed_scale, o.scale_axis = plan.fixed_scale_axis;
+      o.animated = true;
+    } else {
+      o = sample_parts(plan, nt, t, h);
+    }
+    if (step.node == root) o.translation = adjust(o.translation);
+  }
+  batch.flush();
 }
 
 }  // namespace asekit::anim::detail

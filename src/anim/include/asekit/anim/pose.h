@@ -75,6 +75,11 @@ class PoseBindings {
     // matrix (compose_local's Rs⁻¹·diag(s)·Rs, in the scene's axes), made once.
     bool fixed_stretch = false;
     glm::mat3 stretch{1.f};
+    // Scale and scale axis fixed, position and rotation each fixed or
+    // interpolated (sampled / linear): the pose jobs' short path. scene_scale is
+    // fixed_scale in the scene's axes.
+    bool simple = false;
+    Vec3 scene_scale{1.f};
   };
   // One node in evaluation order.
   struct Step {
@@ -85,7 +90,10 @@ class PoseBindings {
     // The local's last column (row-vector sense) is (0,0,0,1) and the node is
     // not its own parent: the world may be written in place by a 3x4 product.
     bool affine_local = false;
-  };
+  };  std::span<const Step> steps() const { return steps_; }
+  std::span<const TrackPlan> plans() const { return plans_; }
+  std::span<const Mat4> fixed_worlds() const { return fixed_worlds_; }
+
 
  private:
   friend struct PoseJob;
