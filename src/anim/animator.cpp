@@ -134,8 +134,8 @@ void Animator::evaluate() {
   if (base_.clip >= 0 && target_.clip >= 0 && !layered) {
     // A crossfade: the target sampled, blended over the source and composed in one pass,
     // the same results as below.
-    sample(base_, pose_);
-    set_->sample_pose_over(pose_, transition_weight(), static_cast<std::size_t>(target_.clip), target_.time_s, pose_,
+    sample(base_, scratch_);
+    set_->sample_pose_over(scratch_, transition_weight(), static_cast<std::size_t>(target_.clip), target_.time_s, pose_,
                            locals_, worlds_, target_.cache);
     return;
   }

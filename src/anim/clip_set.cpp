@@ -270,6 +270,24 @@ void ClipSet::apply_root_motion(std::size_t clip, std::span<NodeTransform> pose)
   }
 }
 
+// compose_node for a node whose scale and scale axis are its plan's fixed ones
+// (scale_parts_fixed), with the stretch or scene-axes scale the bindings made
+// from them: the same bits, fewer operations.
+static bool scale_parts_fixed(const PoseBindings::TrackPlan& plan, const NodeTransform& x) {
+  using Source = PoseBindings::Source;
+  return plan.scale == Source::kFixed && plan.scale_axis == Source::kFixed && x.scale == plan.fixed_scale &&
+         x.scale_axis == plan.fixed_scale_axis;
+}
+
+[[gnu::always_inline]] static inline void compose_planned(const NodeTransform& x, const PoseBindings::TrackPlan& plan,
+                                                          const detail::AxesMap* convert, const Mat4* parent,
+                                                          Mat4& local, Mat4& world) {
+  const Vec3 p = convert ? convert->point(x.translation) : x.translation;
+  const Quat r = convert ? convert->rotation(x.rotation) : x.rotation;
+  detail::compose_cols_world(plan.fixed_stretch ? detail::stretched_cols(r, plan.stretch) : detail::sr_cols(r, plan.scene_scale),
+                             p, parent, local, world);
+}
+
 // sample_pose's composing pass over `out` as sample_plans left it: ComposeJob's
 // arithmetic, with the stretch and scale the bindings made once for the fixed
 // components (the worlds of untracked nodes without a tracked ancestor too).
@@ -292,15 +310,11 @@ static void compose_sampled(const Scene& model, const PoseBindings& pb, std::spa
       continue;
     }
     const PoseBindings::TrackPlan& plan = plans[step.plan];
-    const NodeTransform& x = out[i];
-    if (!plan.simple) {
-      compose_node(x, plan.fixed_stretch ? &plan.stretch : nullptr, convert, parent, locals[i], worlds[i]);
-      continue;
+    if (plan.simple || scale_parts_fixed(plan, out[i])) {
+      compose_planned(out[i], plan, convert, parent, locals[i], worlds[i]);
+    } else {
+      compose_node(out[i], plan.fixed_stretch ? &plan.stretch : nullptr, convert, parent, locals[i], worlds[i]);
     }
-    const Vec3 p = convert ? convert->point(x.translation) : x.translation;
-    const Quat r = convert ? convert->rotation(x.rotation) : x.rotation;
-    detail::compose_cols_world(plan.fixed_stretch ? detail::stretched_cols(r, plan.stretch) : detail::sr_cols(r, plan.scene_scale),
-                               p, parent, locals[i], worlds[i]);
   }
 }
 
@@ -334,11 +348,14 @@ bool ClipSet::sample_compose(std::size_t clip, double clip_time_s, const NodeTra
   const PoseBindings& pb = b.bindings;
   // BlendJob's weights for {under, 1 − weight}, {this clip, weight}.
   const float w_under = detail::usable(1.f - weight), w_clip = detail::usable(weight);
+  // Unless `out` is `under`, the clip is sampled into `out` first (sample_plans),
+  // then blended and composed node by node.
+  const bool presampled = !under || under + n <= out.data() || out.data() + n <= under;
+  if (presampled && b.clip)
+    detail::sample_plans(pb, *b.clip, t, hints, out.data(), in_place_root, [&](const Vec3& p) {
+      return in_place_translation(*model_, root_bind_, p, b.root_start_max);
+    });
   if (!under) {
-    if (b.clip)
-      detail::sample_plans(pb, *b.clip, t, hints, out.data(), in_place_root, [&](const Vec3& p) {
-        return in_place_translation(*model_, root_bind_, p, b.root_start_max);
-      });
     compose_sampled(*model_, pb, model_rest_, out, locals, worlds);
     return true;
   }
@@ -350,37 +367,33 @@ bool ClipSet::sample_compose(std::size_t clip, double clip_time_s, const NodeTra
     if (step.plan < 0) {
       const TransformParts& r = model_rest_[i];
       const NodeTransform rest{r.position, r.rotation, r.scale, r.scale_axis, false};
-      out[i] = under ? detail::blend2(under[i], rest, w_under, w_clip) : rest;
-      // ComposeJob's arithmetic; a fixed world is that, done once (PoseBindings::build),
-      // and holds unless another pose is blended in.
+      out[i] = detail::blend2(under[i], rest, w_under, w_clip);
+      // ComposeJob's arithmetic (a fixed world need not hold: another pose is blended in).
       if (!out[i].animated) {
         locals[i] = nodes[i].local;
-        if (!under && step.fixed_world >= 0) {
-          worlds[i] = pb.fixed_worlds_[step.fixed_world];
-        } else {
-          detail::set_world(parent, locals[i], step.affine_local, worlds[i]);
-        }
+        detail::set_world(parent, locals[i], step.affine_local, worlds[i]);
         continue;
       }
       compose_node(out[i], nullptr, convert, parent, locals[i], worlds[i]);
       continue;
     }
     const PoseBindings::TrackPlan& plan = pb.plans_[step.plan];
-    const NodeTracks& nt = b.clip->tracks[plan.track];
-    std::uint32_t* h = hints ? hints + 4 * static_cast<std::size_t>(plan.track) : nullptr;
-    NodeTransform x = detail::sample_parts(plan, nt, t, h);
-    if (i == in_place_root) x.translation = in_place_translation(*model_, root_bind_, x.translation, b.root_start_max);
-    if (!under) {
-      out[i] = x;
-      compose_node(x, plan.fixed_stretch ? &plan.stretch : nullptr, convert, parent, locals[i], worlds[i]);
-      continue;
+    if (presampled) {
+      out[i] = detail::blend2(under[i], out[i], w_under, w_clip);
+    } else {
+      const NodeTracks& nt = b.clip->tracks[plan.track];
+      std::uint32_t* h = hints ? hints + 4 * static_cast<std::size_t>(plan.track) : nullptr;
+      NodeTransform x = detail::sample_parts(plan, nt, t, h);
+      if (i == in_place_root) x.translation = in_place_translation(*model_, root_bind_, x.translation, b.root_start_max);
+      out[i] = detail::blend2(under[i], x, w_under, w_clip);
     }
-    out[i] = detail::blend2(under[i], x, w_under, w_clip);
     if (out[i].animated) {
-      // The stretch made once holds while the blend kept the clip's scale and axis.
-      const bool same_stretch = plan.fixed_stretch && out[i].scale == plan.fixed_scale &&
-                                out[i].scale_axis == plan.fixed_scale_axis;
-      compose_node(out[i], same_stretch ? &plan.stretch : nullptr, convert, parent, locals[i], worlds[i]);
+      // What the bindings made once holds while the blend kept the clip's scale and axis.
+      if (scale_parts_fixed(plan, out[i])) {
+        compose_planned(out[i], plan, convert, parent, locals[i], worlds[i]);
+      } else {
+        compose_node(out[i], nullptr, convert, parent, locals[i], worlds[i]);
+      }
     } else {
       locals[i] = nodes[i].local;
       detail::set_world(parent, locals[i], step.affine_local, worlds[i]);

@@ -210,13 +210,11 @@ template <class Track>
 }
 
 // LocalPoseJob's sampling of each tracked node (a step with a plan) into
-// out[node], the rotations' slerps four at a time (SlerpBatch); the node `root`
-// (−1: none) has its translation replaced by adjust(translation) (the in-place
-// root). Untracked nodes are left as they are.
+// out[node]; the node `root` (−1: none) has its translation replaced by
+// adjust(translation) (the in-place root). Untracked nodes are left as they are.
 template <class Adjust>
 inline void sample_plans(const PoseBindings& pb, const Clip& clip, float t, std::uint32_t* hints, NodeTransform* out,
                          std::int32_t root, const Adjust& adjust) {
-  SlerpBatch batch;
   const PoseBindings::TrackPlan* plans = pb.plans().data();
   for (const PoseBindings::Step& step : pb.steps()) {
     if (step.plan < 0) continue;
@@ -226,11 +224,7 @@ inline void sample_plans(const PoseBindings& pb, const Clip& clip, float t, std:
     NodeTransform& o = out[step.node];
     if (plan.simple) {
       o.translation = plan.position == Source::kFixed ? plan.fixed_position : interpolate(nt.position, t, h);
-      if (plan.rotation == Source::kFixed) {
-        o.rotation = plan.fixed_rotation;
-      } else {
-        interpolate_into(nt.rotation, t, h ? h + 1 : nullptr, &o.rotation, batch);
-      }
+      o.rotation = plan.rotation == Source::kFixed ? plan.fixed_rotation : interpolate(nt.rotation, t, h ? h + 1 : nullptr);
       o.scale = plan.fixed_scale, o.scale_axis = plan.fixed_scale_axis;
       o.animated = true;
     } else {
@@ -238,7 +232,6 @@ inline void sample_plans(const PoseBindings& pb, const Clip& clip, float t, std:
     }
     if (step.node == root) o.translation = adjust(o.translation);
   }
-  batch.flush();
 }
 
 }  // namespace asekit::anim::detail

@@ -56,12 +56,13 @@ inline constexpr float kSlerpSeriesMinCos = 0.88f;  // θ ≤ 0.495 rad
 // lanes 0 and 1.
 inline F4 slerp_weights(float u, float x) {
   constexpr int kTerms = 5;
-  constexpr float kA[kTerms] = {1.f / 3, 1.f / 10, 1.f / 21, 1.f / 36, 1.f / 55};
-  constexpr float kB[kTerms] = {1.f / 3, 2.f / 5, 3.f / 7, 4.f / 9, 5.f / 11};
+  constexpr F4 kA[kTerms] = {F4{} + 1.f / 3, F4{} + 1.f / 10, F4{} + 1.f / 21, F4{} + 1.f / 36, F4{} + 1.f / 55};
+  constexpr F4 kB[kTerms] = {F4{} + 1.f / 3, F4{} + 2.f / 5, F4{} + 3.f / 7, F4{} + 4.f / 9, F4{} + 5.f / 11};
+  constexpr F4 kOne = F4{} + 1.f;
   const F4 uu{1.f - u, u, 0.f, 0.f};
   const F4 xm1 = splat(x - 1.f), u2 = uu * uu;
-  F4 r = splat(1.f);
-  for (int i = kTerms - 1; i >= 0; --i) r = splat(1.f) + (splat(kA[i]) * u2 - splat(kB[i])) * xm1 * r;
+  F4 r = kOne;
+  for (int i = kTerms - 1; i >= 0; --i) r = kOne + (kA[i] * u2 - kB[i]) * xm1 * r;
   return uu * r;
 }
 
@@ -80,94 +81,6 @@ inline Quat slerp_shortest(const Quat& a, const Quat& b_in, float u) {
   const float theta = std::acos(d);
   const float s = std::sin(theta);
   return a * (std::sin((1.f - u) * theta) / s) + b * (std::sin(u * theta) / s);
-}
-
-// slerp_shortest for up to four rotations at once, a lane each, with the same
-// operations per lane (the same bits). add() queues one whose u > 0 and
-// flushes every fourth; flush() writes what is queued. Every `out` must stay
-// valid until the flush.
-class SlerpBatch {
- public:
-  void add(const Quat& a, const Quat& b, float u, Quat* out) {
-    a_[n_] = a, b_[n_] = b, u_[n_] = u, out_[n_] = out;
-    if (++n_ == 4) flush();
-  }
-  void flush();
-
- private:
-  Quat a_[4], b_[4];
-  float u_[4] = {};
-  Quat* out_[4] = {};
-  int n_ = 0;
-};
-
-inline F4 lanes_of(const Quat (&q)[4], float Quat::*c) { return F4{q[0].*c, q[1].*c, q[2].*c, q[3].*c}; }
-
-// Lanes where `m` is set take a, the others b.
-inline F4 select(I4 m, F4 a, F4 b) {
-  I4 ia, ib;
-  std::memcpy(&ia, &a, sizeof ia);
-  std::memcpy(&ib, &b, sizeof ib);
-  const I4 r = (m & ia) | (~m & ib);
-  F4 out;
-  std::memcpy(&out, &r, sizeof out);
-  return out;
-}
-
-// The series weight of slerp_weights for each lane's u.
-inline F4 slerp_weight_lanes(F4 u, F4 x) {
-  constexpr int kTerms = 5;
-  constexpr float kA[kTerms] = {1.f / 3, 1.f / 10, 1.f / 21, 1.f / 36, 1.f / 55};
-  constexpr float kB[kTerms] = {1.f / 3, 2.f / 5, 3.f / 7, 4.f / 9, 5.f / 11};
-  const F4 xm1 = x - splat(1.f), u2 = u * u;
-  F4 r = splat(1.f);
-  for (int i = kTerms - 1; i >= 0; --i) r = splat(1.f) + (splat(kA[i]) * u2 - splat(kB[i])) * xm1 * r;
-  return u * r;
-}
-
-inline void SlerpBatch::flush() {
-  for (int k = n_; k < 4; ++k) a_[k] = b_[k] = Quat(1.f, 0.f, 0.f, 0.f), u_[k] = 0.5f;
-  const F4 ax = lanes_of(a_, &Quat::x), ay = lanes_of(a_, &Quat::y), az = lanes_of(a_, &Quat::z),
-           aw = lanes_of(a_, &Quat::w);
-  F4 bx = lanes_of(b_, &Quat::x), by = lanes_of(b_, &Quat::y), bz = lanes_of(b_, &Quat::z),
-     bw = lanes_of(b_, &Quat::w);
-  // glm::dot's order: (w·w + x·x) + (y·y + z·z).
-  const F4 dot = (aw * bw + ax * bx) + (ay * by + az * bz);
-  const I4 negative = dot < splat(0.f);
-  bx = select(negative, -bx, bx), by = select(negative, -by, by), bz = select(negative, -bz, bz);
-  bw = select(negative, -bw, bw);
-  const F4 d = select(negative, -dot, dot);
-  const F4 x = select(splat(1.f) < d, splat(1.f), d);  // std::min(d, 1.f)
-  const F4 u{u_[0], u_[1], u_[2], u_[3]};
-  const F4 w0 = slerp_weight_lanes(splat(1.f) - u, x), w1 = slerp_weight_lanes(u, x);
-  const F4 rx = ax * w0 + bx * w1, ry = ay * w0 + by * w1, rz = az * w0 + bz * w1, rw = aw * w0 + bw * w1;
-  for (int k = 0; k < n_; ++k)
-    *out_[k] = d[k] >= kSlerpSeriesMinCos ? Quat(rw[k], rx[k], ry[k], rz[k]) : slerp_shortest(a_[k], b_[k], u_[k]);
-  n_ = 0;
-}
-
-// interpolate()'s value for a rotation track with at least two keys, written to
-// *out now or, when it needs a slerp, by `batch`.
-[[gnu::always_inline]] inline void interpolate_into(const QuatTrack& tr, float t, std::uint32_t* hint, Quat* out,
-                                                    SlerpBatch& batch) {
-  const float* times = tr.times_s.data();
-  const auto n = static_cast<std::uint32_t>(tr.times_s.size());
-  if (t <= times[0]) {
-    *out = tr.values[0];
-    return;
-  }
-  if (t >= times[n - 1]) {
-    *out = tr.values[n - 1];
-    return;
-  }
-  const std::uint32_t i = find_segment(times, n, t, hint);
-  const float t0 = times[i], t1 = times[i + 1];
-  const float u = tr.interp == Interp::kSampled ? sampled_u(t0, t1, tr.step_s, t) : (t - t0) / (t1 - t0);
-  if (u <= 0.f) {
-    *out = tr.values[i];
-    return;
-  }
-  batch.add(tr.values[i], tr.values[i + 1], u, out);
 }
 
 // The upper 3x3 of Max's local S·R·T for a scale without scale axis
