@@ -142,6 +142,35 @@ Character init_character(const Scene& s, const std::string& model_ref) {
   return c;
 }
 
+bool rebase_paths(Character& c, const std::filesystem::path& from_dir, const std::filesystem::path& to_dir,
+                  std::string* error) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path from = fs::weakly_canonical(fs::absolute(from_dir, ec), ec);
+  const fs::path to = fs::weakly_canonical(fs::absolute(to_dir, ec), ec);
+  if (from == to) return true;
+  Character out = c;
+  auto rebase = [&](std::string& p) {
+    if (p.empty() || fs::path(p).is_absolute()) return true;
+    const fs::path r = (from / p).lexically_normal().lexically_relative(to);
+    if (r.empty() || *r.begin() == "..") {
+      if (error) *error = "\"" + p + "\" would name a file outside " + to.string();
+      return false;
+    }
+    p = r.generic_string();
+    return true;
+  };
+  if (!rebase(out.model)) return false;
+  for (AnimationSource& s : out.animation_sources) {
+    if (!rebase(s.file)) return false;
+  }
+  for (Attachment& a : out.attachments) {
+    if (!rebase(a.model)) return false;
+  }
+  c = std::move(out);
+  return true;
+}
+
 // --- Clips -----------------------------------------------------------------
 
 std::optional<Command> add_clip(const Character& c, Clip clip) {

@@ -389,4 +389,32 @@ TEST(CharacterEdit, SaveAndReloadKeepUnknownKeysAfterEdits) {
 }
 
 }  // namespace
+// "Save as" into a parent folder: the paths name the same files from there;
+// into a sibling folder they would leave it, and nothing changes.
+TEST(CharacterEdit, RebasePathsToAnotherFolder) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::temp_directory_path() / "asekit_rebase_test";
+  fs::create_directories(root / "chars" / "sub");
+  fs::create_directories(root / "other");
+  Character c;
+  c.model = "models/tiny.x";
+  c.animation_sources.push_back({});
+  c.animation_sources.back().file = "../sub/anims.x";
+  c.attachments.push_back({});
+  c.attachments.back().model = "/abs/gun.x";
+  Character up = c;
+  std::string err;
+  ASSERT_TRUE(rebase_paths(up, root / "chars" / "sub", root / "chars", &err)) << err;
+  EXPECT_EQ(up.model, "sub/models/tiny.x");
+  EXPECT_EQ(up.animation_sources[0].file, "sub/anims.x");
+  EXPECT_EQ(up.attachments[0].model, "/abs/gun.x");
+  Character same = c;
+  ASSERT_TRUE(rebase_paths(same, root / "chars" / "sub", root / "chars" / "sub" / "." , &err));
+  EXPECT_EQ(same, c);
+  Character away = c;
+  EXPECT_FALSE(rebase_paths(away, root / "chars" / "sub", root / "other", &err));
+  EXPECT_NE(err.find("models/tiny.x"), std::string::npos) << err;
+  EXPECT_EQ(away, c);
+}
+
 }  // namespace asekit::character

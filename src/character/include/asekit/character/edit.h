@@ -29,6 +29,7 @@
 #pragma once
 
 #include <cstddef>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <variant>
@@ -64,6 +65,16 @@ struct Command {
 // duplicates made unique as `NAME_2`), frames on the model's timeline (whole
 // numbers written as such). `model_ref`: the model's path as the file names it.
 Character init_character(const Scene& model, const std::string& model_ref);
+
+// For "Save as" into another folder: rewrites the relative paths `c` names (the
+// model, the animation sources' files, the attachments' models), written relative
+// to `from_dir`, so that relative to `to_dir` they name the same files (forward
+// slashes; absolute paths stay). The folders are made absolute with their
+// symlinks resolved; the paths themselves are taken lexically. False, with `c`
+// unchanged and the first offending path in *error, when a path would lead out
+// of `to_dir` (a character's paths never leave its folder, docs/character.md).
+bool rebase_paths(Character& c, const std::filesystem::path& from_dir, const std::filesystem::path& to_dir,
+                  std::string* error);
 
 // --- Clips -----------------------------------------------------------------
 // `clip.name` must be non-empty and unused.
