@@ -150,12 +150,14 @@ class Viewer {
   void toggle_up_axis();
   void turntable(double dt_s);
   void ui_curves();
+  void sample_source_curve(const Clip& clip, std::int32_t node);
   void ui_loop_match();
   bool ui_node_filter();                      // the filter box; true (and the flat match list drawn) when it has text
   bool inspect_key(const KeyEvent& e);        // the inspection keys; true when the key was one of them
   void ui_view_menu_items();
   void ui_camera_menu_items();
   void inspect_state_json(nlohmann::json& j) const;
+  void curves_state_json(nlohmann::json& j) const;
   void inspect_overlay_lines(render::FrameSettings& fs) const;  // the loop-match worst bone marker
 
   // view_panels.cpp
@@ -228,6 +230,10 @@ class Viewer {
   bool turntable_ = false;
   bool show_curves_ = false, show_loop_match_ = false;
   bool curves_quaternion_ = false;               // rotation as quaternion components instead of Euler angles
+  bool curves_blended_ = false;                  // a character's preview: plot the blended result, not the source clip
+  bool curves_showing_blended_ = false;          // what the curves panel drew last frame
+  ImVec4 curves_blended_box_{};                  // the "blended result" choice's rect last frame, for tests
+  std::vector<std::pair<std::string, ImVec4>> tree_rows_;  // the node tree's rows last frame (name, rect), for tests
   char node_filter_[64] = {};
   ImVec4 filter_box_{};
   std::vector<std::pair<std::string, ImVec4>> browser_rows_;  // the open dialog's file rows last frame, for tests                          // the filter field's rect (x0, y0, x1, y1) last frame, for tests

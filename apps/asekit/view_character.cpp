@@ -4,6 +4,7 @@
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +12,7 @@
 
 #include "asekit/anim/blend.h"
 #include "asekit/core/file.h"
+#include "cli_common.h"
 #include "view_app.h"
 
 namespace asekit::view {
@@ -72,21 +74,90 @@ std::pair<double, double> CharacterTool::source_range() const {
 void CharacterTool::restart_animator(double time_s) {
   animator_ = std::make_unique<anim::Animator>(loaded_->clips);
   if (clip_ >= loaded_->clips->clips().size()) clip_ = 0;
-  animator_->play(clip_, time_s);
-  apply_layer();
+  start_at(*animator_, clip_, time_s);
   animator_->evaluate();
 }
 
-void CharacterTool::apply_layer() {
+void CharacterTool::apply_layer(anim::Animator& a) {
   const auto& p = preview_;
   if (p.layer_clip < 0 || p.layer_mask < 0 || static_cast<std::size_t>(p.layer_mask) >= loaded_->masks.size() ||
       static_cast<std::size_t>(p.layer_clip) >= loaded_->clips->clips().size()) {
-    animator_->clear_layer(0);
+    a.clear_layer(0);
     return;
   }
-  std::vector<float> weights(loaded_->clips->node_count(), 0.f);
-  for (std::int32_t n : loaded_->masks[static_cast<std::size_t>(p.layer_mask)]) weights[static_cast<std::size_t>(n)] = 1.f;
-  animator_->set_layer(0, static_cast<std::size_t>(p.layer_clip), weights, p.layer_weight);
+  layer_weights_.assign(loaded_->clips->node_count(), 0.f);
+  for (std::int32_t n : loaded_->masks[static_cast<std::size_t>(p.layer_mask)]) layer_weights_[static_cast<std::size_t>(n)] = 1.f;
+  a.set_layer(0, static_cast<std::size_t>(p.layer_clip), layer_weights_, p.layer_weight);
+}
+
+void CharacterTool::start_at(anim::Animator& a, std::size_t clip, double time_s) {
+  const bool layer = preview_.layer_clip >= 0 && preview_.layer_mask >= 0;
+  a.play(clip, layer && time_s > 0.0 ? 0.0 : time_s);
+  apply_layer(a);
+  if (!layer || time_s <= 0.0) return;
+  // The layer's clock starts with the clip's, as when both play from the start.
+  const anim::ClipView& v = loaded_->clips->clips()[clip];
+  a.update(time_s / (v.speed > 0.0 ? v.speed : 1.0));
+}
+
+bool CharacterTool::preview_active() const {
+  const auto& p = preview_;
+  const std::size_t n = loaded_->clips->clips().size();
+  const bool layer = p.layer_clip >= 0 && p.layer_mask >= 0 && static_cast<std::size_t>(p.layer_mask) < loaded_->masks.size() &&
+                     static_cast<std::size_t>(p.layer_clip) < n;
+  const bool transition = p.transition && p.from >= 0 && p.to >= 0 && static_cast<std::size_t>(std::max(p.from, p.to)) < n;
+  return layer || transition;
+}
+
+const CharacterTool::BlendedCurve* CharacterTool::blended_curve(std::int32_t node, std::size_t samples) {
+  if (!preview_active() || node < 0 || static_cast<std::size_t>(node) >= loaded_->clips->node_count() || samples < 2)
+    return nullptr;
+  const Preview& p = preview_;
+  CurveKey k;
+  k.loaded = loaded_.get();
+  k.node = node;
+  k.samples = samples;
+  k.clip = p.transition ? p.from : static_cast<std::int32_t>(clip_);
+  if (p.transition) k.to = p.to, k.at_s = p.at_s, k.duration_s = p.duration_s;
+  if (p.layer_clip >= 0 && p.layer_mask >= 0) k.layer_clip = p.layer_clip, k.layer_mask = p.layer_mask, k.layer_weight = p.layer_weight;
+  if (!(k == curve_key_)) {
+    curve_key_ = k;
+    sample_blended();
+  }
+  return &curve_;
+}
+
+// Replays the preview of curve_key_ from its start up to each sample time: the
+// clocks, the crossfade's start and the layer's start as the live preview runs them.
+void CharacterTool::sample_blended() {
+  const CurveKey& k = curve_key_;
+  if (!scratch_ || &scratch_->clip_set() != loaded_->clips.get()) scratch_ = std::make_unique<anim::Animator>(loaded_->clips);
+  const anim::ClipView& base = loaded_->clips->clips()[static_cast<std::size_t>(k.clip)];
+  const double speed = base.speed > 0.0 ? base.speed : 1.0;
+  const double span = k.to >= 0 ? k.at_s + k.duration_s * speed : base.duration_s();
+  curve_.node = k.node;
+  curve_.label = k.to >= 0 ? fmt::format("{} then {} at {:.3g}s over {:.3g}s", base.name,
+                                         loaded_->clips->clips()[static_cast<std::size_t>(k.to)].name, k.at_s, k.duration_s)
+                           : base.name;
+  if (k.layer_clip >= 0)
+    curve_.label += fmt::format(", layer {} on {} weight {:.3g}", loaded_->clips->clips()[static_cast<std::size_t>(k.layer_clip)].name,
+                                doc_.masks[static_cast<std::size_t>(k.layer_mask)].name, k.layer_weight);
+  curve_.times_s.resize(k.samples);
+  curve_.locals.resize(k.samples);
+  for (std::size_t i = 0; i < k.samples; ++i) {
+    const double t = span * static_cast<double>(i) / static_cast<double>(k.samples - 1);
+    const auto clip = static_cast<std::size_t>(k.clip);
+    if (k.to >= 0 && t > k.at_s) {
+      start_at(*scratch_, clip, k.at_s);
+      scratch_->transition_to(static_cast<std::size_t>(k.to), k.duration_s);
+      scratch_->update((t - k.at_s) / speed);
+    } else {
+      start_at(*scratch_, clip, t);
+      scratch_->evaluate();
+    }
+    curve_.times_s[i] = t;
+    curve_.locals[i] = scratch_->locals()[static_cast<std::size_t>(k.node)];
+  }
 }
 
 void CharacterTool::select_clip(std::size_t clip) {
@@ -124,8 +195,7 @@ void CharacterTool::update(double dt_s) {
 void CharacterTool::seek(double clip_time_s) {
   playing_ = false;
   preview_.transition = false;
-  animator_->play(clip_, std::clamp(clip_time_s, 0.0, duration_s()));
-  apply_layer();
+  start_at(*animator_, clip_, std::clamp(clip_time_s, 0.0, duration_s()));
   animator_->evaluate();
 }
 
@@ -298,10 +368,18 @@ void CharacterTool::add_hit_volume(character::Shape shape, std::int32_t bone) {
 // --- Files -----------------------------------------------------------------
 
 bool CharacterTool::save_as(const std::string& path, std::string* error) {
-  if (!character::save_character(path, doc_, error)) return false;
+  // The paths the file names are relative to its folder: into another folder they are rewritten.
+  character::Character moved = doc_;
+  const auto folder = [](const std::string& p) {
+    const std::filesystem::path d = std::filesystem::path(p).parent_path();
+    return d.empty() ? std::filesystem::path(".") : d;
+  };
+  if (!character::rebase_paths(moved, folder(path_), folder(path), error)) return false;
+  if (!character::save_character(path, moved, error)) return false;
   if (path != path_) {
+    doc_ = std::move(moved);
     path_ = path;
-    rebind();  // paths are relative to the new folder
+    rebind();
   }
   history_.mark_clean();
   file_watch_.take(path_);
@@ -372,6 +450,14 @@ nlohmann::json CharacterTool::state_json(const ToolFrame& frame) const {
   j["model_field"] = std::string(model_field_);
   j["save_as_field"] = std::string(save_as_field_);
   j["attachments_drawn"] = loaded_->attachments.size();
+  // The pose drawn now (local transforms, model axes, rows as `sample --json` writes them)
+  // and the camera it is drawn with, for the tests' own projections.
+  nlohmann::json pose = nlohmann::json::object();
+  for (std::size_t i = 0; i < loaded_->model->nodes.size() && i < animator_->locals().size(); ++i)
+    pose[loaded_->model->nodes[i].name] = cli::matrix_json(animator_->locals()[i]);
+  j["pose_locals"] = std::move(pose);
+  j["camera"] = {{"view", cli::matrix_json(frame.camera.view)},
+                 {"projection", cli::matrix_json(frame.camera.projection(frame.width / frame.height))}};
   j["hit_volumes_drawn"] = loaded_->hit_volumes.size();
   // The handles as last drawn: origin, then the X, Y, Z axis ends (window pixels).
   nlohmann::json gizmo = nlohmann::json::array();

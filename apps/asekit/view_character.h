@@ -94,6 +94,29 @@ class CharacterTool {
   double duration_s() const;
   double fps() const;                     // of the current clip's source
   std::span<const Mat4> worlds() const { return animator_->worlds(); }
+  std::span<const Mat4> locals() const { return animator_->locals(); }
+
+  // The runtime's local pose of `node` over the active preview (a layer, a
+  // transition, or both), for the curves panel: `samples` times from 0 through
+  // the playing clip (a layer) or through the crossfade's end (a transition),
+  // in clip time of the playing clip ("from" with a transition), read as
+  // `sample --layer / --transition --time` reads them. Each sample replays the
+  // preview from its start on a scratch Animator (made once per bind). Null when
+  // no preview is active or `node` is out of range; resampled only when the node,
+  // the preview or the document changes, so drawing it allocates nothing.
+  struct BlendedCurve {
+    std::int32_t node = -1;
+    std::string label;            // what is previewed, e.g. "layer spin on head, weight 1"
+    std::vector<double> times_s;  // clip times
+    std::vector<Mat4> locals;     // the node's local transform at each time, model axes
+  };
+  const BlendedCurve* blended_curve(std::int32_t node, std::size_t samples);
+  const BlendedCurve& last_blended_curve() const { return curve_; }
+
+  // A node tree row's include / exclude ticks for the mask selected in the Masks
+  // panel (toggle_mask_node, undoable), drawn on the row's line before its label.
+  // False (nothing drawn) when no mask is selected.
+  bool ui_mask_ticks(std::int32_t node);
 
   // Drawing: attachments as instances posed on their bones (valid until the
   // next call), hit volumes as world-space lines.
@@ -115,6 +138,9 @@ class CharacterTool {
   bool on_cursor(double x, double y, const ToolFrame& f);
 
   bool save(std::string* error);                             // to path(), atomically
+  // Into another folder the paths the document names are rewritten to name the
+  // same files from there (character::rebase_paths); fails, saving nothing, when
+  // one would leave the new folder.
   bool save_as(const std::string& path, std::string* error);
   // Polls the file's modification time (call twice a second). A change whose
   // content differs from the document reloads it when nothing is unsaved (the
@@ -123,7 +149,8 @@ class CharacterTool {
   StatusNote poll_file();
 
   // The state for --state-json (tests): clip, time, dirty, history, marks, the transition
-  // preview (its crossfade weight), the gizmo's handles (in `f`'s window), widget rectangles.
+  // preview (its crossfade weight), the gizmo's handles (in `f`'s window), widget rectangles,
+  // the pose's local transforms and the camera.
   nlohmann::json state_json(const ToolFrame& f) const;
 
  private:
@@ -141,7 +168,12 @@ class CharacterTool {
   void redo();
   void rebind();
   void restart_animator(double time_s);
-  void apply_layer();
+  void apply_layer(anim::Animator& a);
+  // Plays `clip` on `a` from clip time `time_s` with the layer preview on it at the
+  // same clip time (replayed from the start: a layer starts with its clip's clock).
+  void start_at(anim::Animator& a, std::size_t clip, double time_s);
+  bool preview_active() const;
+  void sample_blended();
   void start_transition_preview();
   double source_frame(double clip_time_s) const;
   double current_frame() const;                      // source frame of the playhead, to 1/1000
@@ -165,6 +197,7 @@ class CharacterTool {
   void ui_masks(const ToolFrame& f);
   void ui_transitions();
   void ui_layer();
+  bool clip_combo(const char* label, std::int32_t& v, bool none);  // -1 is "(none)" when `none`
   void ui_attachments(const ToolFrame& f);
   void ui_hit_volumes(const ToolFrame& f);
   void ui_track();
@@ -177,7 +210,8 @@ class CharacterTool {
   // world length is kGizmoAxisPx at the origin's depth, so they foreshorten);
   // empty when nothing is selected or the origin is behind the eye.
   std::vector<Vec2> gizmo_points(const ToolFrame& f) const;
-  void remember(const char* name);
+  void remember(const std::string& name);  // the item just drawn's rectangle, for --state-json
+  void widgets_rect(const std::string& name, ImVec2 at, ImVec2 size);
   void coalesce_item();
 
   Target gizmo_target() const;
@@ -217,6 +251,19 @@ class CharacterTool {
     std::int32_t layer_clip = -1, layer_mask = -1;
     float layer_weight = 1.f;
   } preview_;
+  std::vector<float> layer_weights_;  // the layer's mask, one weight per node (apply_layer)
+
+  // What the blended curve was sampled for (blended_curve).
+  struct CurveKey {
+    const void* loaded = nullptr;
+    std::int32_t node = -1, clip = 0, to = -1, layer_clip = -1, layer_mask = -1;
+    std::size_t samples = 0;
+    double at_s = 0.0, duration_s = 0.0;
+    float layer_weight = 0.f;
+    bool operator==(const CurveKey&) const = default;
+  } curve_key_;
+  BlendedCurve curve_;
+  std::unique_ptr<anim::Animator> scratch_;  // replays the preview for curve_
 
   // Drags: the timeline, the gizmo (Ctrl + left: move, Ctrl + right: rotate).
   TrackDrag track_drag_ = TrackDrag::kNone;

@@ -33,15 +33,19 @@ bool commit_text(const char* label, char* buf, std::size_t size) {
 
 }  // namespace
 
-void CharacterTool::remember(const char* name) {
+void CharacterTool::remember(const std::string& name) {
   const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  widgets_rect(name, a, ImVec2(b.x - a.x, b.y - a.y));
+}
+
+void CharacterTool::widgets_rect(const std::string& name, ImVec2 at, ImVec2 size) {
   for (auto& [n, r] : widgets_) {
     if (n == name) {
-      r = {a.x, a.y, b.x - a.x, b.y - a.y};
+      r = {at.x, at.y, size.x, size.y};
       return;
     }
   }
-  widgets_.push_back({name, {a.x, a.y, b.x - a.x, b.y - a.y}});
+  widgets_.push_back({name, {at.x, at.y, size.x, size.y}});
 }
 
 // Holds the history open for the item just drawn while it is being dragged.
@@ -63,11 +67,21 @@ void CharacterTool::ui_panel(const ToolFrame& f) {
   ImGui::SetNextWindowBgAlpha(0.88f);
   ImGui::Begin("Character", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   ui_file();
-  if (ImGui::CollapsingHeader("Clips", ImGuiTreeNodeFlags_DefaultOpen)) ui_clips();
-  if (ImGui::CollapsingHeader("Attachments", ImGuiTreeNodeFlags_DefaultOpen)) ui_attachments(f);
-  if (ImGui::CollapsingHeader("Events", ImGuiTreeNodeFlags_DefaultOpen)) ui_events(f);
-  if (ImGui::CollapsingHeader("Hit volumes")) ui_hit_volumes(f);
-  if (ImGui::CollapsingHeader("Masks")) ui_masks(f);
+  const bool clips = ImGui::CollapsingHeader("Clips", ImGuiTreeNodeFlags_DefaultOpen);
+  remember("clips.header");
+  if (clips) ui_clips();
+  const bool attachments = ImGui::CollapsingHeader("Attachments", ImGuiTreeNodeFlags_DefaultOpen);
+  remember("attachments.header");
+  if (attachments) ui_attachments(f);
+  const bool events = ImGui::CollapsingHeader("Events", ImGuiTreeNodeFlags_DefaultOpen);
+  remember("events.header");
+  if (events) ui_events(f);
+  const bool volumes = ImGui::CollapsingHeader("Hit volumes");
+  remember("hit_volumes.header");
+  if (volumes) ui_hit_volumes(f);
+  const bool masks = ImGui::CollapsingHeader("Masks");
+  remember("masks.header");
+  if (masks) ui_masks(f);
   const bool transitions = ImGui::CollapsingHeader("Transitions and layers");
   remember("transitions.header");
   if (transitions) {
@@ -281,6 +295,7 @@ void CharacterTool::ui_hit_volumes(const ToolFrame& f) {
       volume_ = static_cast<std::int32_t>(i);
       gizmo_ = Target::kVolume;
     }
+    remember("hit_volume." + h.name);
   }
   ImGui::BeginDisabled(f.selected < 0);
   if (ImGui::Button("+ sphere")) add_hit_volume(character::Shape::kSphere, f.selected);
@@ -326,6 +341,7 @@ void CharacterTool::ui_masks(const ToolFrame& f) {
     const std::string label = fmt::format("{}  ({} nodes)##mk{}", printable(doc_.masks[i].name),
                                           i < loaded_->masks.size() ? loaded_->masks[i].size() : 0, i);
     if (ImGui::Selectable(label.c_str(), mask_ == static_cast<std::int32_t>(i))) mask_ = static_cast<std::int32_t>(i);
+    remember("mask." + doc_.masks[i].name);
   }
   ImGui::SetNextItemWidth(160.f);
   ImGui::InputText("##maskname", mask_field_, sizeof mask_field_);
@@ -356,31 +372,55 @@ void CharacterTool::ui_masks(const ToolFrame& f) {
   if (ImGui::Button("Delete mask")) edit(character::delete_mask(doc_, m));
 }
 
-namespace {
+bool CharacterTool::ui_mask_ticks(std::int32_t node) {
+  if (mask_ < 0 || static_cast<std::size_t>(mask_) >= doc_.masks.size()) return false;
+  const auto m = static_cast<std::size_t>(mask_);
+  const std::string name = node_name(node);
+  const auto& inc = doc_.masks[m].include;
+  const auto& exc = doc_.masks[m].exclude;
+  bool in = std::find(inc.begin(), inc.end(), name) != inc.end();
+  bool ex = std::find(exc.begin(), exc.end(), name) != exc.end();
+  ImGui::PushID(node);
+  ImGui::PushStyleVar(ImGuiStyleVar_FramePadding, ImVec2(1.f, 0.f));
+  if (ImGui::Checkbox("##include", &in)) edit(character::toggle_mask_node(doc_, m, character::MaskList::kInclude, name));
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s: include the subtree in %s", printable(name).c_str(), printable(doc_.masks[m].name).c_str());
+  remember("tree.include." + name);
+  ImGui::SameLine(0.f, 2.f);
+  if (ImGui::Checkbox("##exclude", &ex)) edit(character::toggle_mask_node(doc_, m, character::MaskList::kExclude, name));
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s: exclude the subtree from %s", printable(name).c_str(), printable(doc_.masks[m].name).c_str());
+  remember("tree.exclude." + name);
+  ImGui::PopStyleVar();
+  ImGui::PopID();
+  ImGui::SameLine();
+  return true;
+}
 
-// A combo of the document's clips; -1 is "(none)" when `none`.
-bool clip_combo(const character::Character& doc, const char* label, std::int32_t& v, bool none) {
-  const std::size_t n = doc.clips.size();
-  const std::string shown = v >= 0 && static_cast<std::size_t>(v) < n ? doc.clips[static_cast<std::size_t>(v)].name : "(none)";
+// A combo of the document's clips; its rectangle and its items' are remembered as
+// "LABEL" and "LABEL.CLIP".
+bool CharacterTool::clip_combo(const char* label, std::int32_t& v, bool none) {
+  const std::size_t n = doc_.clips.size();
+  const std::string shown = v >= 0 && static_cast<std::size_t>(v) < n ? doc_.clips[static_cast<std::size_t>(v)].name : "(none)";
   ImGui::SetNextItemWidth(150.f);
-  if (!ImGui::BeginCombo(label, printable(shown).c_str())) return false;
+  const ImVec2 at = ImGui::GetCursorScreenPos();
+  const bool open = ImGui::BeginCombo(label, printable(shown).c_str());
+  widgets_rect(label, at, ImVec2(150.f, ImGui::GetFrameHeight()));
+  if (!open) return false;
   bool changed = false;
   if (none && ImGui::Selectable("(none)", v < 0)) {
     v = -1;
     changed = true;
   }
   for (std::size_t i = 0; i < n; ++i) {
-    const std::string item = fmt::format("{}##{}{}", printable(doc.clips[i].name), label, i);
+    const std::string item = fmt::format("{}##{}{}", printable(doc_.clips[i].name), label, i);
     if (ImGui::Selectable(item.c_str(), v == static_cast<std::int32_t>(i))) {
       v = static_cast<std::int32_t>(i);
       changed = true;
     }
+    remember(std::string(label) + "." + doc_.clips[i].name);
   }
   ImGui::EndCombo();
   return changed;
 }
-
-}  // namespace
 
 void CharacterTool::ui_transitions() {
   Preview& p = preview_;
@@ -395,8 +435,8 @@ void CharacterTool::ui_transitions() {
     }
     if (i == 0) remember("transitions.first");
   }
-  clip_combo(doc_, "from (A)", p.from, false);
-  clip_combo(doc_, "to (B)", p.to, false);
+  clip_combo("from (A)", p.from, false);
+  clip_combo("to (B)", p.to, false);
   float at = static_cast<float>(p.at_s), d = static_cast<float>(p.duration_s);
   ImGui::SetNextItemWidth(150.f);
   if (ImGui::DragFloat("at t (s)", &at, 0.01f, 0.f, 1000.f)) p.at_s = at;
@@ -423,25 +463,33 @@ void CharacterTool::ui_transitions() {
 void CharacterTool::ui_layer() {
   Preview& p = preview_;
   ImGui::TextDisabled("Layer: a clip on a mask over the playing clip");
-  bool changed = clip_combo(doc_, "layer clip", p.layer_clip, true);
+  bool changed = clip_combo("layer clip", p.layer_clip, true);
   const std::string shown = p.layer_mask >= 0 && static_cast<std::size_t>(p.layer_mask) < doc_.masks.size()
                                 ? doc_.masks[static_cast<std::size_t>(p.layer_mask)].name
                                 : "(none)";
   ImGui::SetNextItemWidth(150.f);
-  if (ImGui::BeginCombo("on mask", printable(shown).c_str())) {
+  const ImVec2 at = ImGui::GetCursorScreenPos();
+  const bool open = ImGui::BeginCombo("on mask", printable(shown).c_str());
+  widgets_rect("on mask", at, ImVec2(150.f, ImGui::GetFrameHeight()));
+  if (open) {
     for (std::size_t i = 0; i < doc_.masks.size(); ++i) {
       const std::string item = fmt::format("{}##lm{}", printable(doc_.masks[i].name), i);
       if (ImGui::Selectable(item.c_str(), p.layer_mask == static_cast<std::int32_t>(i))) {
         p.layer_mask = static_cast<std::int32_t>(i);
         changed = true;
       }
+      remember("on mask." + doc_.masks[i].name);
     }
     ImGui::EndCombo();
   }
   ImGui::SetNextItemWidth(150.f);
   changed |= ImGui::SliderFloat("weight", &p.layer_weight, 0.f, 1.f);
-  if (changed) {
-    apply_layer();
+  remember("layer.weight");
+  if (changed && !animator_->in_transition()) {
+    start_at(*animator_, clip_, animator_->time_s());  // the layer at the clip's time
+    animator_->evaluate();
+  } else if (changed) {
+    apply_layer(*animator_);
     animator_->evaluate();
   }
 }

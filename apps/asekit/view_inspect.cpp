@@ -11,6 +11,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <glm/gtc/quaternion.hpp>
 
@@ -18,6 +19,7 @@
 #include "asekit/anim/pose.h"
 #include "asekit/core/text.h"
 #include "asekit/render/picking.h"
+#include "cli_common.h"
 #include "view_app.h"
 #include "view_character.h"
 
@@ -92,6 +94,33 @@ void draw_plot(const Plot& p, const std::vector<double>& times, double now_s, Im
   dl->AddText(ImVec2(a.x + 3.f, a.y + 1.f), IM_COL32(160, 160, 170, 255), fmt::format("{:.4g}", hi).c_str());
   dl->AddText(ImVec2(a.x + 3.f, b.y - ImGui::GetTextLineHeight() - 6.f), IM_COL32(160, 160, 170, 255),
               fmt::format("{:.4g}", lo).c_str());
+}
+
+// The position, rotation and scale plots of a node's local transforms.
+std::array<Plot, 3> curve_plots(const std::vector<Mat4>& locals, bool quaternion) {
+  Plot pos{"position", {{}, {}, {}}, {"x", "y", "z"}, {}};
+  Plot rot{quaternion ? "rotation (quaternion)" : "rotation (Euler XYZ, deg)", {}, {}, {}};
+  rot.channels.resize(quaternion ? 4 : 3);
+  rot.names = quaternion ? std::vector<const char*>{"x", "y", "z", "w"} : std::vector<const char*>{"x", "y", "z"};
+  Plot scl{"scale", {{}, {}, {}}, {"x", "y", "z"}, {}};
+  glm::quat prev(1.f, 0.f, 0.f, 0.f);
+  for (const Mat4& m : locals) {
+    const TransformParts parts = decompose(m);
+    // decompose() keeps asekit's rotation convention; glm's quaternion of the matrix is its conjugate.
+    glm::quat q = glm::conjugate(parts.rotation);
+    if (glm::dot(q, prev) < 0.f) q = -q;  // one hemisphere: no sign flips in the plot
+    prev = q;
+    for (int c = 0; c < 3; ++c) pos.channels[c].push_back(m[3][c]);
+    for (int c = 0; c < 3; ++c) scl.channels[c].push_back(parts.scale[c]);
+    if (quaternion) {
+      rot.channels[0].push_back(q.x), rot.channels[1].push_back(q.y), rot.channels[2].push_back(q.z);
+      rot.channels[3].push_back(q.w);
+    } else {
+      const Vec3 e = glm::degrees(glm::eulerAngles(q));
+      for (int c = 0; c < 3; ++c) rot.channels[c].push_back(e[c]);
+    }
+  }
+  return {std::move(pos), std::move(rot), std::move(scl)};
 }
 
 }  // namespace
@@ -262,6 +291,25 @@ bool Viewer::ui_node_filter() {
   return true;
 }
 
+// The node's local transform over the clip, sampled once per node, clip and scene.
+void Viewer::sample_source_curve(const Clip& clip, std::int32_t node) {
+  const Scene& sc = *model_->scene;
+  if (curve_node_ == node && curve_clip_ == model_->clip_index && curve_scene_ == &sc) return;
+  curve_node_ = node, curve_clip_ = model_->clip_index, curve_scene_ = &sc;
+  const anim::PoseBindings& bind = model_->model->bindings();
+  std::vector<std::uint32_t> cache(bind.cache_size());
+  std::vector<Mat4> locals(sc.nodes.size()), worlds(sc.nodes.size());
+  curve_times_.clear();
+  curve_locals_.clear();
+  for (int i = 0; i < kCurveSamples; ++i) {
+    const double t = clip.start_s + (clip.end_s - clip.start_s) * i / (kCurveSamples - 1);
+    anim::PoseJob job{&sc, &clip, &bind, t, cache, locals, worlds};
+    if (!job.Run()) break;
+    curve_times_.push_back(t);
+    curve_locals_.push_back(locals[static_cast<std::size_t>(node)]);
+  }
+}
+
 void Viewer::ui_curves() {
   curves_height_ = 0.f;
   if (!show_curves_ || !show_panels_) return;
@@ -281,62 +329,43 @@ void Viewer::ui_curves() {
     return;
   }
   const Scene& sc = *model_->scene;
-  if (curve_node_ != node || curve_clip_ != model_->clip_index || curve_scene_ != &sc) {
-    // Sample the node's local transform over the clip once per selection.
-    curve_node_ = node, curve_clip_ = model_->clip_index, curve_scene_ = &sc;
-    const anim::PoseBindings& bind = model_->model->bindings();
-    std::vector<std::uint32_t> cache(bind.cache_size());
-    std::vector<Mat4> locals(sc.nodes.size()), worlds(sc.nodes.size());
-    curve_times_.clear();
-    curve_locals_.clear();
-    for (int i = 0; i < kCurveSamples; ++i) {
-      const double t = clip->start_s + (clip->end_s - clip->start_s) * i / (kCurveSamples - 1);
-      anim::PoseJob job{&sc, clip, &bind, t, cache, locals, worlds};
-      if (!job.Run()) break;
-      curve_times_.push_back(t);
-      curve_locals_.push_back(locals[static_cast<std::size_t>(node)]);
-    }
-  }
-  Plot pos{"position", {{}, {}, {}}, {"x", "y", "z"}, {}};
-  Plot rot{curves_quaternion_ ? "rotation (quaternion)" : "rotation (Euler XYZ, deg)", {}, {}, {}};
-  rot.channels.resize(curves_quaternion_ ? 4 : 3);
-  rot.names = curves_quaternion_ ? std::vector<const char*>{"x", "y", "z", "w"} : std::vector<const char*>{"x", "y", "z"};
-  Plot scl{"scale", {{}, {}, {}}, {"x", "y", "z"}, {}};
-  glm::quat prev(1.f, 0.f, 0.f, 0.f);
-  for (const Mat4& m : curve_locals_) {
-    const TransformParts parts = decompose(m);
-    // decompose() keeps asekit's rotation convention; glm's quaternion of the matrix is its conjugate.
-    glm::quat q = glm::conjugate(parts.rotation);
-    if (glm::dot(q, prev) < 0.f) q = -q;  // one hemisphere: no sign flips in the plot
-    prev = q;
-    for (int c = 0; c < 3; ++c) pos.channels[c].push_back(m[3][c]);
-    for (int c = 0; c < 3; ++c) scl.channels[c].push_back(parts.scale[c]);
-    if (curves_quaternion_) {
-      rot.channels[0].push_back(q.x), rot.channels[1].push_back(q.y), rot.channels[2].push_back(q.z);
-      rot.channels[3].push_back(q.w);
-    } else {
-      const Vec3 e = glm::degrees(glm::eulerAngles(q));
-      for (int c = 0; c < 3; ++c) rot.channels[c].push_back(e[c]);
-    }
-  }
+  sample_source_curve(*clip, node);
+  const CharacterTool::BlendedCurve* blended = character_ ? character_->blended_curve(node, kCurveSamples) : nullptr;
+  curves_showing_blended_ = blended && curves_blended_;
+  const std::vector<double>& times = curves_showing_blended_ ? blended->times_s : curve_times_;
+  const std::vector<Mat4>& locals = curves_showing_blended_ ? blended->locals : curve_locals_;
+  std::array<Plot, 3> plots = curve_plots(locals, curves_quaternion_);
+  auto& [pos, rot, scl] = plots;
   const std::int32_t track = model_->model->bindings().track_of_node(static_cast<std::size_t>(node));
-  if (track >= 0 && static_cast<std::size_t>(track) < clip->tracks.size()) {
+  if (!curves_showing_blended_ && track >= 0 && static_cast<std::size_t>(track) < clip->tracks.size()) {
     const NodeTracks& t = clip->tracks[static_cast<std::size_t>(track)];
     pos.keys = t.position.times_s, rot.keys = t.rotation.times_s, scl.keys = t.scale.times_s;
   }
   ImGui::Checkbox("quaternion", &curves_quaternion_);
+  if (blended) {
+    ImGui::SameLine();
+    if (ImGui::RadioButton("source clip", !curves_blended_)) curves_blended_ = false;
+    ImGui::SameLine();
+    if (ImGui::RadioButton("blended result", curves_blended_)) curves_blended_ = true;
+    curves_blended_box_ = ImVec4(ImGui::GetItemRectMin().x, ImGui::GetItemRectMin().y, ImGui::GetItemRectMax().x,
+                                 ImGui::GetItemRectMax().y);
+  }
   ImGui::SameLine();
-  ImGui::Text("%s, clip %s (%.2f..%.2fs): local transform; ticks: keys, line: now",
-              printable(sc.nodes[static_cast<std::size_t>(node)].name).c_str(),
-              clip->name.empty() ? "(unnamed)" : printable(clip->name).c_str(), clip->start_s, clip->end_s);
+  const std::string node_label = printable(sc.nodes[static_cast<std::size_t>(node)].name);
+  if (curves_showing_blended_) {
+    ImGui::Text("%s, the runtime's result (%s): local transform; line: now", node_label.c_str(), printable(blended->label).c_str());
+  } else {
+    ImGui::Text("%s, clip %s (%.2f..%.2fs): local transform; ticks: keys, line: now", node_label.c_str(),
+                clip->name.empty() ? "(unnamed)" : printable(clip->name).c_str(), clip->start_s, clip->end_s);
+  }
   const float w = (ImGui::GetContentRegionAvail().x - 2.f * ImGui::GetStyle().ItemSpacing.x) / 3.f;
   const float h = ImGui::GetContentRegionAvail().y - 4.f;
-  const double now = model_->instance->clock().time_s();
-  draw_plot(pos, curve_times_, now, ImVec2(w, h));
+  const double now = curves_showing_blended_ ? character_->time_s() : model_->instance->clock().time_s();
+  draw_plot(pos, times, now, ImVec2(w, h));
   ImGui::SameLine();
-  draw_plot(rot, curve_times_, now, ImVec2(w, h));
+  draw_plot(rot, times, now, ImVec2(w, h));
   ImGui::SameLine();
-  draw_plot(scl, curve_times_, now, ImVec2(w, h));
+  draw_plot(scl, times, now, ImVec2(w, h));
   ImGui::End();
 }
 
@@ -425,6 +454,10 @@ void Viewer::inspect_state_json(nlohmann::json& j) const {
   j["orbit"] = {{"yaw", orbit_.yaw}, {"pitch", orbit_.pitch}, {"distance", orbit_.distance},
                 {"target", {orbit_.target.x, orbit_.target.y, orbit_.target.z}}};
   j["curves"] = show_curves_;
+  j["curves_blended_box"] = {curves_blended_box_.x, curves_blended_box_.y, curves_blended_box_.z, curves_blended_box_.w};
+  nlohmann::json rows_of_tree = nlohmann::json::object();
+  for (const auto& [name, r] : tree_rows_) rows_of_tree[name] = {r.x, r.y, r.z, r.w};
+  j["tree_rows"] = std::move(rows_of_tree);
   j["browser_open"] = show_browser_;
   nlohmann::json rows = nlohmann::json::object();
   if (show_browser_) {
@@ -465,6 +498,23 @@ void Viewer::inspect_state_json(nlohmann::json& j) const {
                     {"rotation_deg", glm::degrees(loop_list_[k].second.y)}});
   }
   j["loop_worst"] = std::move(loop);
+  curves_state_json(j);
+}
+
+// What the curves panel plots now: the source clip's or the blended result's
+// local transforms of the selected node (rows as `sample --json` writes them).
+void Viewer::curves_state_json(nlohmann::json& j) const {
+  if (!show_curves_ || !model_ || overlays_.selected == kNone) return;
+  const bool blended = curves_showing_blended_ && character_;
+  const std::vector<double>& times = blended ? character_->last_blended_curve().times_s : curve_times_;
+  const std::vector<Mat4>& locals = blended ? character_->last_blended_curve().locals : curve_locals_;
+  nlohmann::json ls = nlohmann::json::array();
+  for (const Mat4& m : locals) ls.push_back(cli::matrix_json(m));
+  j["curves_plotted"] = {{"mode", blended ? "blended" : "source"},
+                         {"node", model_->scene->nodes[static_cast<std::size_t>(overlays_.selected)].name},
+                         {"label", blended ? character_->last_blended_curve().label : std::string()},
+                         {"times_s", times},
+                         {"locals", std::move(ls)}};
 }
 
 }  // namespace asekit::view

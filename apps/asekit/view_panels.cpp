@@ -225,6 +225,7 @@ void Viewer::ui_scene_panel() {
     ImGui::PushStyleVar(ImGuiStyleVar_IndentSpacing, 10.f);
     ImGui::BeginChild("##tree", ImVec2(0.f, std::max(120.f, ImGui::GetContentRegionAvail().y * 0.55f)), true,
                       ImGuiWindowFlags_HorizontalScrollbar);
+    tree_rows_.clear();
     for (std::int32_t r : model_->scene->roots) ui_node_tree(r);
     scroll_to_selected_ = false;
     ImGui::EndChild();
@@ -274,7 +275,10 @@ void Viewer::ui_node_tree(std::int32_t node) {
   const bool animated = model_->model->bindings().track_of_node(static_cast<std::size_t>(node)) >= 0;
   const std::string label = fmt::format("{} [{}]{}##n{}", printable(n.name), to_string(n.kind),
                                         animated ? " *" : "", node);
+  if (character_) character_->ui_mask_ticks(node);  // with a mask selected: its include / exclude ticks
   const bool open = ImGui::TreeNodeEx(label.c_str(), flags);
+  const ImVec2 r0 = ImGui::GetItemRectMin(), r1 = ImGui::GetItemRectMax();
+  tree_rows_.emplace_back(n.name, ImVec4(r0.x, r0.y, r1.x, r1.y));
   if (ImGui::IsItemClicked() && !ImGui::IsItemToggledOpen()) overlays_.selected = overlays_.selected == node ? kNone : node;
   if (scroll_to_selected_ && overlays_.selected == node) ImGui::SetScrollHereY(0.3f);
   if (open) {

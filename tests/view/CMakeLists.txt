@@ -17,6 +17,12 @@ add_test(NAME view_character COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE
          $<TARGET_FILE:asekit_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/view-character-out)
 set_tests_properties(view_character PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
   ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+# The character tool's layer preview, blended curves, mask ticks in the node tree,
+# hit-volume drag and Save as into another folder, by xdotool, against the CLI.
+add_test(NAME view_character_preview COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_view_character_preview.py
+         $<TARGET_FILE:asekit_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/view-character-preview-out)
+set_tests_properties(view_character_preview PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
+  ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 # The inspection tools (docs/viewer.md "Inspection"): framing, picking with
 # xdotool, node filter, camera presets, up axis, loop match, curves goldens.
 add_test(NAME view_inspect COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_inspect.py
