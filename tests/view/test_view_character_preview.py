@@ -14,7 +14,8 @@ One live window on sub/lamp.character.json (the sample lamp, clips "raise" and
 2. Curves of the blended result: Y, click "blended result". For Forearm (inside the
    mask) the plotted local transforms equal `sample --layer` and differ from
    `sample` without it; for Arm (outside, picked by clicking its tree row) they
-   equal the base to 1e-6.
+   equal the base to 1e-6. Then a transition preview (raise, then spin at 0.5 s over
+   0.25 s, picked in the combos, Preview): Arm's curve equals `sample --transition`.
 3. Mask ticks in the node tree: open "Masks", select "head", click Shade's exclude
    tick, LampTarget's include tick, Ctrl+Z (undoes LampTarget), BaseMirror's
    include tick.
@@ -82,9 +83,11 @@ def load(p):
         return json.load(f)
 
 
-def sample(file, t, node=None, layer=None, axes="gl"):
+def sample(file, t, node=None, layer=None, axes="gl", transition=None):
     """The CLI's pose of `file` at clip time t of "raise": {node: {"local", "world"}}."""
     cmd = [asekit, "sample", file, "--clip", "raise", "--time", repr(t), "--axes", axes, "--json"]
+    if transition:
+        cmd += ["--transition", transition]
     if node:
         cmd += ["--node", node]
     if layer:
@@ -251,6 +254,38 @@ if wid:
         worst = max(max_diff(c["locals"][i], sample("sub/lamp.character.json", c["times_s"][i], "Arm")["Arm"]["local"])
                     for i in picks)
         check(worst < 1e-6, "blended curve of Arm (outside the mask) = the source clip (%.2g)" % worst)
+    # ... and of a transition preview (raise, then spin at 0.5 s over 0.25 s: the panel's defaults)
+    # with the layer on it, against `sample --transition --layer`.
+    click_widget("transitions.header", "the Transitions and layers header, again")
+    click_widget("from (A)", "the from combo")
+    click_widget("from (A).raise", "raise in the from combo")
+    click_widget("to (B)", "the to combo")
+    click_widget("to (B).spin", "spin in the to combo")
+    click_widget("transition.preview", "the Preview button")
+    s = wait_state(lambda s: s["curves_plotted"]["mode"] == "blended" and " then spin" in s["curves_plotted"]["label"],
+                   "the transition preview: the blended curve of Arm follows it")
+    if s:
+        c = s["curves_plotted"]
+        check(abs(c["times_s"][-1] - 0.75) < 1e-9, "transition curve: from 0 through the crossfade's end (%s)"
+              % c["times_s"][-1])
+        worst, apart = 0.0, 0.0
+        for i in (0, 40, 81, 95, 110, 120):
+            t = c["times_s"][i]
+            want = sample("sub/lamp.character.json", t, "Arm", "head=spin@0.5",
+                          transition="raise:spin@0.5")["Arm"]["local"]
+            worst = max(worst, max_diff(c["locals"][i], want))
+            base_arm = sample("sub/lamp.character.json", t, "Arm")["Arm"]["local"]
+            apart = max(apart, max_diff(c["locals"][i], base_arm) if t > 0.55 else 0.0)
+        check(worst < TOL, "transition curve of Arm = `sample --transition raise:spin@0.5` (%.2g)" % worst)
+        check(apart > 1e-3, "transition curve of Arm leaves the source clip's in the crossfade (%.3g)" % apart)
+    click_widget("transitions.header", "the Transitions and layers header, closed")
+    wait_state(lambda s: s["character"]["clip"] == "spin" and not s["character"]["preview"]["in_transition"],
+               "the preview ends on spin")
+    away()
+    keys("Prior", "Home")  # back to raise, paused at its start, then frame 10 again
+    keys(*["Right"] * 10)
+    wait_state(lambda s: s["character"]["clip"] == "raise" and not s["character"]["playing"] and
+               abs(s["character"]["time_s"] - T) < 1e-9, "back on raise, paused at frame 10")
 
     # 3. Mask ticks in the node tree.
     click_widget("masks.header", "the Masks header")
