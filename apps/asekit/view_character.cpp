@@ -80,8 +80,7 @@ void CharacterTool::restart_animator(double time_s) {
 
 void CharacterTool::apply_layer(anim::Animator& a) {
   const auto& p = preview_;
-  if (p.layer_clip < 0 || p.layer_mask < 0 || static_cast<std::size_t>(p.layer_mask) >= loaded_->masks.size() ||
-      static_cast<std::size_t>(p.layer_clip) >= loaded_->clips->clips().size()) {
+  if (!layer_valid()) {
     a.clear_layer(0);
     return;
   }
@@ -91,7 +90,7 @@ void CharacterTool::apply_layer(anim::Animator& a) {
 }
 
 void CharacterTool::start_at(anim::Animator& a, std::size_t clip, double time_s) {
-  const bool layer = preview_.layer_clip >= 0 && preview_.layer_mask >= 0;
+  const bool layer = layer_valid();
   a.play(clip, layer && time_s > 0.0 ? 0.0 : time_s);
   apply_layer(a);
   if (!layer || time_s <= 0.0) return;
@@ -100,26 +99,32 @@ void CharacterTool::start_at(anim::Animator& a, std::size_t clip, double time_s)
   a.update(time_s / (v.speed > 0.0 ? v.speed : 1.0));
 }
 
-bool CharacterTool::preview_active() const {
+bool CharacterTool::layer_valid() const {
+  const auto& p = preview_;
+  return p.layer_clip >= 0 && p.layer_mask >= 0 && static_cast<std::size_t>(p.layer_mask) < loaded_->masks.size() &&
+         static_cast<std::size_t>(p.layer_mask) < doc_.masks.size() &&
+         static_cast<std::size_t>(p.layer_clip) < loaded_->clips->clips().size();
+}
+
+bool CharacterTool::transition_valid() const {
   const auto& p = preview_;
   const std::size_t n = loaded_->clips->clips().size();
-  const bool layer = p.layer_clip >= 0 && p.layer_mask >= 0 && static_cast<std::size_t>(p.layer_mask) < loaded_->masks.size() &&
-                     static_cast<std::size_t>(p.layer_clip) < n;
-  const bool transition = p.transition && p.from >= 0 && p.to >= 0 && static_cast<std::size_t>(std::max(p.from, p.to)) < n;
-  return layer || transition;
+  return p.transition && p.from >= 0 && p.to >= 0 && static_cast<std::size_t>(std::max(p.from, p.to)) < n;
 }
 
 const CharacterTool::BlendedCurve* CharacterTool::blended_curve(std::int32_t node, std::size_t samples) {
-  if (!preview_active() || node < 0 || static_cast<std::size_t>(node) >= loaded_->clips->node_count() || samples < 2)
+  const bool layer = layer_valid(), transition = transition_valid();
+  if ((!layer && !transition) || node < 0 || static_cast<std::size_t>(node) >= loaded_->clips->node_count() ||
+      samples < 2 || clip_ >= loaded_->clips->clips().size())
     return nullptr;
   const Preview& p = preview_;
   CurveKey k;
   k.loaded = loaded_.get();
   k.node = node;
   k.samples = samples;
-  k.clip = p.transition ? p.from : static_cast<std::int32_t>(clip_);
-  if (p.transition) k.to = p.to, k.at_s = p.at_s, k.duration_s = p.duration_s;
-  if (p.layer_clip >= 0 && p.layer_mask >= 0) k.layer_clip = p.layer_clip, k.layer_mask = p.layer_mask, k.layer_weight = p.layer_weight;
+  k.clip = transition ? p.from : static_cast<std::int32_t>(clip_);
+  if (transition) k.to = p.to, k.at_s = p.at_s, k.duration_s = p.duration_s;
+  if (layer) k.layer_clip = p.layer_clip, k.layer_mask = p.layer_mask, k.layer_weight = p.layer_weight;
   if (!(k == curve_key_)) {
     curve_key_ = k;
     sample_blended();

@@ -172,7 +172,8 @@ class CharacterTool {
   // Plays `clip` on `a` from clip time `time_s` with the layer preview on it at the
   // same clip time (replayed from the start: a layer starts with its clip's clock).
   void start_at(anim::Animator& a, std::size_t clip, double time_s);
-  bool preview_active() const;
+  bool layer_valid() const;       // the layer preview names a clip and a mask there are
+  bool transition_valid() const;  // a transition preview is set, with clips there are
   void sample_blended();
   void start_transition_preview();
   double source_frame(double clip_time_s) const;
