@@ -67,8 +67,9 @@ bool BlendJob::Run() const {
     const float wa = usable(inputs[0].weight), wb = usable(inputs[1].weight);
     const NodeTransform* a = inputs[0].pose.data();
     const NodeTransform* b = inputs[1].pose.data();
+    const detail::Mix m = detail::Mix::of(wa, wb);
     for (std::size_t i = 0; i < output.size(); ++i)
-      output[i] = detail::blend2(a[i], b[i], wa, wb);
+      output[i] = detail::blend2(a[i], b[i], wa, wb, m);
     return true;
   }
   for (std::size_t i = 0; i < output.size(); ++i) {
@@ -96,7 +97,7 @@ bool LayerJob::Run() const {
     const NodeTransform& x = layer[i];
     NodeTransform& b = base[i];
     if (reference.empty()) {
-      b = w >= 1.f ? x : mix2(b, x, 1.f - w, w);
+      b = w >= 1.f ? x : mix2(b, x, detail::Mix::of(1.f - w, w));
       continue;
     }
     if (!x.animated) continue;

@@ -348,6 +348,7 @@ bool ClipSet::sample_compose(std::size_t clip, double clip_time_s, const NodeTra
   const PoseBindings& pb = b.bindings;
   // BlendJob's weights for {under, 1 − weight}, {this clip, weight}.
   const float w_under = detail::usable(1.f - weight), w_clip = detail::usable(weight);
+  const detail::Mix mix = detail::Mix::of(w_under, w_clip);
   // Unless `out` is `under`, the clip is sampled into `out` first (sample_plans),
   // then blended and composed node by node.
   const bool presampled = !under || under + n <= out.data() || out.data() + n <= under;
@@ -367,7 +368,7 @@ bool ClipSet::sample_compose(std::size_t clip, double clip_time_s, const NodeTra
     if (step.plan < 0) {
       const TransformParts& r = model_rest_[i];
       const NodeTransform rest{r.position, r.rotation, r.scale, r.scale_axis, false};
-      out[i] = detail::blend2(under[i], rest, w_under, w_clip);
+      out[i] = detail::blend2(under[i], rest, w_under, w_clip, mix);
       // ComposeJob's arithmetic (a fixed world need not hold: another pose is blended in).
       if (!out[i].animated) {
         locals[i] = nodes[i].local;
@@ -379,13 +380,13 @@ bool ClipSet::sample_compose(std::size_t clip, double clip_time_s, const NodeTra
     }
     const PoseBindings::TrackPlan& plan = pb.plans_[step.plan];
     if (presampled) {
-      out[i] = detail::blend2(under[i], out[i], w_under, w_clip);
+      out[i] = detail::blend2(under[i], out[i], w_under, w_clip, mix);
     } else {
       const NodeTracks& nt = b.clip->tracks[plan.track];
       std::uint32_t* h = hints ? hints + 4 * static_cast<std::size_t>(plan.track) : nullptr;
       NodeTransform x = detail::sample_parts(plan, nt, t, h);
       if (i == in_place_root) x.translation = in_place_translation(*model_, root_bind_, x.translation, b.root_start_max);
-      out[i] = detail::blend2(under[i], x, w_under, w_clip);
+      out[i] = detail::blend2(under[i], x, w_under, w_clip, mix);
     }
     if (out[i].animated) {
       // What the bindings made once holds while the blend kept the clip's scale and axis.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "pose_eval.h"
 
@@ -123,6 +124,7 @@ PoseBindings PoseBindings::build_impl(const Scene& scene, const Clip* clip, std:
       const NodeTracks& nt = clip->tracks[track];
       TrackPlan plan;
       plan.track = track;
+      plan.node = i;
       TransformParts rest;
       if (mapped) {
         rest = model_rest[i];
@@ -161,7 +163,16 @@ PoseBindings PoseBindings::build_impl(const Scene& scene, const Clip* clip, std:
       }
     }
     b.steps_.push_back(step);
+    if (step.plan < 0) b.untracked_.push_back(i);
   }
+  b.sample_order_.resize(b.plans_.size());
+  for (std::size_t k = 0; k < b.plans_.size(); ++k) b.sample_order_[k] = static_cast<std::int32_t>(k);
+  const auto kind = [&](std::int32_t k) {
+    const TrackPlan& p = b.plans_[static_cast<std::size_t>(k)];
+    return std::tuple(!p.simple, p.position, p.rotation);
+  };
+  std::stable_sort(b.sample_order_.begin(), b.sample_order_.end(),
+                   [&](std::int32_t x, std::int32_t y) { return kind(x) < kind(y); });
   return b;
 }
 
@@ -229,10 +240,9 @@ bool LocalPoseJob::Validate() const {
 
 bool LocalPoseJob::Run() const {
   if (!Validate()) return false;
-  for (const PoseBindings::Step& step : bindings->steps_) {
-    if (step.plan >= 0) continue;
-    const TransformParts& r = rest[step.node];
-    output[step.node] = NodeTransform{r.position, r.rotation, r.scale, r.scale_axis, false};
+  for (const std::int32_t i : bindings->untracked_) {
+    const TransformParts& r = rest[i];
+    output[i] = NodeTransform{r.position, r.rotation, r.scale, r.scale_axis, false};
   }
   if (!bindings->plans_.empty())
     detail::sample_plans(*bindings, *clip, static_cast<float>(time_s), cache.empty() ? nullptr : cache.data(),

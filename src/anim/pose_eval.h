@@ -216,12 +216,11 @@ template <class Adjust>
 inline void sample_plans(const PoseBindings& pb, const Clip& clip, float t, std::uint32_t* hints, NodeTransform* out,
                          std::int32_t root, const Adjust& adjust) {
   const PoseBindings::TrackPlan* plans = pb.plans().data();
-  for (const PoseBindings::Step& step : pb.steps()) {
-    if (step.plan < 0) continue;
-    const PoseBindings::TrackPlan& plan = plans[step.plan];
+  for (const std::int32_t k : pb.sample_order()) {
+    const PoseBindings::TrackPlan& plan = plans[k];
     const NodeTracks& nt = clip.tracks[plan.track];
     std::uint32_t* h = hints ? hints + 4 * static_cast<std::size_t>(plan.track) : nullptr;
-    NodeTransform& o = out[step.node];
+    NodeTransform& o = out[plan.node];
     if (plan.simple) {
       o.translation = plan.position == Source::kFixed ? plan.fixed_position : interpolate(nt.position, t, h);
       o.rotation = plan.rotation == Source::kFixed ? plan.fixed_rotation : interpolate(nt.rotation, t, h ? h + 1 : nullptr);
@@ -230,7 +229,7 @@ inline void sample_plans(const PoseBindings& pb, const Clip& clip, float t, std:
     } else {
       o = sample_parts(plan, nt, t, h);
     }
-    if (step.node == root) o.translation = adjust(o.translation);
+    if (plan.node == root) o.translation = adjust(o.translation);
   }
 }
 

@@ -65,6 +65,7 @@ class PoseBindings {
   enum class Source : std::uint8_t { kFixed, kInterpolated, kGeneral };
   struct TrackPlan {
     std::int32_t track = -1;  // Clip::tracks index
+    std::int32_t node = -1;   // Scene::nodes index
     Source position = Source::kFixed, rotation = Source::kFixed, scale = Source::kFixed,
            scale_axis = Source::kFixed;
     Vec3 fixed_position{0.f};
@@ -92,6 +93,11 @@ class PoseBindings {
     bool affine_local = false;
   };  std::span<const Step> steps() const { return steps_; }
   std::span<const TrackPlan> plans() const { return plans_; }
+  // The plans grouped by how they sample (simple first, then by the position's
+  // and the rotation's Source), so that a pass over them branches alike in runs;
+  // and the nodes without a plan.
+  std::span<const std::int32_t> sample_order() const { return sample_order_; }
+  std::span<const std::int32_t> untracked() const { return untracked_; }
   std::span<const Mat4> fixed_worlds() const { return fixed_worlds_; }
 
 
@@ -107,6 +113,8 @@ class PoseBindings {
   std::size_t cache_size_ = 0;
   std::vector<Step> steps_;                  // order_, with what each node needs
   std::vector<TrackPlan> plans_;
+  std::vector<std::int32_t> sample_order_;   // plans_ indices
+  std::vector<std::int32_t> untracked_;      // nodes
   std::vector<Mat4> fixed_worlds_;
 };
 
