@@ -127,13 +127,13 @@ void Animator::evaluate() {
   const bool layered = std::any_of(layers_.begin(), layers_.end(),
                                    [](const Layer& l) { return l.play.clip >= 0 && l.weight > 0.f; });
   if (base_.clip >= 0 && target_.clip < 0 && !layered) {
-    // One clip: sampling and composing in one pass, the same results as below.
+    // One clip: sampled, then composed with the bindings' fixed parts; the same results as below.
     set_->sample_pose(static_cast<std::size_t>(base_.clip), base_.time_s, pose_, locals_, worlds_, base_.cache);
     return;
   }
   if (base_.clip >= 0 && target_.clip >= 0 && !layered) {
-    // A crossfade: the target sampled, blended over the source and composed in one pass,
-    // the same results as below.
+    // A crossfade: the source sampled into scratch_; the target sampled into pose_,
+    // blended over the source and composed in one call. The same results as below.
     sample(base_, scratch_);
     set_->sample_pose_over(scratch_, transition_weight(), static_cast<std::size_t>(target_.clip), target_.time_s, pose_,
                            locals_, worlds_, target_.cache);

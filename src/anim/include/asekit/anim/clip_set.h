@@ -119,7 +119,7 @@ class ClipSet {
   // has node_count() entries. Same failures as sample(); no allocation.
   bool sample_local(std::size_t clip, double clip_time_s, std::span<NodeTransform> out,
                     std::span<std::uint32_t> cache = {}) const;
-  // sample_local() and ComposeJob{&model(), order(), out, locals, worlds} in one pass
+  // sample_local() and ComposeJob{&model(), order(), out, locals, worlds} in one call
   // over the nodes, with the same arithmetic: `out`, `locals` and `worlds` equal what
   // those two write, bit for bit (an Animator playing one clip runs this). All three
   // have node_count() entries. Same failures as sample(); no allocation.

@@ -104,7 +104,7 @@ class PoseBindings {
  private:
   friend struct PoseJob;
   friend struct LocalPoseJob;
-  friend class ClipSet;  // its one-pass sample_pose()
+  friend class ClipSet;  // its sample_pose()
   static PoseBindings build_impl(const Scene& scene, const Clip* clip, std::span<const std::int32_t> node_map,
                                  std::span<const TransformParts> model_rest, bool mapped);
 
