@@ -42,11 +42,11 @@ inline NodeTransform mix2(const NodeTransform& a, const NodeTransform& b, Mix m)
     const float d = (q[3] * q[3] + q[0] * q[0]) + (q[1] * q[1] + q[2] * q[2]);  // glm::dot's order
     return d > 1e-30f ? lanes_quat(q * splat(1.f / std::sqrt(d))) : qa;       // normalized_or
   };
-  // Both sides computed, one selected: whether two positions agree changes from
-  // node to node (tracked or not), which a branch would mispredict.
+  // The mix made either way, so the compiler may select rather than branch:
+  // whether two positions agree changes from node to node (tracked or not).
   const auto mix_vec = [&](const Vec3& va, const Vec3& vb) {
-    const F4 la = vec3_lanes(va), lb = vec3_lanes(vb);
-    return lanes_vec3(select(all_equal_mask(la, lb), la, la * splat(m.ua) + lb * splat(m.ub)));
+    const Vec3 mixed = m.ua * va + m.ub * vb;
+    return va == vb ? va : mixed;
   };
   return NodeTransform{mix_vec(a.translation, b.translation), mix_quat(a.rotation, b.rotation),
                        mix_vec(a.scale, b.scale), mix_quat(a.scale_axis, b.scale_axis), a.animated || b.animated};

@@ -43,26 +43,4 @@ using I4 = std::int32_t __attribute__((vector_size(16)));
 [[gnu::always_inline]] inline F4 quat_lanes(const Quat& q) { return F4{q.x, q.y, q.z, q.w}; }
 [[gnu::always_inline]] inline Quat lanes_quat(F4 v) { return Quat(v[3], v[0], v[1], v[2]); }
 
-// Lanes where `m` is all ones take a, the others b.
-[[gnu::always_inline]] inline F4 select(I4 m, F4 a, F4 b) {
-  I4 ia, ib;
-  std::memcpy(&ia, &a, sizeof ia);
-  std::memcpy(&ib, &b, sizeof ib);
-  const I4 r = (m & ia) | (~m & ib);
-  F4 out;
-  std::memcpy(&out, &r, sizeof out);
-  return out;
-}
-
-// All lanes set when a == b in every lane (IEEE: −0 equals +0, NaN equals
-// nothing), else none: a mask to select() with, without a branch.
-[[gnu::always_inline]] inline I4 all_equal_mask(F4 a, F4 b) {
-  const I4 m = a == b;
-  const I4 all = m & I4{m[1], m[2], m[3], m[0]} & I4{m[2], m[3], m[0], m[1]} & I4{m[3], m[0], m[1], m[2]};
-  return all;
-}
-
-[[gnu::always_inline]] inline F4 vec3_lanes(const Vec3& v) { return F4{v.x, v.y, v.z, 0.f}; }
-[[gnu::always_inline]] inline Vec3 lanes_vec3(F4 v) { return Vec3(v[0], v[1], v[2]); }
-
 }  // namespace asekit::anim::detail
