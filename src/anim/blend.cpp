@@ -69,7 +69,7 @@ bool BlendJob::Run() const {
     const NodeTransform* b = inputs[1].pose.data();
     const detail::Mix m = detail::Mix::of(wa, wb);
     for (std::size_t i = 0; i < output.size(); ++i)
-      output[i] = detail::blend2(a[i], b[i], wa, wb, m);
+      detail::blend2(output[i], a[i], b[i], wa, wb, m);
     return true;
   }
   for (std::size_t i = 0; i < output.size(); ++i) {
@@ -97,7 +97,11 @@ bool LayerJob::Run() const {
     const NodeTransform& x = layer[i];
     NodeTransform& b = base[i];
     if (reference.empty()) {
-      b = w >= 1.f ? x : mix2(b, x, detail::Mix::of(1.f - w, w));
+      if (w >= 1.f) {
+        b = x;
+      } else {
+        mix2(b, b, x, detail::Mix::of(1.f - w, w));
+      }
       continue;
     }
     if (!x.animated) continue;

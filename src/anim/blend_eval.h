@@ -31,11 +31,13 @@ struct Mix {
   }
 };
 
-// a·ua + b·ub: the weighted blend of two inputs, inline. A component both inputs
-// hold bit for bit is kept as it is (the weighted sum would round it): blending
-// a pose with itself is exact, and a stretch both clips share stays the one
-// ClipSet made once.
-inline NodeTransform mix2(const NodeTransform& a, const NodeTransform& b, Mix m) {
+// out = a·ua + b·ub: the weighted blend of two inputs, inline. A component both
+// inputs hold bit for bit is kept as it is (the weighted sum would round it):
+// blending a pose with itself is exact, and a stretch both clips share stays the
+// one ClipSet made once. `out` may be `a` or `b`. The fields are stored one by
+// one: a NodeTransform assembled on the stack and copied whole is read back
+// across its field stores, which the store buffer cannot forward.
+[[gnu::always_inline]] inline void mix2(NodeTransform& out, const NodeTransform& a, const NodeTransform& b, Mix m) {
   const auto mix_quat = [&](const Quat& qa, const Quat& qb) {
     if (qa == qb) return qa;
     const F4 q = quat_lanes(qa) * splat(m.ua) + quat_lanes(aligned(qb, qa)) * splat(m.ub);
@@ -48,14 +50,24 @@ inline NodeTransform mix2(const NodeTransform& a, const NodeTransform& b, Mix m)
     const Vec3 mixed = m.ua * va + m.ub * vb;
     return va == vb ? va : mixed;
   };
-  return NodeTransform{mix_vec(a.translation, b.translation), mix_quat(a.rotation, b.rotation),
-                       mix_vec(a.scale, b.scale), mix_quat(a.scale_axis, b.scale_axis), a.animated || b.animated};
+  const Vec3 translation = mix_vec(a.translation, b.translation), scale = mix_vec(a.scale, b.scale);
+  const Quat rotation = mix_quat(a.rotation, b.rotation), scale_axis = mix_quat(a.scale_axis, b.scale_axis);
+  const bool animated = a.animated || b.animated;
+  out.translation = translation, out.rotation = rotation, out.scale = scale, out.scale_axis = scale_axis;
+  out.animated = animated;
 }
 
-// BlendJob's result for two inputs with uniform weights wa, wb (already usable()),
-// m = Mix::of(wa, wb).
-inline NodeTransform blend2(const NodeTransform& a, const NodeTransform& b, float wa, float wb, Mix m) {
-  return wb <= 0.f ? a : wa <= 0.f ? b : mix2(a, b, m);
+// out = BlendJob's result for two inputs with uniform weights wa, wb (already
+// usable()), m = Mix::of(wa, wb); `out` may be `a` or `b`.
+[[gnu::always_inline]] inline void blend2(NodeTransform& out, const NodeTransform& a, const NodeTransform& b, float wa,
+                                          float wb, Mix m) {
+  if (wb <= 0.f) {
+    if (&out != &a) out = a;
+  } else if (wa <= 0.f) {
+    if (&out != &b) out = b;
+  } else {
+    mix2(out, a, b, m);
+  }
 }
 
 }  // namespace asekit::anim::detail

@@ -263,8 +263,8 @@ void ClipSet::apply_root_motion(std::size_t clip, std::span<NodeTransform> pose)
   Quat r = x.rotation, sa = x.scale_axis;
   if (convert) tr = convert->point(tr), r = convert->rotation(r), s = convert->scale(s), sa = convert->rotation(sa);
   if (detail::has_scale_axis(sa)) {
-    detail::compose_cols_world(detail::stretched_cols(r, stretch ? *stretch : detail::stretch_matrix(s, sa)), tr, parent,
-                               local, world);
+    const detail::Cols a = detail::stretched_cols(r, stretch ? *stretch : detail::stretch_matrix(s, sa));
+    detail::compose_cols_world(a, tr, parent, local, world);
   } else {
     detail::compose_srt_world(tr, r, s, parent, local, world);
   }
@@ -284,8 +284,8 @@ static bool scale_parts_fixed(const PoseBindings::TrackPlan& plan, const NodeTra
                                                           Mat4& local, Mat4& world) {
   const Vec3 p = convert ? convert->point(x.translation) : x.translation;
   const Quat r = convert ? convert->rotation(x.rotation) : x.rotation;
-  detail::compose_cols_world(plan.fixed_stretch ? detail::stretched_cols(r, plan.stretch) : detail::sr_cols(r, plan.scene_scale),
-                             p, parent, local, world);
+  const detail::Cols a = plan.fixed_stretch ? detail::stretched_cols(r, plan.stretch) : detail::sr_cols(r, plan.scene_scale);
+  detail::compose_cols_world(a, p, parent, local, world);
 }
 
 // sample_pose's composing pass over `out` as sample_plans left it: ComposeJob's
@@ -299,8 +299,7 @@ static void compose_sampled(const Scene& model, const PoseBindings& pb, std::spa
     const std::int32_t i = step.node;
     const Mat4* parent = step.parent >= 0 && step.parent != i ? &worlds[step.parent] : nullptr;
     if (step.plan < 0) {
-      const TransformParts& r = rest[i];
-      out[i] = NodeTransform{r.position, r.rotation, r.scale, r.scale_axis, false};
+      detail::set_rest(out[i], rest[i]);
       locals[i] = model.nodes[i].local;
       if (step.fixed_world >= 0) {
         worlds[i] = pb.fixed_worlds()[step.fixed_world];
@@ -368,7 +367,7 @@ bool ClipSet::sample_compose(std::size_t clip, double clip_time_s, const NodeTra
     if (step.plan < 0) {
       const TransformParts& r = model_rest_[i];
       const NodeTransform rest{r.position, r.rotation, r.scale, r.scale_axis, false};
-      out[i] = detail::blend2(under[i], rest, w_under, w_clip, mix);
+      detail::blend2(out[i], under[i], rest, w_under, w_clip, mix);
       // ComposeJob's arithmetic (a fixed world need not hold: another pose is blended in).
       if (!out[i].animated) {
         locals[i] = nodes[i].local;
@@ -380,13 +379,14 @@ bool ClipSet::sample_compose(std::size_t clip, double clip_time_s, const NodeTra
     }
     const PoseBindings::TrackPlan& plan = pb.plans_[step.plan];
     if (presampled) {
-      out[i] = detail::blend2(under[i], out[i], w_under, w_clip, mix);
+      detail::blend2(out[i], under[i], out[i], w_under, w_clip, mix);
     } else {
       const NodeTracks& nt = b.clip->tracks[plan.track];
       std::uint32_t* h = hints ? hints + 4 * static_cast<std::size_t>(plan.track) : nullptr;
       NodeTransform x = detail::sample_parts(plan, nt, t, h);
-      if (i == in_place_root) x.translation = in_place_translation(*model_, root_bind_, x.translation, b.root_start_max);
-      out[i] = detail::blend2(under[i], x, w_under, w_clip, mix);
+      if (i == in_place_root)
+        x.translation = in_place_translation(*model_, root_bind_, x.translation, b.root_start_max);
+      detail::blend2(out[i], under[i], x, w_under, w_clip, mix);
     }
     if (out[i].animated) {
       // What the bindings made once holds while the blend kept the clip's scale and axis.

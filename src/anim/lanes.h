@@ -32,11 +32,7 @@ using I4 = std::int32_t __attribute__((vector_size(16)));
 // Lanes 0–2 of v with lane 3 +0 exactly (a product with a negative factor
 // would leave −0 there).
 [[gnu::always_inline]] inline F4 xyz0(F4 v) {
-  I4 bits;
-  std::memcpy(&bits, &v, sizeof bits);
-  bits &= I4{-1, -1, -1, 0};
-  std::memcpy(&v, &bits, sizeof v);
-  return v;
+  return __builtin_bit_cast(F4, __builtin_bit_cast(I4, v) & I4{-1, -1, -1, 0});
 }
 
 // glm::qua stores x, y, z, w (lanes 0–3).

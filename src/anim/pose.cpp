@@ -240,10 +240,7 @@ bool LocalPoseJob::Validate() const {
 
 bool LocalPoseJob::Run() const {
   if (!Validate()) return false;
-  for (const std::int32_t i : bindings->untracked_) {
-    const TransformParts& r = rest[i];
-    output[i] = NodeTransform{r.position, r.rotation, r.scale, r.scale_axis, false};
-  }
+  for (const std::int32_t i : bindings->untracked_) detail::set_rest(output[i], rest[i]);
   if (!bindings->plans_.empty())
     detail::sample_plans(*bindings, *clip, static_cast<float>(time_s), cache.empty() ? nullptr : cache.data(),
                          output.data(), -1, [](const Vec3& p) { return p; });

@@ -209,6 +209,13 @@ template <class Track>
   return x;
 }
 
+// out = the rest components r, not animated, a field at a time (a NodeTransform
+// made on the stack and copied whole stalls the next read: blend_eval.h's mix2).
+[[gnu::always_inline]] inline void set_rest(NodeTransform& out, const TransformParts& r) {
+  out.translation = r.position, out.rotation = r.rotation, out.scale = r.scale, out.scale_axis = r.scale_axis;
+  out.animated = false;
+}
+
 // LocalPoseJob's sampling of each tracked node (a step with a plan) into
 // out[node]; the node `root` (−1: none) has its translation replaced by
 // adjust(translation) (the in-place root). Untracked nodes are left as they are.
@@ -223,7 +230,8 @@ inline void sample_plans(const PoseBindings& pb, const Clip& clip, float t, std:
     NodeTransform& o = out[plan.node];
     if (plan.simple) {
       o.translation = plan.position == Source::kFixed ? plan.fixed_position : interpolate(nt.position, t, h);
-      o.rotation = plan.rotation == Source::kFixed ? plan.fixed_rotation : interpolate(nt.rotation, t, h ? h + 1 : nullptr);
+      o.rotation =
+          plan.rotation == Source::kFixed ? plan.fixed_rotation : interpolate(nt.rotation, t, h ? h + 1 : nullptr);
       o.scale = plan.fixed_scale, o.scale_axis = plan.fixed_scale_axis;
       o.animated = true;
     } else {

@@ -147,7 +147,10 @@ struct PoseJob {
 // scale factors negative. `animated`: some track drives the node; a node that
 // is not animated composes as its Node::local exactly (which may hold shear the
 // components cannot), the components then hold the rest decomposition.
-struct NodeTransform {
+// Aligned to 16 bytes (64 in all), so that a copy moves four whole 16-byte
+// blocks: the 60-byte layout was copied with overlapping moves that the next
+// read of the copy could not take from the store buffer.
+struct alignas(16) NodeTransform {
   Vec3 translation{0.f};
   Quat rotation{1.f, 0.f, 0.f, 0.f};
   Vec3 scale{1.f};
