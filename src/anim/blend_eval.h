@@ -31,31 +31,43 @@ struct Mix {
   }
 };
 
-// a·ua + b·ub: the weighted blend of two inputs, inline. A component both inputs
-// hold bit for bit is kept as it is (the weighted sum would round it): blending
-// a pose with itself is exact, and a stretch both clips share stays the one
-// ClipSet made once.
-inline NodeTransform mix2(const NodeTransform& a, const NodeTransform& b, Mix m) {
+// out = a·ua + b·ub: the weighted blend of two inputs, inline. A component both
+// inputs hold bit for bit is kept as it is (the weighted sum would round it):
+// blending a pose with itself is exact, and a stretch both clips share stays the
+// one ClipSet made once. `out` may be `a` or `b`. The fields are stored one by
+// one: a NodeTransform assembled on the stack and copied whole is read back
+// across its field stores, which the store buffer cannot forward.
+[[gnu::always_inline]] inline void mix2(NodeTransform& out, const NodeTransform& a, const NodeTransform& b, Mix m) {
   const auto mix_quat = [&](const Quat& qa, const Quat& qb) {
     if (qa == qb) return qa;
     const F4 q = quat_lanes(qa) * splat(m.ua) + quat_lanes(aligned(qb, qa)) * splat(m.ub);
     const float d = (q[3] * q[3] + q[0] * q[0]) + (q[1] * q[1] + q[2] * q[2]);  // glm::dot's order
     return d > 1e-30f ? lanes_quat(q * splat(1.f / std::sqrt(d))) : qa;       // normalized_or
   };
-  // Both sides computed, one selected: whether two positions agree changes from
-  // node to node (tracked or not), which a branch would mispredict.
+  // The mix made either way, so the compiler may select rather than branch:
+  // whether two positions agree changes from node to node (tracked or not).
   const auto mix_vec = [&](const Vec3& va, const Vec3& vb) {
-    const F4 la = vec3_lanes(va), lb = vec3_lanes(vb);
-    return lanes_vec3(select(all_equal_mask(la, lb), la, la * splat(m.ua) + lb * splat(m.ub)));
+    const Vec3 mixed = m.ua * va + m.ub * vb;
+    return va == vb ? va : mixed;
   };
-  return NodeTransform{mix_vec(a.translation, b.translation), mix_quat(a.rotation, b.rotation),
-                       mix_vec(a.scale, b.scale), mix_quat(a.scale_axis, b.scale_axis), a.animated || b.animated};
+  const Vec3 translation = mix_vec(a.translation, b.translation), scale = mix_vec(a.scale, b.scale);
+  const Quat rotation = mix_quat(a.rotation, b.rotation), scale_axis = mix_quat(a.scale_axis, b.scale_axis);
+  const bool animated = a.animated || b.animated;
+  out.translation = translation, out.rotation = rotation, out.scale = scale, out.scale_axis = scale_axis;
+  out.animated = animated;
 }
 
-// BlendJob's result for two inputs with uniform weights wa, wb (already usable()),
-// m = Mix::of(wa, wb).
-inline NodeTransform blend2(const NodeTransform& a, const NodeTransform& b, float wa, float wb, Mix m) {
-  return wb <= 0.f ? a : wa <= 0.f ? b : mix2(a, b, m);
+// out = BlendJob's result for two inputs with uniform weights wa, wb (already
+// usable()), m = Mix::of(wa, wb); `out` may be `a` or `b`.
+[[gnu::always_inline]] inline void blend2(NodeTransform& out, const NodeTransform& a, const NodeTransform& b, float wa,
+                                          float wb, Mix m) {
+  if (wb <= 0.f) {
+    if (&out != &a) out = a;
+  } else if (wa <= 0.f) {
+    if (&out != &b) out = b;
+  } else {
+    mix2(out, a, b, m);
+  }
 }
 
 }  // namespace asekit::anim::detail
