@@ -159,7 +159,13 @@ shutil.copyfile(os.path.join(source, "samples", "desk_lamp.ase"), os.path.join(w
 sb, _ = view("browse_probe", [os.path.join(work, "a_tiny.x"), "--script", "O"])
 row = sb["browser_rows"].get("b_lamp.ase") if sb else None
 if row:
-    so = drive("browse", os.path.join(work, "a_tiny.x"), ["--script", "O"], (row[0] + row[2]) / 2, (row[1] + row[3]) / 2)
+    # Until the title names the new file: under load a click can fall between two
+    # frames, and loading takes a while. A click that landed has closed the dialog,
+    # so it is repeated only while the title still names the old file.
+    rx, ry = (row[0] + row[2]) / 2, (row[1] + row[3]) / 2
+    opened = ('for i in $(seq 1 40); do xdotool search --name "b_lamp.ase" >/dev/null 2>&1 && break; '
+              'sleep 0.5; if [ $((i %% 8)) = 0 ]; then %s fi; done; sleep 1\n' % click(rx, ry).replace("\n", ";"))
+    so = drive("browse", os.path.join(work, "a_tiny.x"), ["--script", "O"], actions=click(rx, ry) + opened)
     check(so is not None and so["file"].endswith("b_lamp.ase") and not so["browser_open"],
           "open dialog: clicking b_lamp.ase opens it and closes the dialog")
     check(so is not None and inside(so["model_box_on_screen"], so["viewport"]) and
