@@ -40,14 +40,22 @@ def view(name, args, size=(640, 480), frames=5, cwd=None):
     for p in (png, state):
         if os.path.exists(p):
             os.remove(p)
-    cmd = [xvfb, "-a", "-s", "-screen 0 1600x1200x24", asekit, "view", *args,
-           "--size", "%dx%d" % size, "--screenshot", png, "--exit-after-frames", str(frames),
+    # The viewer's own exit status, through a file: xvfb-run's can be its own (5 when
+    # removing its temporary folder fails, which a loaded machine sometimes makes it).
+    rc_file = os.path.join(out, name + ".rc")
+    if os.path.exists(rc_file):
+        os.remove(rc_file)
+    cmd = [xvfb, "-a", "-s", "-screen 0 1600x1200x24", "sh", "-c", '"$@"; echo $? > "$0"', rc_file,
+           asekit, "view", *args, "--size", "%dx%d" % size, "--screenshot", png, "--exit-after-frames", str(frames),
            "--state-json", state]
     try:
         r = subprocess.run(cmd, capture_output=True, text=True, timeout=120, cwd=cwd)
     except subprocess.TimeoutExpired:
         check(False, name + ": finished within 120 s")
         return None, None, None
+    if os.path.exists(rc_file):
+        with open(rc_file) as f:
+            r.returncode = int(f.read().strip() or r.returncode)
     if r.returncode not in (0, 1):
         print(r.stdout + r.stderr)
     st = None
